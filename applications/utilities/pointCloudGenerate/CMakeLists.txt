@@ -1,0 +1,1 @@
+conflux_executable(pointCloudGenerate SOURCES main.cpp LIBS cloud)

@@ -1,0 +1,4 @@
+add_subdirectory(unit/core)
+add_subdirectory(unit/geometry)
+add_subdirectory(unit/cloud)
+add_subdirectory(benchmark)
