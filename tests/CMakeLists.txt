@@ -1,4 +1,5 @@
 add_subdirectory(unit/core)
 add_subdirectory(unit/geometry)
 add_subdirectory(unit/cloud)
+add_subdirectory(applications)
 add_subdirectory(benchmark)

@@ -1,2 +1,2 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-conflux_library(cloud SOURCES ${sources} PUBLIC geometry PRIVATE nanoflann::nanoflann ${VTK_LIBRARIES})
+conflux_library(cloud SOURCES ${sources} PUBLIC geometry PRIVATE nanoflann::nanoflann CGAL::CGAL ${VTK_LIBRARIES})

@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,7 @@ private:
     std::string application_, synopsis_;
     std::vector<Option> options_;
     std::vector<const Keys*> keys_;
+    std::vector<std::shared_ptr<const Keys>> ownedKeys_; ///< printable(keys) keeps a copy (a temporary is safe)
     std::vector<const TypeTable*> tables_;
     std::map<std::string, std::string> values_;
     std::filesystem::path case_ = ".";

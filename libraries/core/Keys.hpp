@@ -79,6 +79,7 @@ private:
     int size_ = 0;
     bool dimensioned_ = false;
     const class Keys* sub_ = nullptr;
+    std::shared_ptr<const class Keys> ownedSub_; ///< keys(sub) keeps a copy, so a temporary Keys is safe
     const TypeTable* table_ = nullptr;
 };
 

@@ -1,2 +1,3 @@
 # Benchmarks measure speed; they are built with the suite but never run as timed tests.
-# Run them with `make benchmark` (Release, -march=native).
+# `make benchmark` builds them in Release with -march=native (build-benchmark/) and runs tests/benchmark/run.
+conflux_executable(benchmarkPointGeneration SOURCES pointGeneration.cpp LIBS cloud nanoflann::nanoflann)

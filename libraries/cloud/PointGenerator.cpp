@@ -1,0 +1,465 @@
+// Point generation: boundary first, then the advancing-front interior fill (METHOD.md §8).
+#include "cloud/PointGenerator.hpp"
+
+#include "cloud/NodeIndex.hpp"
+#include "core/Log.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <sstream>
+
+namespace conflux {
+
+namespace {
+
+constexpr double zeta = 1.0 - 1e-10; // proximity tolerance of the advancing front (Medusa's default)
+
+template <int D>
+std::string format(const Vec<D>& x) {
+    std::ostringstream os;
+    os << "(";
+    for (int k = 0; k < D; ++k) os << (k ? " " : "") << x[k];
+    os << ")";
+    return os.str();
+}
+
+/// Unit directions of the advancing-front candidates around a point (METHOD.md §8.2): n points on a
+/// randomly rotated circle in 2D; in 3D ⌊n/2⌋ latitudes with ⌈n sin φ⌉ points each.
+template <int D>
+void candidateDirections(std::mt19937_64& rng, int n, std::vector<Vec<D>>& out) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const double pi = std::numbers::pi;
+    out.clear();
+    if constexpr (D == 2) {
+        const double phi0 = 2 * pi * unit(rng);
+        for (int k = 0; k < n; ++k) {
+            const double phi = phi0 + 2 * pi * k / n;
+            out.push_back(Vec<2>(std::cos(phi), std::sin(phi)));
+        }
+    } else {
+        const double phi0 = pi * unit(rng);
+        for (int i = 0; i < n / 2; ++i) {
+            const double phi = std::fmod(phi0 + i * 2 * pi / n, pi);
+            const int m = std::max(1, static_cast<int>(std::ceil(n * std::sin(phi))));
+            const double theta0 = 2 * pi * unit(rng);
+            for (int k = 0; k < m; ++k) {
+                const double theta = theta0 + 2 * pi * k / m;
+                out.push_back(Vec<3>(std::sin(phi) * std::cos(theta), std::sin(phi) * std::sin(theta), std::cos(phi)));
+            }
+        }
+    }
+}
+
+/// Two unit tangents orthogonal to the unit normal n.
+void tangents(const Vec<3>& n, Vec<3>& t1, Vec<3>& t2) {
+    const Vec<3> a = std::abs(n.x()) < 0.9 ? Vec<3>::UnitX() : Vec<3>::UnitY();
+    t1 = n.cross(a).normalized();
+    t2 = n.cross(t1);
+}
+
+template <int D>
+class Generator {
+public:
+    explicit Generator(const PointCloudSpec<D>& spec) : spec_(spec), rng_(spec.seed), index_(cloud_.positions()) {}
+
+    Cloud<D> run() {
+        const AxisBox<D> bounds = spec_.fluid->bounds();
+        if (bounds.empty() || !bounds.finite())
+            throw InputError(spec_.fluidWhere, "fluid", "a bounded, non-empty fluid region",
+                             bounds.empty() ? "an empty region" : "an unbounded region");
+        scale_ = (bounds.max - bounds.min).maxCoeff();
+        onTolerance_ = 1e-9 * std::max(scale_, 1e-300);
+        wallTolerance_ = 1e-6 * spec_.spacingRatio * spec_.spacing.minimum();
+        for (const auto& w : spec_.walls) cloud_.wallPatches().push_back(w.name);
+
+        AxisBox<D> within = bounds;
+        within.min.array() -= 0.01 * scale_;
+        within.max.array() += 0.01 * scale_;
+        BoundaryPieces<D> pieces;
+        spec_.fluid->boundaryPieces(within, false, pieces);
+
+        for (const Vec<D>& c : pieces.corners)
+            if (onBoundary(c)) addJunction(c, Vec<D>::Zero(), -1);
+        for (std::size_t k = 0; k < pieces.curves.size(); ++k) discretiseCurve(pieces.curves[k], static_cast<int>(k));
+        if constexpr (D == 3) {
+            resolveJunctionNormals3D(pieces);
+            for (const auto& patch : pieces.patches) fillPatch(*patch);
+        } else {
+            resolveJunctionNormals2D();
+        }
+        if (cloud_.empty())
+            throw InputError(spec_.fluidWhere, "fluid", "a non-empty fluid region", "a region with no boundary");
+        fillInterior();
+        if (cloud_.count(PointKind::interior) == 0 && cloud_.size() < 3)
+            throw InputError(spec_.fluidWhere, "fluid", "a fluid region larger than the point spacing",
+                             "a region no point fits in");
+        checkWalls();
+        sortAlongMortonCurve();
+        return std::move(cloud_);
+    }
+
+private:
+    double spacing(const Vec<D>& x) const { return spec_.spacingRatio * spec_.spacing(x); }
+    bool onBoundary(const Vec<D>& x) const { return std::abs(spec_.fluid->signedDistance(x)) <= onTolerance_; }
+
+    /// The wall a boundary point lies on, or -1 (free surface).
+    int wallOf(const Vec<D>& x) const {
+        for (std::size_t w = 0; w < spec_.walls.size(); ++w)
+            if (std::abs(spec_.walls[w].shape->signedDistance(x)) <= wallTolerance_) return static_cast<int>(w);
+        return -1;
+    }
+
+    bool tooClose(const Vec<D>& x, double radius) const { return index_.anyWithin(x, radius); }
+
+    std::size_t addPoint(const Vec<D>& x, PointKind kind, const Vec<D>& normal, int patch) {
+        const std::size_t i = cloud_.add(x, kind, normal, spec_.spacing(x), cloud_.nextId(), patch);
+        index_.added();
+        return i;
+    }
+
+    std::size_t addBoundaryPoint(const Vec<D>& x, const Vec<D>& normal) {
+        const int wall = wallOf(x);
+        return addPoint(x, wall >= 0 ? PointKind::wall : PointKind::freeSurface, normal, wall);
+    }
+
+    /// Corners and the ends of boundary runs: one point however many pieces meet there; the normal is
+    /// the normalised sum of the meeting pieces' normals (resolved once all pieces are in).
+    /// `curve` identifies the piece, so that a curve meeting a junction twice (two runs of different
+    /// class ending there) adds its normal once.
+    void addJunction(const Vec<D>& x, const Vec<D>& normal, int curve) {
+        for (std::size_t j = 0; j < junctions_.size(); ++j) {
+            if ((cloud_.positions()[junctions_[j]] - x).norm() <= 1e3 * onTolerance_) {
+                auto& seen = junctionCurves_[j];
+                if (curve >= 0 && std::find(seen.begin(), seen.end(), curve) == seen.end()) {
+                    seen.push_back(curve);
+                    junctionNormalSum_[j] += normal;
+                }
+                return;
+            }
+        }
+        if (tooClose(x, zeta * spacing(x))) return; // an acute corner: a neighbouring junction stands in
+        junctions_.push_back(addBoundaryPoint(x, Vec<D>::Zero()));
+        junctionNormalSum_.push_back(curve >= 0 ? normal : Vec<D>::Zero());
+        junctionCurves_.push_back(curve >= 0 ? std::vector<int>{curve} : std::vector<int>{});
+    }
+
+    void resolveJunctionNormals2D() {
+        for (std::size_t j = 0; j < junctions_.size(); ++j) {
+            Vec<D> n = junctionNormalSum_[j];
+            const Vec<D>& x = cloud_.positions()[junctions_[j]];
+            cloud_.normals()[junctions_[j]] = n.norm() > 1e-12 ? Vec<D>(n.normalized()) : spec_.fluid->normal(x);
+        }
+    }
+
+    /// In 3D, curve points and corners take the normalised sum of the normals of the patches they lie on.
+    void resolveJunctionNormals3D(const BoundaryPieces<D>& pieces) {
+        for (std::size_t i = 0; i < cloud_.size(); ++i) {
+            const Vec<D>& x = cloud_.positions()[i];
+            Vec<D> sum = Vec<D>::Zero();
+            for (const auto& patch : pieces.patches)
+                if ((patch->project(x) - x).norm() <= 1e3 * onTolerance_) sum += patch->normal(x);
+            cloud_.normals()[i] = sum.norm() > 1e-12 ? Vec<D>(sum.normalized()) : spec_.fluid->normal(x);
+        }
+    }
+
+    /// Class of a curve point: -2 off the fluid boundary, -1 free surface, w ≥ 0 on wall w.
+    int classOf(const Vec<D>& x) const { return onBoundary(x) ? wallOf(x) : -2; }
+
+    /// Split a curve into runs of one class (on the fluid boundary, on one wall or free surface), then
+    /// place points on each run at equal shares of ∫ds/Δx, so no spacing is below Δx.
+    void discretiseCurve(const BoundaryCurve<D>& curve, int id) {
+        const int samples = curveSamples(curve);
+        std::vector<double> t(samples + 1);
+        std::vector<int> cls(samples + 1);
+        for (int k = 0; k <= samples; ++k) {
+            t[k] = static_cast<double>(k) / samples;
+            cls[k] = classOf(curve.point(t[k]));
+        }
+        // Runs [a, b] of equal class, with their ends found by bisection between unequal samples.
+        struct Run { double a, b; int cls; };
+        std::vector<Run> runs;
+        int k = 0;
+        while (k <= samples) {
+            if (cls[k] == -2) { ++k; continue; }
+            const int c = cls[k];
+            double a = k == 0 ? 0.0 : bisect(curve, t[k - 1], t[k], c);
+            int e = k;
+            while (e + 1 <= samples && cls[e + 1] == c) ++e;
+            double b = e == samples ? 1.0 : bisect(curve, t[e + 1], t[e], c);
+            runs.push_back({a, b, c});
+            k = e + 1;
+        }
+        if (runs.empty()) return;
+        // A closed curve whose first and last runs have the same class: they are one run across t = 0.
+        if (curve.closed && runs.size() == 1 && runs[0].a == 0.0 && runs[0].b == 1.0) {
+            placeOnRun(curve, 0.0, 1.0, true, id);
+            return;
+        }
+        if (curve.closed && runs.size() > 1 && runs.front().a == 0.0 && runs.back().b == 1.0 &&
+            runs.front().cls == runs.back().cls) {
+            runs.front().a = runs.back().a - 1.0; // parameters beyond [0, 1] wrap around
+            runs.pop_back();
+        }
+        for (const Run& r : runs) placeOnRun(curve, r.a, r.b, false, id);
+    }
+
+    int curveSamples(const BoundaryCurve<D>& curve) const {
+        double length = 0;
+        Vec<D> prev = curve.point(0);
+        for (int k = 1; k <= 256; ++k) {
+            const Vec<D> x = curve.point(k / 256.0);
+            length += (x - prev).norm();
+            prev = x;
+        }
+        const double dx = spec_.spacingRatio * spec_.spacing.minimum();
+        return static_cast<int>(std::clamp(16.0 * length / dx, 256.0, 4e6));
+    }
+
+    /// The parameter between tOut (class ≠ c) and tIn (class c) where the class changes.
+    double bisect(const BoundaryCurve<D>& curve, double tOut, double tIn, int c) const {
+        for (int it = 0; it < 60; ++it) {
+            const double mid = 0.5 * (tOut + tIn);
+            (classOf(curve.point(mid)) == c ? tIn : tOut) = mid;
+        }
+        return tIn;
+    }
+
+    static Vec<D> at(const BoundaryCurve<D>& curve, double t) { return curve.point(t < 0 ? t + 1 : (t > 1 ? t - 1 : t)); }
+
+    void placeOnRun(const BoundaryCurve<D>& curve, double a, double b, bool loop, int id) {
+        // Cumulative ∫ds/Δx along the run, on a fine parameter table.
+        const int m = std::max(64, static_cast<int>(curveSamples(curve) * (b - a)));
+        std::vector<double> t(m + 1), integral(m + 1, 0.0);
+        Vec<D> prev = at(curve, a);
+        t[0] = a;
+        for (int k = 1; k <= m; ++k) {
+            t[k] = a + (b - a) * k / m;
+            const Vec<D> x = at(curve, t[k]);
+            integral[k] = integral[k - 1] + (x - prev).norm() / spacing(0.5 * (x + prev));
+            prev = x;
+        }
+        const double total = integral[m];
+        const int segments = loop ? std::max(3, static_cast<int>(std::floor(total + 1e-9)))
+                                  : std::max(1, static_cast<int>(std::floor(total + 1e-9)));
+        auto parameterAt = [&](double target) {
+            const auto it = std::lower_bound(integral.begin(), integral.end(), target);
+            const std::size_t k = std::clamp<std::size_t>(it - integral.begin(), 1, m);
+            const double w = (target - integral[k - 1]) / std::max(integral[k] - integral[k - 1], 1e-300);
+            return t[k - 1] + w * (t[k] - t[k - 1]);
+        };
+        if (!loop) {
+            addJunction(at(curve, a), normalOn(curve, a), id);
+            addJunction(at(curve, b), normalOn(curve, b), id);
+        }
+        for (int s = loop ? 0 : 1; s < segments; ++s) {
+            const double tp = parameterAt(total * s / segments);
+            const Vec<D> x = at(curve, tp);
+            if (tooClose(x, zeta * spacing(x))) continue;
+            addBoundaryPoint(x, normalOn(curve, tp));
+        }
+    }
+
+    static Vec<D> normalOn(const BoundaryCurve<D>& curve, double t) {
+        if (!curve.normal) return Vec<D>::Zero();
+        return curve.normal(t < 0 ? t + 1 : (t > 1 ? t - 1 : t));
+    }
+
+    /// Advancing front on one smooth surface patch (3D), seeded by the points already on it.
+    void fillPatch(const SurfacePatch& patch) {
+        if constexpr (D == 3) {
+            std::vector<std::size_t> front;
+            for (std::size_t i = 0; i < cloud_.size(); ++i)
+                if ((patch.project(cloud_.positions()[i]) - cloud_.positions()[i]).norm() <= 1e3 * onTolerance_)
+                    front.push_back(i);
+            if (front.empty()) {
+                const auto seed = seedOn(patch);
+                if (!seed) return;
+                front.push_back(addBoundaryPoint(*seed, patch.normal(*seed)));
+            }
+            std::uniform_real_distribution<double> angle(0.0, 2 * std::numbers::pi);
+            for (std::size_t f = 0; f < front.size(); ++f) {
+                const Vec<3> p = cloud_.positions()[front[f]];
+                const double r = spacing(p);
+                Vec<3> t1, t2;
+                tangents(patch.normal(p), t1, t2);
+                const double phi0 = angle(rng_);
+                for (int k = 0; k < spec_.candidates; ++k) {
+                    const double phi = phi0 + 2 * std::numbers::pi * k / spec_.candidates;
+                    const Vec<3> u = std::cos(phi) * t1 + std::sin(phi) * t2;
+                    // Step along the tangent so that the chord to the projected point is r: on a curved
+                    // patch the projection shortens it, and the spacing guarantee is about chords.
+                    double step = r;
+                    Vec<3> q = patch.project(p + step * u);
+                    for (int it = 0; it < 4; ++it) {
+                        const double chord = (q - p).norm();
+                        if (chord < 0.5 * r) break; // clamped onto the patch rim: not a new direction
+                        step *= r / chord;
+                        q = patch.project(p + step * u);
+                    }
+                    if ((q - p).norm() < 0.5 * r || !onBoundary(q) || tooClose(q, zeta * r)) continue;
+                    front.push_back(addBoundaryPoint(q, patch.normal(q)));
+                }
+            }
+        }
+    }
+
+    /// A point of the patch on the fluid boundary and free of other points (for patches without edges).
+    std::optional<Vec<D>> seedOn(const SurfacePatch& patch) {
+        if constexpr (D == 3) {
+            const Vec<3> s = patch.seed();
+            if (onBoundary(s) && !tooClose(s, zeta * spacing(s))) return s;
+            const AxisBox<3> box = spec_.fluid->bounds();
+            std::uniform_real_distribution<double> unit(0.0, 1.0);
+            for (int attempt = 0; attempt < 1000; ++attempt) {
+                Vec<3> x;
+                for (int k = 0; k < 3; ++k) x[k] = box.min[k] + unit(rng_) * (box.max[k] - box.min[k]);
+                const Vec<3> q = patch.project(x);
+                if (onBoundary(q) && !tooClose(q, zeta * spacing(q))) return q;
+            }
+        }
+        (void)patch;
+        return std::nullopt;
+    }
+
+    /// The advancing front into the fluid, seeded by every boundary point (METHOD.md §8.1).
+    void fillInterior() {
+        std::vector<Vec<D>> directions;
+        for (std::size_t cur = 0; cur < cloud_.size(); ++cur) {
+            const Vec<D> p = cloud_.positions()[cur];
+            const double r = spacing(p);
+            candidateDirections<D>(rng_, spec_.candidates, directions);
+            for (const Vec<D>& u : directions) {
+                const Vec<D> c = p + r * u;
+                if (!spec_.fluid->inside(c) || tooClose(c, zeta * r)) continue;
+                addPoint(c, PointKind::interior, Vec<D>::Zero(), -1);
+            }
+        }
+    }
+
+    /// The fluid must be on the fluid side of every wall: inside containers, outside solid bodies.
+    void checkWalls() const {
+        for (const auto& wall : spec_.walls) {
+            for (const Vec<D>& x : cloud_.positions()) {
+                const double d = wall.shape->signedDistance(x);
+                if (wall.fluidInside ? d > wallTolerance_ : d < -wallTolerance_)
+                    throw InputError(wall.where, "walls", "a fluid region " + std::string(wall.fluidInside ? "inside" : "outside") +
+                                         " wall '" + wall.name + "'",
+                                     "fluid at " + format<D>(x) + ", " + std::to_string(std::abs(d)) + " " +
+                                         (wall.fluidInside ? "outside" : "inside") + " it");
+            }
+        }
+    }
+
+    /// Sort along a Morton (Z-order) curve and number the points in that order.
+    void sortAlongMortonCurve() {
+        const std::size_t n = cloud_.size();
+        Vec<D> lo = cloud_.positions()[0], hi = lo;
+        for (const Vec<D>& x : cloud_.positions()) { lo = lo.cwiseMin(x); hi = hi.cwiseMax(x); }
+        const int bits = D == 2 ? 31 : 21;
+        const double cells = std::ldexp(1.0, bits) - 1;
+        const double extent = std::max((hi - lo).maxCoeff(), 1e-300);
+        std::vector<std::pair<std::uint64_t, std::size_t>> keys(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            std::uint64_t key = 0;
+            const Vec<D> q = (cloud_.positions()[i] - lo) / extent * cells;
+            for (int b = bits - 1; b >= 0; --b)
+                for (int k = 0; k < D; ++k) key = (key << 1) | ((static_cast<std::uint64_t>(q[k]) >> b) & 1u);
+            keys[i] = {key, i};
+        }
+        std::sort(keys.begin(), keys.end());
+        std::vector<std::size_t> order(n);
+        for (std::size_t i = 0; i < n; ++i) order[i] = keys[i].second;
+        cloud_.reorder(order);
+        for (std::size_t i = 0; i < n; ++i) cloud_.ids()[i] = static_cast<std::int64_t>(i);
+    }
+
+    const PointCloudSpec<D>& spec_;
+    std::mt19937_64 rng_;
+    Cloud<D> cloud_;
+    NodeIndex<D> index_;
+    std::vector<std::size_t> junctions_;
+    std::vector<Vec<D>> junctionNormalSum_;
+    std::vector<std::vector<int>> junctionCurves_;
+    double scale_ = 1, onTolerance_ = 0, wallTolerance_ = 0;
+};
+
+} // namespace
+
+template <int D>
+Cloud<D> generatePointCloud(const PointCloudSpec<D>& spec) {
+    return Generator<D>(spec).run();
+}
+
+template <int D>
+const Keys& pointCloudDictKeys() {
+    static const Keys wall = [] {
+        Keys k("wall", "A wall surface: fluid-boundary points on its boundary become wall points");
+        k.word("name", "name of the wall patch (cloud.vtp field data wallPatches)").required();
+        k.selected("shape", "the wall's shape", shapeSelector<D>()).required();
+        k.word("fluidSide", "inside: the shape is a container holding the fluid; outside: a solid body in the fluid")
+            .defaultValue("inside")
+            .oneOf({"inside", "outside"});
+        return k;
+    }();
+    static const Keys keys = [] {
+        Keys k("pointCloudDict", "Initial point cloud of pointCloudGenerate (system/pointCloudDict)");
+        k.integer("dimension", "space dimension of the case").required().min(2).max(3);
+        k.dict("spacing", "the smoothing length h(x): a base value plus refinement zones", SpacingField<D>::keys())
+            .required();
+        k.scalar("spacingRatio", "point spacing / h (the paper's clouds: about 0.37-0.40)")
+            .defaultValue("0.37")
+            .min(0.1)
+            .max(1.0);
+        k.selected("fluid", "the region initially filled with fluid", shapeSelector<D>()).required();
+        k.dictList("walls", "wall surfaces; the rest of the fluid boundary is free surface", wall).defaultValue("()");
+        k.integer("candidates", "candidates per expanded point of the advancing front (Slak-Kosec n)")
+            .defaultValue("15")
+            .min(6)
+            .max(64);
+        k.integer("seed", "random seed of the advancing front (pointCloudGenerate -seed overrides it)")
+            .defaultValue("1")
+            .min(0);
+        return k;
+    }();
+    return keys;
+}
+
+template <int D>
+PointCloudSpec<D> readPointCloudSpec(const Dictionary& dict) {
+    const Dictionary d = pointCloudDictKeys<D>().check(dict, CheckContext{D});
+    if (d.get<int>("dimension") != D)
+        throw InputError(d.whereOf("dimension"), "dimension", std::to_string(D), std::to_string(d.get<int>("dimension")));
+    PointCloudSpec<D> spec;
+    spec.fluid = makeShape<D>(d.subDict("fluid"));
+    spec.fluidWhere = d.whereOf("fluid");
+    spec.spacing = SpacingField<D>::fromDict(d.subDict("spacing"));
+    spec.spacingRatio = d.get<double>("spacingRatio");
+    spec.candidates = d.get<int>("candidates");
+    spec.seed = static_cast<std::uint64_t>(d.get<long>("seed"));
+    for (const Dictionary* w : d.dictList("walls")) {
+        WallSurface<D> wall;
+        wall.name = w->get<std::string>("name");
+        for (const auto& other : spec.walls)
+            if (other.name == wall.name)
+                throw InputError(w->whereOf("name"), "name", "a wall name not used before", "'" + wall.name + "' again");
+        wall.shape = makeShape<D>(w->subDict("shape"));
+        wall.fluidInside = w->get<std::string>("fluidSide") == "inside";
+        wall.where = w->where();
+        spec.walls.push_back(std::move(wall));
+    }
+    return spec;
+}
+
+template const Keys& pointCloudDictKeys<2>();
+template const Keys& pointCloudDictKeys<3>();
+template PointCloudSpec<2> readPointCloudSpec<2>(const Dictionary&);
+template PointCloudSpec<3> readPointCloudSpec<3>(const Dictionary&);
+template Cloud<2> generatePointCloud<2>(const PointCloudSpec<2>&);
+template Cloud<3> generatePointCloud<3>(const PointCloudSpec<3>&);
+
+} // namespace conflux

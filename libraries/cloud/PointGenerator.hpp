@@ -1,0 +1,74 @@
+// PointGenerator: the initial point cloud of a case — boundary points first (corners, curves, and in
+// 3D surface patches), then the interior by the advancing front of Slak & Kosec (METHOD.md §8).
+//
+// Usage (system/pointCloudDict; -printDict pointCloudDict shows every key):
+//     dimension     2;
+//     spacing       { h 0.005; }                  // the smoothing length h(x), see SpacingField.hpp
+//     spacingRatio  0.37;                         // point spacing / h
+//     fluid         { type box; min (0 0); max (0.05715 0.1143); }
+//     walls
+//     (
+//         { name tank; shape { type box; min (0 0); max (0.28575 0.2286); } fluidSide inside; }
+//     );
+//
+//     PointCloudSpec<2> spec = readPointCloudSpec<2>(dict);
+//     Cloud<2> cloud = generatePointCloud(spec);
+//
+// Notes: a fluid-boundary point that lies on a wall's boundary becomes a `wall` point (patch = the
+// wall's index), every other fluid-boundary point a `freeSurface` point. Boundary normals are the
+// fluid's outward unit normals; at corners and edges the normalised sum of the meeting pieces'
+// normals. Every accepted point is at least ζ·Δx(parent) from all others (ζ = 1 − 1e-10), with
+// Δx = spacingRatio·h(x). The result is deterministic for a given seed. Points are sorted along a
+// Morton curve, so neighbours in space are near in memory.
+#pragma once
+
+#include "cloud/Cloud.hpp"
+#include "geometry/SpacingField.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace conflux {
+
+template <int D>
+struct WallSurface {
+    std::string name;
+    std::shared_ptr<const Shape<D>> shape;
+    bool fluidInside = true; ///< true: a container (the fluid is inside the shape); false: a solid body
+    SourceLocation where;
+};
+
+template <int D>
+struct PointCloudSpec {
+    std::shared_ptr<const Shape<D>> fluid;
+    std::vector<WallSurface<D>> walls;
+    SpacingField<D> spacing{1.0};
+    double spacingRatio = 0.37; ///< point spacing Δx / h
+    int candidates = 15;        ///< candidates per expanded point (2D; ≈ 4–5× more in 3D)
+    std::uint64_t seed = 1;
+    SourceLocation fluidWhere; ///< for error messages
+};
+
+/// The declared keys of system/pointCloudDict in D dimensions (dimension itself included).
+template <int D>
+const Keys& pointCloudDictKeys();
+
+/// Check `dict` against pointCloudDictKeys<D>() and build the specification (InputError on bad input).
+template <int D>
+PointCloudSpec<D> readPointCloudSpec(const Dictionary& dict);
+
+/// Generate the cloud. InputError (at the fluid's dictionary) when the fluid region is empty or
+/// unbounded, or when it is not on the fluid side of every wall.
+template <int D>
+Cloud<D> generatePointCloud(const PointCloudSpec<D>& spec);
+
+extern template const Keys& pointCloudDictKeys<2>();
+extern template const Keys& pointCloudDictKeys<3>();
+extern template PointCloudSpec<2> readPointCloudSpec<2>(const Dictionary&);
+extern template PointCloudSpec<3> readPointCloudSpec<3>(const Dictionary&);
+extern template Cloud<2> generatePointCloud<2>(const PointCloudSpec<2>&);
+extern template Cloud<3> generatePointCloud<3>(const PointCloudSpec<3>&);
+
+} // namespace conflux

@@ -1,0 +1,659 @@
+// CloudIO: bit-exact round trips, the file contract as VTK sees it, atomic writes, bad input, cloud.pvd.
+#include "cloud/CloudIO.hpp"
+
+#include "TemporaryDirectory.hpp"
+#include "core/AtomicFile.hpp"
+#include "core/Error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIntArray.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <bit>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <random>
+#include <set>
+#include <sstream>
+#include <streambuf>
+
+namespace conflux {
+namespace {
+
+namespace fs = std::filesystem;
+using test::TemporaryDirectory;
+
+// Values that break any text or float32 detour: signed zeros, subnormals, the extremes, infinities,
+// NaNs, and arbitrary bit patterns (every exponent).
+class AwkwardDoubles {
+public:
+    explicit AwkwardDoubles(std::uint64_t seed) : rng_(seed) {}
+
+    double operator()() {
+        static const double special[] = {0.0,
+                                         -0.0,
+                                         std::numeric_limits<double>::denorm_min(),
+                                         -std::numeric_limits<double>::denorm_min(),
+                                         std::numeric_limits<double>::min(),
+                                         std::numeric_limits<double>::max(),
+                                         -std::numeric_limits<double>::max(),
+                                         std::numeric_limits<double>::epsilon(),
+                                         1e-300,
+                                         -1e300,
+                                         0.1,
+                                         1.0 / 3.0,
+                                         std::numeric_limits<double>::infinity(),
+                                         -std::numeric_limits<double>::infinity(),
+                                         std::numeric_limits<double>::quiet_NaN()};
+        switch (rng_() % 3) {
+        case 0: return special[rng_() % std::size(special)];
+        case 1: return std::bit_cast<double>(rng_());
+        default: return std::uniform_real_distribution<double>(-1.0, 1.0)(rng_);
+        }
+    }
+    std::uint64_t next() { return rng_(); }
+
+private:
+    std::mt19937_64 rng_;
+};
+
+template <int D>
+Cloud<D> randomCloud(std::size_t n, std::uint64_t seed) {
+    AwkwardDoubles value(seed);
+    auto vector = [&] {
+        Vec<D> v;
+        for (int d = 0; d < D; ++d) v[d] = value();
+        return v;
+    };
+    Cloud<D> c;
+    c.wallPatches() = {"tank", "left wall", "screw-1"};
+    std::set<std::int64_t> used;
+    for (std::size_t i = 0; i < n; ++i) {
+        std::int64_t id;
+        do {
+            id = static_cast<std::int64_t>(value.next() >> 1) - (std::int64_t(1) << 62);
+        } while (!used.insert(id).second);
+        const auto kind = static_cast<PointKind>(value.next() % 5);
+        const std::int32_t patch = kind == PointKind::wall ? static_cast<std::int32_t>(value.next() % 3) : -1;
+        c.add(vector(), kind, vector(), value(), id, patch);
+    }
+    for (double& p : c.scalarField("pressure")) p = value();
+    for (double& v : c.scalarField("volume")) v = value();
+    for (Vec<D>& u : c.vectorField("velocity")) u = vector();
+    return c;
+}
+
+// Finite values only: VTK's writer stores array ranges in the file, and its reader cannot parse the
+// ranges of arrays that hold infinities or NaNs.
+template <int D>
+Cloud<D> finiteCloud(std::size_t n, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    auto vector = [&] {
+        Vec<D> v;
+        for (int d = 0; d < D; ++d) v[d] = u(rng);
+        return v;
+    };
+    Cloud<D> c;
+    c.wallPatches() = {"tank"};
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto kind = static_cast<PointKind>(rng() % 5);
+        c.add(vector(), kind, vector(), u(rng) + 2.0);
+        if (kind == PointKind::wall) c.patch().back() = 0;
+    }
+    for (double& p : c.scalarField("pressure")) p = u(rng);
+    for (Vec<D>& v : c.vectorField("velocity")) v = vector();
+    return c;
+}
+
+template <class T>
+bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+template <int D>
+void expectBitExact(const Cloud<D>& a, const Cloud<D>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_TRUE(sameBits(a.positions(), b.positions()));
+    EXPECT_TRUE(sameBits(a.kinds(), b.kinds()));
+    EXPECT_TRUE(sameBits(a.normals(), b.normals()));
+    EXPECT_TRUE(sameBits(a.h(), b.h()));
+    EXPECT_EQ(a.ids(), b.ids());
+    EXPECT_EQ(a.patch(), b.patch());
+    EXPECT_EQ(a.wallPatches(), b.wallPatches());
+    EXPECT_EQ(a.nextId(), b.nextId());
+    ASSERT_EQ(a.scalarFields().size(), b.scalarFields().size());
+    for (const auto& [name, field] : a.scalarFields()) {
+        ASSERT_TRUE(b.hasScalarField(name)) << name;
+        EXPECT_TRUE(sameBits(field, b.scalarField(name))) << name;
+    }
+    ASSERT_EQ(a.vectorFields().size(), b.vectorFields().size());
+    for (const auto& [name, field] : a.vectorFields()) {
+        ASSERT_TRUE(b.hasVectorField(name)) << name;
+        EXPECT_TRUE(sameBits(field, b.vectorField(name))) << name;
+    }
+}
+
+std::string slurp(const fs::path& file) {
+    std::ifstream is(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(is), {});
+}
+
+void spit(const fs::path& file, const std::string& text) {
+    std::ofstream os(file, std::ios::binary | std::ios::trunc);
+    os << text;
+}
+
+// Asserts that `read` throws an InputError whose message names `file` and contains `words`.
+template <class Read>
+void expectInputError(Read read, const fs::path& file, const std::string& words) {
+    try {
+        read();
+        FAIL() << "expected an InputError for " << file;
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+        EXPECT_NE(what.find(words), std::string::npos) << what;
+        EXPECT_EQ(e.where().file, file.string());
+    }
+}
+
+vtkSmartPointer<vtkPolyData> readWithVtk(const fs::path& file) {
+    auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+    reader->SetFileName(file.c_str());
+    reader->Update();
+    vtkSmartPointer<vtkPolyData> poly = reader->GetOutput();
+    return poly;
+}
+
+void writeWithVtk(vtkPolyData* poly, const fs::path& file, bool compressedInlineBinary = false) {
+    auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
+    writer->SetInputData(poly);
+    writer->SetFileName(file.c_str());
+    if (compressedInlineBinary) {
+        writer->SetDataModeToBinary();
+        writer->SetCompressorTypeToZLib();
+    }
+    ASSERT_EQ(writer->Write(), 1);
+}
+
+std::vector<std::string> directoryListing(const fs::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// A stream buffer that takes `capacity` bytes and then refuses, like a full disk.
+class FullDiskBuffer : public std::streambuf {
+public:
+    explicit FullDiskBuffer(std::size_t capacity) : capacity_(capacity) {}
+    std::size_t written() const { return written_; }
+
+protected:
+    int_type overflow(int_type c) override {
+        if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+        if (written_ >= capacity_) return traits_type::eof();
+        ++written_;
+        return c;
+    }
+    std::streamsize xsputn(const char*, std::streamsize n) override {
+        const auto accepted = std::min<std::streamsize>(n, static_cast<std::streamsize>(capacity_ - written_));
+        written_ += static_cast<std::size_t>(accepted);
+        return accepted;
+    }
+
+private:
+    std::size_t capacity_;
+    std::size_t written_ = 0;
+};
+
+TEST(CloudIO, RoundTripIsBitExactIn2D) {
+    TemporaryDirectory dir;
+    const Cloud<2> written = randomCloud<2>(2000, 1);
+    const fs::path file = dir.path() / "0.5" / "cloud.vtp";
+    writeCloud(written, file, 0.5);
+    const Cloud<2> read = readCloud<2>(file);
+    expectBitExact(written, read);
+}
+
+TEST(CloudIO, RoundTripIsBitExactIn3D) {
+    TemporaryDirectory dir;
+    const Cloud<3> written = randomCloud<3>(2000, 2);
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(written, file, 1e-7);
+    const Cloud<3> read = readCloud<3>(file);
+    expectBitExact(written, read);
+}
+
+TEST(CloudIO, EmptyCloudRoundTrips) {
+    TemporaryDirectory dir;
+    Cloud<3> written;
+    written.scalarField("pressure");
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(written, file, 0.0);
+    const Cloud<3> read = readCloud<3>(file);
+    EXPECT_TRUE(read.empty());
+    EXPECT_TRUE(read.wallPatches().empty());
+    EXPECT_TRUE(read.hasScalarField("pressure"));
+    EXPECT_EQ(readCloudDimension(file), 3);
+}
+
+TEST(CloudIO, ReadingGivesTheNextIdPastTheLargestId) {
+    TemporaryDirectory dir;
+    Cloud<2> written;
+    written.add(Vec<2>(0, 0), PointKind::interior, Vec<2>::Zero(), 0.1, 17, -1);
+    written.add(Vec<2>(1, 0), PointKind::interior, Vec<2>::Zero(), 0.1, 3, -1);
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(written, file, 0.0);
+    EXPECT_EQ(readCloud<2>(file).nextId(), 18);
+}
+
+TEST(CloudIO, StreamAndFileWritesAreTheSameBytes) {
+    TemporaryDirectory dir;
+    const Cloud<2> c = randomCloud<2>(100, 3);
+    std::ostringstream os;
+    writeCloud(c, os, 0.25);
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(c, file, 0.25);
+    EXPECT_EQ(os.str(), slurp(file));
+}
+
+TEST(CloudIO, FileFollowsTheContractAsVtkReadsIt) {
+    TemporaryDirectory dir;
+    Cloud<2> c;
+    c.wallPatches() = {"tank"};
+    c.add(Vec<2>(0.1, 0.2), PointKind::wall, Vec<2>(0, -1), 0.01, 5, 0);
+    c.add(Vec<2>(0.3, 0.4), PointKind::interior, Vec<2>::Zero(), 0.02);
+    c.add(Vec<2>(0.5, 0.6), PointKind::outflow, Vec<2>(1, 0), 0.03);
+    c.scalarField("pressure") = {1, 2, 3};
+    c.vectorField("velocity")[2] = Vec<2>(7, 8);
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(c, file, 0.125);
+
+    const std::string text = slurp(file);
+    EXPECT_NE(text.find("type=\"PolyData\""), std::string::npos);
+    EXPECT_NE(text.find("format=\"appended\""), std::string::npos) << "binary, not ascii";
+    EXPECT_EQ(text.find("format=\"ascii\""), std::string::npos);
+
+    vtkSmartPointer<vtkPolyData> poly = readWithVtk(file);
+    ASSERT_EQ(poly->GetNumberOfPoints(), 3);
+    EXPECT_EQ(poly->GetPoints()->GetDataType(), VTK_DOUBLE);
+    EXPECT_EQ(poly->GetPoint(1)[2], 0.0);
+    EXPECT_EQ(poly->GetNumberOfVerts(), 3);
+    EXPECT_EQ(poly->GetVerts()->GetNumberOfConnectivityIds(), 3);
+
+    vtkPointData* pd = poly->GetPointData();
+    auto expectArray = [&](const char* name, int type, int components) {
+        vtkDataArray* a = pd->GetArray(name);
+        ASSERT_NE(a, nullptr) << name;
+        EXPECT_EQ(a->GetDataTypeSize(), type == VTK_INT ? 4 : 8) << name;
+        if (type != VTK_TYPE_INT64) {
+            EXPECT_EQ(a->GetDataType(), type) << name;
+        }
+        EXPECT_EQ(a->GetNumberOfComponents(), components) << name;
+        EXPECT_EQ(a->GetNumberOfTuples(), 3) << name;
+    };
+    expectArray("kind", VTK_INT, 1);
+    expectArray("normal", VTK_DOUBLE, 3);
+    expectArray("h", VTK_DOUBLE, 1);
+    expectArray("id", VTK_TYPE_INT64, 1);
+    expectArray("patch", VTK_INT, 1);
+    expectArray("pressure", VTK_DOUBLE, 1);
+    expectArray("velocity", VTK_DOUBLE, 3);
+    EXPECT_EQ(pd->GetNumberOfArrays(), 7);
+    EXPECT_EQ(pd->GetArray("kind")->GetTuple1(0), 2);
+    EXPECT_EQ(pd->GetArray("kind")->GetTuple1(2), 4);
+    EXPECT_EQ(pd->GetArray("id")->GetTuple1(0), 5);
+    EXPECT_EQ(pd->GetArray("id")->GetTuple1(2), 7);
+    EXPECT_EQ(pd->GetArray("patch")->GetTuple1(1), -1);
+    EXPECT_EQ(pd->GetArray("normal")->GetComponent(0, 1), -1.0);
+    EXPECT_EQ(pd->GetArray("normal")->GetComponent(0, 2), 0.0);
+    EXPECT_EQ(pd->GetArray("velocity")->GetComponent(2, 1), 8.0);
+    EXPECT_EQ(pd->GetArray("velocity")->GetComponent(2, 2), 0.0);
+
+    vtkFieldData* fd = poly->GetFieldData();
+    ASSERT_NE(fd->GetArray("dimension"), nullptr);
+    EXPECT_EQ(fd->GetArray("dimension")->GetDataType(), VTK_INT);
+    EXPECT_EQ(fd->GetArray("dimension")->GetTuple1(0), 2);
+    ASSERT_NE(fd->GetArray("time"), nullptr);
+    EXPECT_EQ(fd->GetArray("time")->GetDataType(), VTK_DOUBLE);
+    EXPECT_EQ(fd->GetArray("time")->GetTuple1(0), 0.125);
+    auto* patches = vtkStringArray::SafeDownCast(fd->GetAbstractArray("wallPatches"));
+    ASSERT_NE(patches, nullptr);
+    ASSERT_EQ(patches->GetNumberOfValues(), 1);
+    EXPECT_EQ(patches->GetValue(0), "tank");
+}
+
+TEST(CloudIO, ReadsFilesThatParaViewWroteCompressedInline) {
+    TemporaryDirectory dir;
+    const Cloud<3> written = finiteCloud<3>(500, 4);
+    const fs::path ours = dir.path() / "ours.vtp";
+    writeCloud(written, ours, 2.0);
+    const fs::path theirs = dir.path() / "theirs.vtp";
+    writeWithVtk(readWithVtk(ours), theirs, true);
+    EXPECT_NE(slurp(theirs).find("format=\"binary\""), std::string::npos);
+    expectBitExact(written, readCloud<3>(theirs));
+    EXPECT_EQ(readCloudTime(theirs), 2.0);
+}
+
+TEST(CloudIO, DimensionAndTimeAreReadFromFieldData) {
+    TemporaryDirectory dir;
+    const fs::path file2 = dir.path() / "two.vtp";
+    const fs::path file3 = dir.path() / "three.vtp";
+    writeCloud(randomCloud<2>(10, 5), file2, 0.1);
+    writeCloud(randomCloud<3>(10, 6), file3, 1.0 / 3.0);
+    EXPECT_EQ(readCloudDimension(file2), 2);
+    EXPECT_EQ(readCloudDimension(file3), 3);
+    EXPECT_EQ(readCloudTime(file2), 0.1);
+    EXPECT_EQ(readCloudTime(file3), 1.0 / 3.0);
+}
+
+TEST(CloudIO, MissingFileIsAnInputErrorNamingTheFile) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "0" / "cloud.vtp";
+    expectInputError([&] { readCloud<2>(file); }, file, "no such file");
+    expectInputError([&] { readCloudDimension(file); }, file, "no such file");
+    expectInputError([&] { readCloudTime(file); }, file, "no such file");
+}
+
+TEST(CloudIO, FileThatIsNotXmlIsAnInputErrorNamingTheFile) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    spit(file, "FoamFile { version 2.0; }\n");
+    expectInputError([&] { readCloud<3>(file); }, file, "VTK XML PolyData");
+    expectInputError([&] { readCloudDimension(file); }, file, "VTK XML PolyData");
+}
+
+TEST(CloudIO, XmlThatIsNotPolyDataIsAnInputError) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    spit(file, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\"><Collection/></VTKFile>\n");
+    expectInputError([&] { readCloud<3>(file); }, file, "");
+}
+
+TEST(CloudIO, TruncatedFileIsAnInputError) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(randomCloud<3>(1000, 7), file, 0.0);
+    const std::string text = slurp(file);
+    // The last ~80 bytes are the empty line and polygon cell arrays and the closing tags; every cut
+    // before them loses data the cloud needs.
+    for (std::size_t keep : {std::size_t(200), text.size() / 2, text.size() - 100}) {
+        spit(file, text.substr(0, keep));
+        expectInputError([&] { readCloud<3>(file); }, file, "");
+    }
+}
+
+TEST(CloudIO, FileWithoutTheKindArrayIsAnInputErrorNamingIt) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(randomCloud<2>(10, 8), file, 0.0);
+    std::string text = slurp(file);
+    const auto at = text.find("Name=\"kind\"");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 11, "Name=\"sort\""); // same length: the appended-data offsets stay valid
+    spit(file, text);
+    expectInputError([&] { readCloud<2>(file); }, file, "keyword 'kind'");
+}
+
+TEST(CloudIO, ArrayOfTheWrongTypeOrSizeIsAnInputError) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(finiteCloud<3>(10, 9), file, 0.0);
+    vtkSmartPointer<vtkPolyData> original = readWithVtk(file);
+
+    // h as Int32 values: the file contract says Float64.
+    auto poly = vtkSmartPointer<vtkPolyData>::New();
+    poly->DeepCopy(original);
+    auto intH = vtkSmartPointer<vtkIntArray>::New();
+    intH->SetName("h");
+    intH->SetNumberOfTuples(10);
+    intH->FillValue(1);
+    poly->GetPointData()->RemoveArray("h");
+    poly->GetPointData()->AddArray(intH);
+    writeWithVtk(poly, file);
+    expectInputError([&] { readCloud<3>(file); }, file, "keyword 'h': expected a point-data array 'h' of Float64");
+
+    // normal with 2 components.
+    poly->DeepCopy(original);
+    auto flatNormal = vtkSmartPointer<vtkDoubleArray>::New();
+    flatNormal->SetName("normal");
+    flatNormal->SetNumberOfComponents(2);
+    flatNormal->SetNumberOfTuples(10);
+    flatNormal->FillValue(0.0);
+    poly->GetPointData()->RemoveArray("normal");
+    poly->GetPointData()->AddArray(flatNormal);
+    writeWithVtk(poly, file);
+    expectInputError([&] { readCloud<3>(file); }, file, "keyword 'normal'");
+
+    // A named field that is not Float64.
+    poly->DeepCopy(original);
+    auto flags = vtkSmartPointer<vtkIntArray>::New();
+    flags->SetName("flags");
+    flags->SetNumberOfTuples(10);
+    flags->FillValue(0);
+    poly->GetPointData()->AddArray(flags);
+    writeWithVtk(poly, file);
+    expectInputError([&] { readCloud<3>(file); }, file, "keyword 'flags'");
+}
+
+TEST(CloudIO, MissingFieldDataIsAnInputError) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(finiteCloud<2>(10, 18), file, 0.0);
+    vtkSmartPointer<vtkPolyData> poly = readWithVtk(file);
+    poly->GetFieldData()->RemoveArray("dimension");
+    writeWithVtk(poly, file);
+    expectInputError([&] { readCloudDimension(file); }, file, "keyword 'dimension'");
+    expectInputError([&] { readCloud<2>(file); }, file, "keyword 'dimension'");
+}
+
+TEST(CloudIO, DimensionMismatchIsAnInputErrorNamingTheFile) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(randomCloud<3>(10, 10), file, 0.0);
+    expectInputError([&] { readCloud<2>(file); }, file, "expected a 2D cloud, got 3D");
+    writeCloud(randomCloud<2>(10, 11), file, 0.0);
+    expectInputError([&] { readCloud<3>(file); }, file, "expected a 3D cloud, got 2D");
+}
+
+TEST(CloudIO, NonzeroZInA2DFileIsAnInputError) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    Cloud<3> c;
+    c.add(Vec<3>(0, 0, 0), PointKind::interior, Vec<3>::Zero(), 0.1);
+    c.add(Vec<3>(1, 0, 0.5), PointKind::interior, Vec<3>::Zero(), 0.1);
+    writeCloud(c, file, 0.0);
+    vtkSmartPointer<vtkPolyData> poly = readWithVtk(file);
+    poly->GetFieldData()->GetArray("dimension")->SetTuple1(0, 2);
+    writeWithVtk(poly, file);
+    expectInputError([&] { readCloud<2>(file); }, file, "z = 0.5 at point 1");
+}
+
+TEST(CloudIO, InvalidKindIsAnInputError) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(finiteCloud<2>(10, 12), file, 0.0);
+    vtkSmartPointer<vtkPolyData> poly = readWithVtk(file);
+    poly->GetPointData()->GetArray("kind")->SetTuple1(3, 9);
+    writeWithVtk(poly, file);
+    expectInputError([&] { readCloud<2>(file); }, file, "9 at point 3");
+}
+
+TEST(CloudIO, DuplicateIdsAreAnInputError) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    Cloud<2> c;
+    c.add(Vec<2>(0, 0), PointKind::interior, Vec<2>::Zero(), 0.1, 4, -1);
+    c.add(Vec<2>(1, 0), PointKind::interior, Vec<2>::Zero(), 0.1, 4, -1);
+    writeCloud(c, file, 0.0);
+    expectInputError([&] { readCloud<2>(file); }, file, "id 4 more than once");
+}
+
+TEST(CloudIO, VtkMessagesReachNeitherConsoleStream) {
+    TemporaryDirectory dir;
+    const fs::path good = dir.path() / "good.vtp";
+    writeCloud(finiteCloud<3>(1000, 19), good, 0.0);
+    const std::string text = slurp(good);
+    const fs::path bad = dir.path() / "cloud.vtp";
+
+    // Errors from the reader, its XML parser, its pipeline and the arrays it allocates, and the
+    // parser's warnings about a damaged appended-data section.
+    std::string damagedMarker = text;
+    damagedMarker[damagedMarker.find("_", damagedMarker.find("<AppendedData"))] = 'x';
+    const std::vector<std::string> contents = {"not xml at all", text.substr(0, 300), text.substr(0, text.size() / 2),
+                                               damagedMarker};
+    for (const std::string& content : contents) {
+        spit(bad, content);
+        testing::internal::CaptureStdout();
+        testing::internal::CaptureStderr();
+        EXPECT_THROW(readCloud<3>(bad), InputError);
+        EXPECT_THROW(readCloudDimension(bad), InputError);
+        EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+        EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+    }
+}
+
+TEST(CloudIO, WritingToAFailingStreamThrows) {
+    const Cloud<3> c = randomCloud<3>(1000, 13);
+    FullDiskBuffer buffer(4096);
+    std::ostream os(&buffer);
+    EXPECT_THROW(writeCloud(c, os, 0.0), RuntimeError);
+    EXPECT_TRUE(os.fail());
+    EXPECT_EQ(buffer.written(), 4096u);
+}
+
+TEST(CloudIO, InterruptedWriteLeavesThePreviousFileIntact) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "0.1" / "cloud.vtp";
+    const Cloud<3> previous = randomCloud<3>(500, 14);
+    writeCloud(previous, file, 0.1);
+
+    const Cloud<3> next = randomCloud<3>(500, 15);
+    std::ostringstream serialised;
+    writeCloud(next, serialised, 0.2);
+    const std::string bytes = serialised.str();
+    const auto half = static_cast<std::streamsize>(bytes.size() / 2);
+
+    // The disk fills up half way through.
+    EXPECT_THROW(writeAtomically(file,
+                                 [&](std::ostream& os) {
+                                     os.write(bytes.data(), half);
+                                     os.setstate(std::ios::badbit);
+                                 }),
+                 RuntimeError);
+    // The writer is interrupted half way through.
+    EXPECT_THROW(writeAtomically(file,
+                                 [&](std::ostream& os) {
+                                     os.write(bytes.data(), half);
+                                     throw std::runtime_error("interrupted");
+                                 }),
+                 RuntimeError);
+    // The cloud cannot be serialised at all (a field named like a core array).
+    Cloud<3> broken = next;
+    broken.scalarField("kind");
+    EXPECT_THROW(writeCloud(broken, file, 0.2), RuntimeError);
+
+    expectBitExact(previous, readCloud<3>(file));
+    EXPECT_EQ(readCloudTime(file), 0.1);
+    EXPECT_EQ(directoryListing(file.parent_path()), (std::vector<std::string>{"cloud.vtp"})) << "no temporary left";
+}
+
+TEST(CloudIO, FieldNamedLikeACoreArrayIsRejected) {
+    Cloud<2> c;
+    c.add(Vec<2>(0, 0), PointKind::interior, Vec<2>::Zero(), 0.1);
+    c.vectorField("normal");
+    std::ostringstream os;
+    EXPECT_THROW(writeCloud(c, os, 0.0), std::invalid_argument);
+
+    Cloud<2> twice;
+    twice.scalarField("U");
+    twice.vectorField("U");
+    EXPECT_THROW(writeCloud(twice, os, 0.0), std::invalid_argument);
+}
+
+TEST(CloudIO, PvdListsEveryTimeWithACloudInIncreasingTime) {
+    TemporaryDirectory dir;
+    const Cloud<2> c = randomCloud<2>(5, 16);
+    writeCloud(c, dir.path() / "0.1" / "cloud.vtp", 0.1);
+    writeCloud(c, dir.path() / "0" / "cloud.vtp", 0.0);
+    writeCloud(c, dir.path() / "0.05" / "cloud.vtp", 0.05);
+    writeCloud(c, dir.path() / "constant" / "cloud.vtp", 0.0); // not a time directory
+    fs::create_directories(dir.path() / "0.2");                // a time without a cloud
+    fs::create_directories(dir.path() / "system");
+    writePvd(dir.path());
+    const std::string expected = "<?xml version=\"1.0\"?>\n"
+                                 "<VTKFile type=\"Collection\" version=\"0.1\">\n"
+                                 "  <Collection>\n"
+                                 "    <DataSet timestep=\"0\" part=\"0\" file=\"0/cloud.vtp\"/>\n"
+                                 "    <DataSet timestep=\"0.05\" part=\"0\" file=\"0.05/cloud.vtp\"/>\n"
+                                 "    <DataSet timestep=\"0.1\" part=\"0\" file=\"0.1/cloud.vtp\"/>\n"
+                                 "  </Collection>\n"
+                                 "</VTKFile>\n";
+    EXPECT_EQ(slurp(dir.path() / "cloud.pvd"), expected);
+
+    // Rewritten, not appended to, when a new time appears.
+    writeCloud(c, dir.path() / "0.2" / "cloud.vtp", 0.2);
+    writePvd(dir.path());
+    const std::string rewritten = slurp(dir.path() / "cloud.pvd");
+    EXPECT_NE(rewritten.find("timestep=\"0.2\" part=\"0\" file=\"0.2/cloud.vtp\""), std::string::npos);
+    EXPECT_EQ(rewritten.find("timestep=\"0\""), rewritten.rfind("timestep=\"0\""));
+    EXPECT_EQ(directoryListing(dir.path()),
+              (std::vector<std::string>{"0", "0.05", "0.1", "0.2", "cloud.pvd", "constant", "system"}));
+}
+
+TEST(CloudIO, PvdOfACaseWithoutCloudsIsAnEmptyCollection) {
+    TemporaryDirectory dir;
+    fs::create_directories(dir.path() / "system");
+    writePvd(dir.path());
+    const std::string text = slurp(dir.path() / "cloud.pvd");
+    EXPECT_NE(text.find("<Collection>"), std::string::npos);
+    EXPECT_EQ(text.find("<DataSet"), std::string::npos);
+}
+
+TEST(CloudIO, AMillionPointsWriteAndReadInWellUnderAFewSeconds) {
+    TemporaryDirectory dir;
+    constexpr std::size_t n = 1'000'000;
+    Cloud<3> c;
+    c.reserve(n);
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (std::size_t i = 0; i < n; ++i)
+        c.add(Vec<3>(u(rng), u(rng), u(rng)), PointKind::interior, Vec<3>::Zero(), 0.01);
+    for (double& v : c.scalarField("volume")) v = u(rng);
+    for (Vec<3>& v : c.vectorField("velocity")) v = Vec<3>(u(rng), u(rng), u(rng));
+
+    const fs::path file = dir.path() / "cloud.vtp";
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    writeCloud(c, file, 0.0);
+    const auto written = Clock::now();
+    const Cloud<3> read = readCloud<3>(file);
+    const auto done = Clock::now();
+    const double writeSeconds = std::chrono::duration<double>(written - start).count();
+    const double readSeconds = std::chrono::duration<double>(done - written).count();
+    RecordProperty("writeSeconds", std::to_string(writeSeconds));
+    RecordProperty("readSeconds", std::to_string(readSeconds));
+    ASSERT_EQ(read.size(), n);
+    EXPECT_TRUE(sameBits(c.vectorField("velocity"), read.vectorField("velocity")));
+    // Generous bounds: the machine is shared; a per-value virtual call path takes several times longer.
+    EXPECT_LT(writeSeconds, 3.0);
+    EXPECT_LT(readSeconds, 3.0);
+}
+
+} // namespace
+} // namespace conflux

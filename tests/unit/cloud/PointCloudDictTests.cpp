@@ -1,0 +1,102 @@
+// system/pointCloudDict: the tutorial-style dictionary is read, and bad input names the file, line and key.
+#include "cloud/PointGenerator.hpp"
+#include "core/Log.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace conflux;
+
+namespace {
+
+const char* damBreak = R"(
+FoamFile { version 2.0; format ascii; class dictionary; object pointCloudDict; }
+dimension       2;
+spacing         { h 0.01; }
+fluid           { type box; min (0 0); max (0.05715 0.1143); }
+walls
+(
+    {
+        name        tank;
+        shape       { type box; min (0 0); max (0.28575 0.2286); }
+        fluidSide   inside;
+    }
+);
+)";
+
+std::string errorOf(const std::string& text) {
+    try {
+        readPointCloudSpec<2>(Dictionary::readString(text, "system/pointCloudDict"));
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+class PointCloudDict : public ::testing::Test {
+protected:
+    void SetUp() override { Log::setQuiet(true); }
+    void TearDown() override { Log::setQuiet(false); }
+};
+
+} // namespace
+
+TEST_F(PointCloudDict, ReadsTheDamBreakDictionaryWithDefaults) {
+    const auto spec = readPointCloudSpec<2>(Dictionary::readString(damBreak, "system/pointCloudDict"));
+    EXPECT_DOUBLE_EQ(spec.spacingRatio, 0.37);
+    EXPECT_EQ(spec.candidates, 15);
+    EXPECT_EQ(spec.seed, 1u);
+    ASSERT_EQ(spec.walls.size(), 1u);
+    EXPECT_EQ(spec.walls[0].name, "tank");
+    EXPECT_TRUE(spec.walls[0].fluidInside);
+    EXPECT_TRUE(spec.fluid->inside(Vec<2>(0.02, 0.05)));
+    EXPECT_DOUBLE_EQ(spec.spacing(Vec<2>(0, 0)), 0.01);
+    const Cloud<2> c = generatePointCloud(spec);
+    EXPECT_GT(c.count(PointKind::wall), 0u);
+    EXPECT_GT(c.count(PointKind::freeSurface), 0u);
+    EXPECT_GT(c.count(PointKind::interior), 0u);
+}
+
+TEST_F(PointCloudDict, NonPositiveSpacingIsRejectedWithFileLineAndKey) {
+    const std::string e = errorOf("dimension 2;\nspacing\n{\n    h -0.01;\n}\nfluid { type box; min (0 0); max (1 1); }\n");
+    EXPECT_NE(e.find("pointCloudDict:4"), std::string::npos) << e;
+    EXPECT_NE(e.find("'h'"), std::string::npos) << e;
+}
+
+TEST_F(PointCloudDict, ZeroSpacingIsRejected) {
+    const std::string e = errorOf("dimension 2;\nspacing { h 0; }\nfluid { type box; min (0 0); max (1 1); }\n");
+    EXPECT_NE(e.find("pointCloudDict:2"), std::string::npos) << e;
+    EXPECT_NE(e.find("'h'"), std::string::npos) << e;
+}
+
+TEST_F(PointCloudDict, MisspeltKeySuggestsTheNearestOne) {
+    const std::string e = errorOf("dimension 2;\nspacing { h 0.1; }\nspacingRatoi 0.3;\nfluid { type box; min (0 0); max (1 1); }\n");
+    EXPECT_NE(e.find("pointCloudDict:3"), std::string::npos) << e;
+    EXPECT_NE(e.find("spacingRatio"), std::string::npos) << e;
+}
+
+TEST_F(PointCloudDict, UnknownShapeTypeListsTheValidOnes) {
+    const std::string e = errorOf("dimension 2;\nspacing { h 0.1; }\nfluid { type cube; min (0 0); max (1 1); }\n");
+    EXPECT_NE(e.find("pointCloudDict:3"), std::string::npos) << e;
+    EXPECT_NE(e.find("box"), std::string::npos) << e;
+    EXPECT_NE(e.find("polygon"), std::string::npos) << e;
+}
+
+TEST_F(PointCloudDict, MissingFluidIsRejected) {
+    const std::string e = errorOf("dimension 2;\nspacing { h 0.1; }\n");
+    EXPECT_NE(e.find("fluid"), std::string::npos) << e;
+}
+
+TEST_F(PointCloudDict, DuplicateWallNamesAreRejected) {
+    const std::string e = errorOf("dimension 2;\nspacing { h 0.1; }\nfluid { type box; min (0 0); max (1 1); }\n"
+                                  "walls (\n{ name a; shape { type box; min (0 0); max (1 1); } }\n"
+                                  "{ name a; shape { type box; min (0 0); max (2 2); } }\n);\n");
+    EXPECT_NE(e.find("pointCloudDict:6"), std::string::npos) << e;
+    EXPECT_NE(e.find("'a'"), std::string::npos) << e;
+}
+
+TEST_F(PointCloudDict, WrongSideKeywordIsRejected) {
+    const std::string e = errorOf("dimension 2;\nspacing { h 0.1; }\nfluid { type box; min (0 0); max (1 1); }\n"
+                                  "walls ( { name a; shape { type box; min (0 0); max (1 1); } fluidSide in; } );\n");
+    EXPECT_NE(e.find("pointCloudDict:4"), std::string::npos) << e;
+    EXPECT_NE(e.find("fluidSide"), std::string::npos) << e;
+}
