@@ -48,6 +48,7 @@ public:
     /// Reorder all columns: new point k is old point order[k] (a permutation).
     void reorder(const std::vector<std::size_t>& order);
     void reserve(std::size_t n);
+    /// Remove every point; named fields (now empty), wallPatches and nextId are kept.
     void clear();
 
     std::vector<Vector>& positions() { return positions_; }

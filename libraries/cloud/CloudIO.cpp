@@ -1,7 +1,8 @@
 // CloudIO: cloud.vtp through VTK's XML PolyData writer and reader, and cloud.pvd.
 //
-// Columns are copied into and out of VTK arrays through their raw pointers: a per-value virtual
-// call (SetValue, GetTuple) costs more than the whole write for a million points.
+// Columns reach VTK without copies where their layout is VTK's (SetArray over the column's memory)
+// and come back through raw pointers: per-value virtual calls (SetValue, GetTuple), and on this
+// scale every extra copy of the data, cost more than VTK's own work for a million points.
 #include "cloud/CloudIO.hpp"
 
 #include "cloud/VtkMessages.hpp"
@@ -11,8 +12,8 @@
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 
-#include <vtkCellArray.h>
 #include <vtkAOSDataArrayTemplate.h>
+#include <vtkCellArray.h>
 #include <vtkDataArraySelection.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
@@ -24,7 +25,6 @@
 #include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
 #include <vtkTypeInt32Array.h>
-#include <vtkXMLPolyDataReader.h>
 #include <vtkXMLDataElement.h>
 #include <vtkXMLDataParser.h>
 #include <vtkXMLPolyDataReader.h>
@@ -77,8 +77,7 @@ vtkSmartPointer<vtkAOSDataArrayTemplate<T>> scalarArray(const char* name, const 
 
 // Vectors are stored with three components whatever D is, so ParaView treats them as vectors: a 3D
 // column already is that array (Eigen's 3-vectors are three packed doubles), a 2D column gets z = 0.
-template <int D>
-vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name, const std::vector<Vec<D>>& values) {
+template <int D> vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name, const std::vector<Vec<D>>& values) {
     auto array = vtkSmartPointer<vtkDoubleArray>::New();
     array->SetName(name);
     array->SetNumberOfComponents(3);
@@ -90,14 +89,32 @@ vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name, const std::vector<
         array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
         double* out = array->GetPointer(0);
         for (const Vec<D>& v : values) {
-            for (int d = 0; d < 3; ++d) *out++ = d < D ? v[d] : 0.0;
+            for (int d = 0; d < 3; ++d)
+                *out++ = d < D ? v[d] : 0.0;
         }
     }
     return array;
 }
 
-template <int D>
-void checkFieldNames(const Cloud<D>& cloud) {
+// Always checked, not asserted: a column of the wrong length would be written as a file that
+// cannot be read back, and a reserved or doubled name as a file that reads back differently.
+template <int D> void checkColumns(const Cloud<D>& cloud) {
+    const std::size_t n = cloud.size();
+    auto checkSize = [&](const std::string& name, std::size_t size) {
+        if (size != n)
+            throw std::invalid_argument("writeCloud: the column '" + name + "' has " + std::to_string(size) +
+                                        " entries for " + std::to_string(n) + " points");
+    };
+    checkSize("kind", cloud.kinds().size());
+    checkSize("normal", cloud.normals().size());
+    checkSize("h", cloud.h().size());
+    checkSize("id", cloud.ids().size());
+    checkSize("patch", cloud.patch().size());
+    for (const auto& [name, field] : cloud.scalarFields())
+        checkSize(name, field.size());
+    for (const auto& [name, field] : cloud.vectorFields())
+        checkSize(name, field.size());
+
     auto check = [&](const std::string& name) {
         if (name.empty()) throw std::invalid_argument("writeCloud: a named field has an empty name");
         if (isCoreArray(name))
@@ -105,13 +122,14 @@ void checkFieldNames(const Cloud<D>& cloud) {
         if (cloud.hasScalarField(name) && cloud.hasVectorField(name))
             throw std::invalid_argument("writeCloud: '" + name + "' is both a scalar and a vector field");
     };
-    for (const auto& [name, field] : cloud.scalarFields()) check(name);
-    for (const auto& [name, field] : cloud.vectorFields()) check(name);
+    for (const auto& [name, field] : cloud.scalarFields())
+        check(name);
+    for (const auto& [name, field] : cloud.vectorFields())
+        check(name);
 }
 
-template <int D>
-vtkSmartPointer<vtkPolyData> toPolyData(const Cloud<D>& cloud, double time) {
-    checkFieldNames(cloud);
+template <int D> vtkSmartPointer<vtkPolyData> toPolyData(const Cloud<D>& cloud, double time) {
+    checkColumns(cloud);
     const vtkIdType n = static_cast<vtkIdType>(cloud.size());
 
     auto points = vtkSmartPointer<vtkPoints>::New();
@@ -140,14 +158,10 @@ vtkSmartPointer<vtkPolyData> toPolyData(const Cloud<D>& cloud, double time) {
     pointData->AddArray(scalarArray("h", cloud.h()));
     pointData->AddArray(scalarArray("id", cloud.ids()));
     pointData->AddArray(scalarArray("patch", cloud.patch()));
-    for (const auto& [name, field] : cloud.scalarFields()) {
-        CONFLUX_ASSERT(field.size() == cloud.size());
+    for (const auto& [name, field] : cloud.scalarFields())
         pointData->AddArray(scalarArray(name.c_str(), field));
-    }
-    for (const auto& [name, field] : cloud.vectorFields()) {
-        CONFLUX_ASSERT(field.size() == cloud.size());
+    for (const auto& [name, field] : cloud.vectorFields())
         pointData->AddArray(vectorArray<D>(name.c_str(), field));
-    }
 
     vtkFieldData* fieldData = poly->GetFieldData();
     auto dimension = vtkSmartPointer<vtkTypeInt32Array>::New();
@@ -174,6 +188,8 @@ vtkSmartPointer<vtkPolyData> toPolyData(const Cloud<D>& cloud, double time) {
 // name, and misreads string arrays under an unknown header_type: a damaged or hand-edited header
 // would crash the program rather than fail. So the XML structure is parsed and checked first; the
 // parser stops where the appended binary data begins, so this costs little even for large files.
+// (Bytes damaged inside the binary block sizes or offsets can still crash VTK's string-array reader;
+// with atomic writes such files come only from a failing disk or a hex editor.)
 void checkHeader(const fs::path& file, const SourceLocation& where, VtkMessageCapture& messages) {
     const std::string failure = "cannot read the cloud as VTK XML PolyData: ";
     std::ifstream is(file, std::ios::binary);
@@ -196,8 +212,8 @@ void checkHeader(const fs::path& file, const SourceLocation& where, VtkMessageCa
     if (!headerType.empty() && headerType != "UInt32" && headerType != "UInt64")
         throw InputError::syntax(where, failure + "unknown header_type \"" + headerType + "\"");
 
-    static const std::array<const char*, 11> types = {"Int8",   "UInt8",  "Int16",   "UInt16",  "Int32", "UInt32",
-                                                      "Int64",  "UInt64", "Float32", "Float64", "String"};
+    static const std::array<const char*, 11> types = {"Int8",  "UInt8",  "Int16",   "UInt16",  "Int32", "UInt32",
+                                                      "Int64", "UInt64", "Float32", "Float64", "String"};
     std::vector<vtkXMLDataElement*> pending = {root};
     while (!pending.empty()) {
         vtkXMLDataElement* e = pending.back();
@@ -206,10 +222,11 @@ void checkHeader(const fs::path& file, const SourceLocation& where, VtkMessageCa
         if (name == "DataArray" || name == "Array") {
             const std::string type = attribute(e, "type");
             if (std::none_of(types.begin(), types.end(), [&](const char* t) { return type == t; }))
-                throw InputError::syntax(where, failure + "array '" + attribute(e, "Name") + "' has the unknown type \"" +
-                                                    type + "\"");
+                throw InputError::syntax(where, failure + "array '" + attribute(e, "Name") +
+                                                    "' has the unknown type \"" + type + "\"");
         }
-        for (int i = 0; i < e->GetNumberOfNestedElements(); ++i) pending.push_back(e->GetNestedElement(i));
+        for (int i = 0; i < e->GetNumberOfNestedElements(); ++i)
+            pending.push_back(e->GetNestedElement(i));
     }
 }
 
@@ -236,7 +253,8 @@ vtkSmartPointer<vtkPolyData> readPolyData(const fs::path& file, bool withPointDa
         throw InputError::syntax(where, failure + (messages.failed() ? messages.error() : std::string(e.what())));
     }
     if (messages.failed()) throw InputError::syntax(where, failure + messages.error());
-    for (const std::string& warning : messages.warnings()) Log::warning(file.string() + ": " + warning);
+    for (const std::string& warning : messages.warnings())
+        Log::warning(file.string() + ": " + warning);
 
     vtkSmartPointer<vtkPolyData> poly = reader->GetOutput();
     if (!poly) throw InputError::syntax(where, "cannot read the cloud as VTK XML PolyData");
@@ -246,11 +264,14 @@ vtkSmartPointer<vtkPolyData> readPolyData(const fs::path& file, bool withPointDa
 // Assumes the XML names; the writer maps VTK types to them by size and signedness.
 enum class Word { int32, int64, float64 };
 
-const char* toString(Word word) {
+const char* wordName(Word word) {
     switch (word) {
-    case Word::int32: return "Int32";
-    case Word::int64: return "Int64";
-    case Word::float64: return "Float64";
+    case Word::int32:
+        return "Int32";
+    case Word::int64:
+        return "Int64";
+    case Word::float64:
+        return "Float64";
     }
     return "?";
 }
@@ -259,9 +280,12 @@ bool hasWord(vtkDataArray* array, Word word) {
     const int type = array->GetDataType();
     const int size = array->GetDataTypeSize();
     switch (word) {
-    case Word::int32: return size == 4 && (type == VTK_INT || type == VTK_LONG);
-    case Word::int64: return size == 8 && (type == VTK_LONG || type == VTK_LONG_LONG || type == VTK_ID_TYPE);
-    case Word::float64: return type == VTK_DOUBLE;
+    case Word::int32:
+        return size == 4 && (type == VTK_INT || type == VTK_LONG);
+    case Word::int64:
+        return size == 8 && (type == VTK_LONG || type == VTK_LONG_LONG || type == VTK_ID_TYPE);
+    case Word::float64:
+        return type == VTK_DOUBLE;
     }
     return false;
 }
@@ -277,7 +301,7 @@ std::string describe(vtkAbstractArray* array) {
 vtkDataArray* requireArray(vtkFieldData* data, const char* name, const char* where, Word word, int components,
                            vtkIdType tuples, const SourceLocation& file) {
     std::ostringstream expected;
-    expected << "a " << where << " array '" << name << "' of " << toString(word) << " with " << components
+    expected << "a " << where << " array '" << name << "' of " << wordName(word) << " with " << components
              << " component(s) and " << tuples << " tuple(s)";
     vtkAbstractArray* abstract = data ? data->GetAbstractArray(name) : nullptr;
     if (!abstract) throw InputError(file, name, expected.str(), "none");
@@ -290,8 +314,7 @@ vtkDataArray* requireArray(vtkFieldData* data, const char* name, const char* whe
 
 // A read-only view of one VTK array's values. VTK's Int64 may be long long where std::int64_t is
 // long: the same bytes but distinct types, so values are read with memcpy (a plain load once compiled).
-template <class T>
-class RawValues {
+template <class T> class RawValues {
 public:
     explicit RawValues(vtkDataArray* array) : bytes_(static_cast<const unsigned char*>(array->GetVoidPointer(0))) {
         CONFLUX_ASSERT(array->GetDataTypeSize() == sizeof(T));
@@ -307,8 +330,7 @@ private:
 };
 
 // Three-component vectors as Vec<D>; in 2D the z component must be zero, or data would be lost.
-template <int D>
-class RawVectors {
+template <int D> class RawVectors {
 public:
     RawVectors(vtkDataArray* array, std::string name, const SourceLocation& file)
         : xyz_(static_cast<const double*>(array->GetVoidPointer(0))), name_(std::move(name)), file_(file) {}
@@ -321,7 +343,8 @@ public:
             throw InputError(file_, name_, "z = 0 in a 2D cloud", got.str());
         }
         Vec<D> v;
-        for (int d = 0; d < D; ++d) v[d] = p[d];
+        for (int d = 0; d < D; ++d)
+            v[d] = p[d];
         return v;
     }
 
@@ -350,12 +373,12 @@ std::vector<std::string> fieldWallPatches(vtkPolyData* poly, const SourceLocatio
         throw InputError(file, "wallPatches", "a field-data string array 'wallPatches'",
                          abstract ? describe(abstract) : "none");
     std::vector<std::string> names(static_cast<std::size_t>(array->GetNumberOfValues()));
-    for (vtkIdType i = 0; i < array->GetNumberOfValues(); ++i) names[static_cast<std::size_t>(i)] = array->GetValue(i);
+    for (vtkIdType i = 0; i < array->GetNumberOfValues(); ++i)
+        names[static_cast<std::size_t>(i)] = array->GetValue(i);
     return names;
 }
 
-template <int D>
-Cloud<D> toCloud(vtkPolyData* poly, const SourceLocation& file) {
+template <int D> Cloud<D> toCloud(vtkPolyData* poly, const SourceLocation& file) {
     const int dimension = fieldDimension(poly, file);
     if (dimension != D)
         throw InputError(file, "dimension", "a " + std::to_string(D) + "D cloud", std::to_string(dimension) + "D");
@@ -382,7 +405,8 @@ Cloud<D> toCloud(vtkPolyData* poly, const SourceLocation& file) {
         vtkAbstractArray* abstract = pointData->GetAbstractArray(a);
         const std::string name = abstract->GetName() ? abstract->GetName() : "";
         if (isCoreArray(name)) continue;
-        const char* expected = "a named field: a Float64 point-data array with 1 or 3 components and one tuple per point";
+        const char* expected =
+            "a named field: a Float64 point-data array with 1 or 3 components and one tuple per point";
         if (name.empty()) throw InputError(file, "(unnamed array)", expected, describe(abstract));
         if (std::any_of(fields.begin(), fields.end(), [&](const auto& f) { return f.first == name; }))
             throw InputError(file, name, "one point-data array of that name", "two");
@@ -437,7 +461,8 @@ Cloud<D> toCloud(vtkPolyData* poly, const SourceLocation& file) {
         } else {
             std::vector<Vec<D>>& field = cloud.vectorField(name);
             const RawVectors<D> values(array, name, file);
-            for (std::size_t i = 0; i < field.size(); ++i) field[i] = values[i];
+            for (std::size_t i = 0; i < field.size(); ++i)
+                field[i] = values[i];
         }
     }
     return cloud;
@@ -480,10 +505,10 @@ std::string shortest(double value) {
 
 } // namespace
 
-template <int D>
-void writeCloud(const Cloud<D>& cloud, std::ostream& os, double time) {
+template <int D> void writeCloud(const Cloud<D>& cloud, std::ostream& os, double time) {
     vtkSmartPointer<vtkPolyData> poly = toPolyData(cloud, time);
-    auto writer = vtkSmartPointer<StreamPolyDataWriter>::New();
+    // Through a string: the caller's stream need not be seekable, nor start empty.
+    auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
     writer->WriteToOutputStringOn();
     runWriter(writer, poly);
 
@@ -494,8 +519,7 @@ void writeCloud(const Cloud<D>& cloud, std::ostream& os, double time) {
     if (!os) throw RuntimeError("cannot write the cloud: the output stream failed");
 }
 
-template <int D>
-void writeCloud(const Cloud<D>& cloud, const fs::path& file, double time) {
+template <int D> void writeCloud(const Cloud<D>& cloud, const fs::path& file, double time) {
     writeAtomically(file, [&](std::ostream& os) {
         vtkSmartPointer<vtkPolyData> poly = toPolyData(cloud, time);
         auto writer = vtkSmartPointer<StreamPolyDataWriter>::New();
@@ -508,8 +532,7 @@ void writeCloud(const Cloud<D>& cloud, const fs::path& file, double time) {
     });
 }
 
-template <int D>
-Cloud<D> readCloud(const fs::path& file) {
+template <int D> Cloud<D> readCloud(const fs::path& file) {
     vtkSmartPointer<vtkPolyData> poly = readPolyData(file, true);
     return toCloud<D>(poly, SourceLocation{file.string()});
 }

@@ -14,7 +14,11 @@
 // A write-then-read round trip is bit-exact.
 //
 // Notes: readCloud throws InputError naming the file for a missing file, a file that is not a cloud
-// (missing arrays, wrong sizes) or a dimension mismatch.
+// (missing arrays, wrong types or sizes, kinds outside 0..4, patch indices outside wallPatches,
+// duplicate ids, z != 0 in 2D) or a dimension mismatch. VTK's own messages never reach the console:
+// they become the InputError, or Log warnings. writeCloud throws std::invalid_argument for a cloud
+// that would not read back (columns of different lengths, a field named like a core array, or a
+// scalar and a vector field of one name).
 #pragma once
 
 #include "cloud/Cloud.hpp"

@@ -23,7 +23,8 @@ std::string cleaned(const char* text) {
         if (auto eol = s.find('\n'); eol != std::string::npos) s.erase(0, eol + 1);
     }
     if (auto at = s.find("): "); at != std::string::npos && at < s.find('\n')) s.erase(0, at + 3);
-    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' '))
+        s.pop_back();
     std::replace(s.begin(), s.end(), '\n', ' ');
     return s.empty() ? "unknown VTK error" : s;
 }
@@ -65,7 +66,9 @@ VtkMessageCapture::VtkMessageCapture() : outer_(innermost) {
     innermost = this;
 }
 
-VtkMessageCapture::~VtkMessageCapture() { innermost = outer_; }
+VtkMessageCapture::~VtkMessageCapture() {
+    innermost = outer_;
+}
 
 const std::string& VtkMessageCapture::error() const {
     static const std::string none;

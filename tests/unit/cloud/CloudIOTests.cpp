@@ -20,7 +20,6 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include <bit>
-#include <chrono>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -59,9 +58,12 @@ public:
                                          -std::numeric_limits<double>::infinity(),
                                          std::numeric_limits<double>::quiet_NaN()};
         switch (rng_() % 3) {
-        case 0: return special[rng_() % std::size(special)];
-        case 1: return std::bit_cast<double>(rng_());
-        default: return std::uniform_real_distribution<double>(-1.0, 1.0)(rng_);
+        case 0:
+            return special[rng_() % std::size(special)];
+        case 1:
+            return std::bit_cast<double>(rng_());
+        default:
+            return std::uniform_real_distribution<double>(-1.0, 1.0)(rng_);
         }
     }
     std::uint64_t next() { return rng_(); }
@@ -70,12 +72,12 @@ private:
     std::mt19937_64 rng_;
 };
 
-template <int D>
-Cloud<D> randomCloud(std::size_t n, std::uint64_t seed) {
+template <int D> Cloud<D> randomCloud(std::size_t n, std::uint64_t seed) {
     AwkwardDoubles value(seed);
     auto vector = [&] {
         Vec<D> v;
-        for (int d = 0; d < D; ++d) v[d] = value();
+        for (int d = 0; d < D; ++d)
+            v[d] = value();
         return v;
     };
     Cloud<D> c;
@@ -90,21 +92,24 @@ Cloud<D> randomCloud(std::size_t n, std::uint64_t seed) {
         const std::int32_t patch = kind == PointKind::wall ? static_cast<std::int32_t>(value.next() % 3) : -1;
         c.add(vector(), kind, vector(), value(), id, patch);
     }
-    for (double& p : c.scalarField("pressure")) p = value();
-    for (double& v : c.scalarField("volume")) v = value();
-    for (Vec<D>& u : c.vectorField("velocity")) u = vector();
+    for (double& p : c.scalarField("pressure"))
+        p = value();
+    for (double& v : c.scalarField("volume"))
+        v = value();
+    for (Vec<D>& u : c.vectorField("velocity"))
+        u = vector();
     return c;
 }
 
 // Finite values only: VTK's writer stores array ranges in the file, and its reader cannot parse the
 // ranges of arrays that hold infinities or NaNs.
-template <int D>
-Cloud<D> finiteCloud(std::size_t n, std::uint64_t seed) {
+template <int D> Cloud<D> finiteCloud(std::size_t n, std::uint64_t seed) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     auto vector = [&] {
         Vec<D> v;
-        for (int d = 0; d < D; ++d) v[d] = u(rng);
+        for (int d = 0; d < D; ++d)
+            v[d] = u(rng);
         return v;
     };
     Cloud<D> c;
@@ -114,18 +119,18 @@ Cloud<D> finiteCloud(std::size_t n, std::uint64_t seed) {
         c.add(vector(), kind, vector(), u(rng) + 2.0);
         if (kind == PointKind::wall) c.patch().back() = 0;
     }
-    for (double& p : c.scalarField("pressure")) p = u(rng);
-    for (Vec<D>& v : c.vectorField("velocity")) v = vector();
+    for (double& p : c.scalarField("pressure"))
+        p = u(rng);
+    for (Vec<D>& v : c.vectorField("velocity"))
+        v = vector();
     return c;
 }
 
-template <class T>
-bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
+template <class T> bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
     return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
-template <int D>
-void expectBitExact(const Cloud<D>& a, const Cloud<D>& b) {
+template <int D> void expectBitExact(const Cloud<D>& a, const Cloud<D>& b) {
     ASSERT_EQ(a.size(), b.size());
     EXPECT_TRUE(sameBits(a.positions(), b.positions()));
     EXPECT_TRUE(sameBits(a.kinds(), b.kinds()));
@@ -158,8 +163,7 @@ void spit(const fs::path& file, const std::string& text) {
 }
 
 // Asserts that `read` throws an InputError whose message names `file` and contains `words`.
-template <class Read>
-void expectInputError(Read read, const fs::path& file, const std::string& words) {
+template <class Read> void expectInputError(Read read, const fs::path& file, const std::string& words) {
     try {
         read();
         FAIL() << "expected an InputError for " << file;
@@ -192,7 +196,8 @@ void writeWithVtk(vtkPolyData* poly, const fs::path& file, bool compressedInline
 
 std::vector<std::string> directoryListing(const fs::path& dir) {
     std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+    for (const auto& entry : fs::directory_iterator(dir))
+        names.push_back(entry.path().filename().string());
     std::sort(names.begin(), names.end());
     return names;
 }
@@ -385,6 +390,31 @@ TEST(CloudIO, XmlThatIsNotPolyDataIsAnInputError) {
     expectInputError([&] { readCloud<3>(file); }, file, "");
 }
 
+TEST(CloudIO, UnknownArrayTypeIsAnInputErrorRatherThanACrash) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(finiteCloud<3>(10, 20), file, 0.0);
+    const std::string text = slurp(file);
+    for (const char* name : {"time", "h", "Points"}) {
+        std::string damaged = text;
+        const auto at = damaged.rfind("type=\"Float64\"", damaged.find(std::string("Name=\"") + name + "\""));
+        ASSERT_NE(at, std::string::npos) << name;
+        damaged.replace(at, std::strlen("type=\"Float64\""), "type=\"Float46\"");
+        spit(file, damaged);
+        expectInputError([&] { readCloud<3>(file); }, file, std::string("array '") + name + "' has the unknown type");
+    }
+}
+
+TEST(CloudIO, FileOfAnotherVtkTypeIsAnInputError) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(finiteCloud<3>(10, 21), file, 0.0);
+    std::string text = slurp(file);
+    text.replace(text.find("type=\"PolyData\""), std::strlen("type=\"PolyData\""), "type=\"ImageData\"");
+    spit(file, text);
+    expectInputError([&] { readCloud<3>(file); }, file, "not <VTKFile type=\"PolyData\">");
+}
+
 TEST(CloudIO, TruncatedFileIsAnInputError) {
     TemporaryDirectory dir;
     const fs::path file = dir.path() / "cloud.vtp";
@@ -511,12 +541,12 @@ TEST(CloudIO, VtkMessagesReachNeitherConsoleStream) {
     const std::string text = slurp(good);
     const fs::path bad = dir.path() / "cloud.vtp";
 
-    // Errors from the reader, its XML parser, its pipeline and the arrays it allocates, and the
-    // parser's warnings about a damaged appended-data section.
-    std::string damagedMarker = text;
-    damagedMarker[damagedMarker.find("_", damagedMarker.find("<AppendedData"))] = 'x';
+    // Errors from the XML parser, the reader, its pipeline and the arrays it allocates.
+    std::string emptyBlock = text;
+    const auto data = emptyBlock.find('_', emptyBlock.find("<AppendedData")) + 1;
+    emptyBlock.replace(data, 8, std::string(8, '\0')); // the first array's block claims 0 bytes
     const std::vector<std::string> contents = {"not xml at all", text.substr(0, 300), text.substr(0, text.size() / 2),
-                                               damagedMarker};
+                                               emptyBlock};
     for (const std::string& content : contents) {
         spit(bad, content);
         testing::internal::CaptureStdout();
@@ -573,17 +603,25 @@ TEST(CloudIO, InterruptedWriteLeavesThePreviousFileIntact) {
     EXPECT_EQ(directoryListing(file.parent_path()), (std::vector<std::string>{"cloud.vtp"})) << "no temporary left";
 }
 
-TEST(CloudIO, FieldNamedLikeACoreArrayIsRejected) {
-    Cloud<2> c;
-    c.add(Vec<2>(0, 0), PointKind::interior, Vec<2>::Zero(), 0.1);
-    c.vectorField("normal");
+TEST(CloudIO, CloudThatWouldNotReadBackIsNotWritten) {
     std::ostringstream os;
-    EXPECT_THROW(writeCloud(c, os, 0.0), std::invalid_argument);
+    Cloud<2> reserved;
+    reserved.add(Vec<2>(0, 0), PointKind::interior, Vec<2>::Zero(), 0.1);
+    reserved.vectorField("normal");
+    EXPECT_THROW(writeCloud(reserved, os, 0.0), std::invalid_argument);
 
     Cloud<2> twice;
     twice.scalarField("U");
     twice.vectorField("U");
     EXPECT_THROW(writeCloud(twice, os, 0.0), std::invalid_argument);
+
+    Cloud<2> ragged = finiteCloud<2>(5, 22);
+    ragged.h().pop_back();
+    EXPECT_THROW(writeCloud(ragged, os, 0.0), std::invalid_argument);
+    ragged.h().push_back(0.1);
+    ragged.scalarField("pressure").push_back(0.0);
+    EXPECT_THROW(writeCloud(ragged, os, 0.0), std::invalid_argument);
+    EXPECT_TRUE(os.str().empty());
 }
 
 TEST(CloudIO, PvdListsEveryTimeWithACloudInIncreasingTime) {
@@ -625,7 +663,7 @@ TEST(CloudIO, PvdOfACaseWithoutCloudsIsAnEmptyCollection) {
     EXPECT_EQ(text.find("<DataSet"), std::string::npos);
 }
 
-TEST(CloudIO, AMillionPointsWriteAndReadInWellUnderAFewSeconds) {
+TEST(CloudIO, AMillionPointsRoundTripExactly) {
     TemporaryDirectory dir;
     constexpr std::size_t n = 1'000'000;
     Cloud<3> c;
@@ -634,25 +672,18 @@ TEST(CloudIO, AMillionPointsWriteAndReadInWellUnderAFewSeconds) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (std::size_t i = 0; i < n; ++i)
         c.add(Vec<3>(u(rng), u(rng), u(rng)), PointKind::interior, Vec<3>::Zero(), 0.01);
-    for (double& v : c.scalarField("volume")) v = u(rng);
-    for (Vec<3>& v : c.vectorField("velocity")) v = Vec<3>(u(rng), u(rng), u(rng));
+    for (double& v : c.scalarField("volume"))
+        v = u(rng);
+    for (Vec<3>& v : c.vectorField("velocity"))
+        v = Vec<3>(u(rng), u(rng), u(rng));
 
+    // A million points round-trip exactly; how fast is measured by benchmarkCloudIO, never here.
     const fs::path file = dir.path() / "cloud.vtp";
-    using Clock = std::chrono::steady_clock;
-    const auto start = Clock::now();
     writeCloud(c, file, 0.0);
-    const auto written = Clock::now();
     const Cloud<3> read = readCloud<3>(file);
-    const auto done = Clock::now();
-    const double writeSeconds = std::chrono::duration<double>(written - start).count();
-    const double readSeconds = std::chrono::duration<double>(done - written).count();
-    RecordProperty("writeSeconds", std::to_string(writeSeconds));
-    RecordProperty("readSeconds", std::to_string(readSeconds));
     ASSERT_EQ(read.size(), n);
     EXPECT_TRUE(sameBits(c.vectorField("velocity"), read.vectorField("velocity")));
-    // Generous bounds: the machine is shared; a per-value virtual call path takes several times longer.
-    EXPECT_LT(writeSeconds, 3.0);
-    EXPECT_LT(readSeconds, 3.0);
+    EXPECT_TRUE(sameBits(c.scalarField("volume"), read.scalarField("volume")));
 }
 
 } // namespace

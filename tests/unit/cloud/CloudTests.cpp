@@ -112,7 +112,8 @@ TEST(Cloud, RemoveKeepsEveryColumnAndFieldInStep) {
     c.remove(flags);
     ASSERT_EQ(c.size(), 6u);
     const int kept[] = {1, 2, 5, 6, 7, 8};
-    for (std::size_t k = 0; k < 6; ++k) expectPoint(c, k, kept[k]);
+    for (std::size_t k = 0; k < 6; ++k)
+        expectPoint(c, k, kept[k]);
     EXPECT_EQ(c.kinds().size(), 6u);
     EXPECT_EQ(c.scalarField("p").size(), 6u);
     EXPECT_EQ(c.vectorField("U").size(), 6u);
@@ -131,7 +132,8 @@ TEST(Cloud, ReorderPermutesEveryColumnAndField) {
     const std::vector<std::size_t> order = {5, 0, 3, 1, 4, 2};
     c.reorder(order);
     ASSERT_EQ(c.size(), 6u);
-    for (std::size_t k = 0; k < order.size(); ++k) expectPoint(c, k, static_cast<int>(order[k]));
+    for (std::size_t k = 0; k < order.size(); ++k)
+        expectPoint(c, k, static_cast<int>(order[k]));
     EXPECT_EQ(c.nextId(), 6);
 }
 

@@ -84,7 +84,7 @@ TEST_F(PointGeneration, RectangleInTankHasWallsOnThreeSidesAndFreeSurfaceOnTop) 
         }
     }
     // Corners of the fluid get a point.
-    for (const Vec<2> corner : {Vec<2>(0, 0), Vec<2>(1, 0), Vec<2>(0, 0.7), Vec<2>(1, 0.7)}) {
+    for (const Vec<2>& corner : {Vec<2>(0, 0), Vec<2>(1, 0), Vec<2>(0, 0.7), Vec<2>(1, 0.7)}) {
         double best = 1e9;
         for (const auto& x : c.positions()) best = std::min(best, (x - corner).norm());
         EXPECT_LT(best, 1e-12) << corner.transpose();
