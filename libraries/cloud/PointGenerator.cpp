@@ -295,9 +295,10 @@ private:
                     // patch the projection shortens it, and the spacing guarantee is about chords.
                     double step = r;
                     Vec<3> q = patch.project(p + step * u);
-                    for (int it = 0; it < 4; ++it) {
+                    for (int it = 0; it < 30; ++it) {
                         const double chord = (q - p).norm();
-                        if (chord < 0.5 * r) break; // clamped onto the patch rim: not a new direction
+                        // Clamped onto the patch rim (not a new direction), or converged well inside ζ.
+                        if (chord < 0.5 * r || std::abs(chord - r) <= 1e-13 * r) break;
                         step *= r / chord;
                         q = patch.project(p + step * u);
                     }

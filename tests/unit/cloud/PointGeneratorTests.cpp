@@ -281,3 +281,19 @@ TEST_F(PointGeneration, FluidOutsideTheWallsIsAnInputError) {
         EXPECT_NE(std::string(e.what()).find("tank"), std::string::npos) << e.what();
     }
 }
+
+TEST_F(PointGeneration, CoarseSphereGetsItsWholeSurface) {
+    // Δx / R ≈ 0.2 (the paper's coarsest droplet, h = 0.04): on a strongly curved patch the projected
+    // candidates must still be one spacing from their parent, or the surface front stalls at its seed.
+    const double radius = 0.075, h = 0.04;
+    auto sphere = std::make_shared<Sphere<3>>(Vec<3>(0, 0, 0), radius);
+    const auto spec = specOf<3>(sphere, h);
+    const Cloud<3> c = generatePointCloud(spec);
+    const double dx = spec.spacingRatio * h;
+    const double surfaceEstimate = 4 * pi * radius * radius / (dx * dx);
+    EXPECT_GT(c.count(PointKind::freeSurface), 0.6 * surfaceEstimate);
+    EXPECT_LT(c.count(PointKind::freeSurface), 1.2 * surfaceEstimate);
+    const CloudQuality q = assessCloud(c, *sphere, spec.spacingRatio);
+    EXPECT_GE(q.minSpacingRatio, 0.99);
+    EXPECT_LE(q.maxEmptyBall, 0.45);
+}
