@@ -1,5 +1,8 @@
 add_subdirectory(unit/core)
 add_subdirectory(unit/geometry)
 add_subdirectory(unit/cloud)
+add_subdirectory(unit/gfdm)
+add_subdirectory(unit/linearSolvers)
+add_subdirectory(verification)
 add_subdirectory(applications)
 add_subdirectory(benchmark)

@@ -2,3 +2,6 @@
 # `make benchmark` builds them in Release with -march=native (build-benchmark/) and runs tests/benchmark/run.
 conflux_executable(benchmarkPointGeneration SOURCES pointGeneration.cpp LIBS cloud nanoflann::nanoflann)
 conflux_executable(benchmarkCloudIO SOURCES cloudIO.cpp LIBS cloud)
+conflux_executable(benchmarkGfdmStencils SOURCES gfdmStencils.cpp LIBS gfdm)
+conflux_executable(benchmarkPoissonAnchor SOURCES poissonAnchor.cpp LIBS linearSolvers)
+conflux_executable(benchmarkGfdmPoisson SOURCES gfdmPoisson.cpp LIBS linearSolvers)

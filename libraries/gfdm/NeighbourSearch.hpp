@@ -1,0 +1,88 @@
+// NeighbourSearch: the one neighbour search of Conflux, a static k-d tree over a vector of positions,
+// answering "which points lie within r of x" with plain (not squared) distances, and filling compact
+// CSR neighbour lists for every point at once (METHOD.md §2.2).
+//
+// Usage:
+//     NeighbourSearch<2> search(cloud.positions());           // builds the tree
+//     NeighbourLists s = search.supports(cloud.h());          // S_i = {j : |x_j - x_i| <= h_i}, i included
+//     for (std::uint32_t j : s[i]) ...                         // unsorted
+//     NeighbourLists p = search.pairs(cloud.h());             // {j != i : |x_j - x_i| <= h_ij}, symmetric
+//     search.within(x, 0.01, found);                          // any location, any radius
+//     ... points move ...
+//     search.rebuild();                                       // mandatory after positions change
+//
+// Notes: lifetimes: the search keeps a reference to the positions vector, which must outlive it. The
+// tree is a snapshot taken by the constructor and by rebuild(): after points move, are added or are
+// removed, call rebuild() before the next query (a stale tree returns wrong neighbours, and after
+// removals reads past the end of the vector; size() tells how many points the tree holds). Radii are plain distances in
+// the units of the positions (metres); a point at exactly the radius counts as inside. Lists are unsorted (sorting
+// costs ~60 % more and no consumer needs it). h_ij = sqrt((h_i² + h_j²)/2) is the symmetric length
+// of the seed's Eq. 19, so j ∈ pairs[i] exactly when i ∈ pairs[j]; pairs() queries the radius
+// sqrt((h_i² + max h²)/2) and filters, so strong refinement makes it dearer than supports().
+// Threads: within() is const and thread-safe; supports() and pairs() run in parallel themselves
+// (OpenMP) and keep per-thread buffers between calls, so one search must not run two of them at once.
+// Indices are 32-bit: rebuild() throws RuntimeError beyond 2^32 - 1 points.
+#pragma once
+
+#include "geometry/Shape.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace conflux {
+
+/// Compact neighbour lists (CSR): the neighbours of point i are indices[offsets[i] .. offsets[i+1]).
+struct NeighbourLists {
+    std::vector<std::size_t> offsets{0}; ///< size() + 1 entries, offsets[0] = 0
+    std::vector<std::uint32_t> indices;
+
+    std::size_t size() const { return offsets.size() - 1; }
+    std::size_t count(std::size_t i) const { return offsets[i + 1] - offsets[i]; }
+    std::span<const std::uint32_t> operator[](std::size_t i) const {
+        return {indices.data() + offsets[i], offsets[i + 1] - offsets[i]};
+    }
+    /// Total number of entries (sum of all counts).
+    std::size_t entries() const { return indices.size(); }
+};
+
+template <int D> class NeighbourSearch {
+public:
+    /// Index `positions` (kept by reference; see the lifetime note above).
+    explicit NeighbourSearch(const std::vector<Vec<D>>& positions);
+    ~NeighbourSearch();
+    NeighbourSearch(const NeighbourSearch&) = delete;
+    NeighbourSearch& operator=(const NeighbourSearch&) = delete;
+
+    /// Rebuild the tree from the current contents of the positions vector.
+    void rebuild();
+
+    /// Number of points in the tree (the size of the positions vector at the last build).
+    std::size_t size() const;
+    /// The positions vector this search indexes.
+    const std::vector<Vec<D>>& positions() const { return positions_; }
+
+    /// Replace `out` by the indices of all points with |x_j - x| <= radius, unsorted.
+    void within(const Vec<D>& x, double radius, std::vector<std::uint32_t>& out) const;
+
+    /// S_i = {j : |x_j - x_i| <= factor h_i} for every point (i itself included); h.size() == size().
+    /// Reuses the capacity of `out`.
+    void supports(const std::vector<double>& h, NeighbourLists& out, double factor = 1.0) const;
+    NeighbourLists supports(const std::vector<double>& h, double factor = 1.0) const;
+
+    /// P_i = {j != i : |x_j - x_i|² <= (h_i² + h_j²)/2}: the symmetric pairs for exchanges between
+    /// points (mass transfer); i itself is not listed. Reuses the capacity of `out`.
+    void pairs(const std::vector<double>& h, NeighbourLists& out) const;
+    NeighbourLists pairs(const std::vector<double>& h) const;
+
+private:
+    struct Impl;
+    const std::vector<Vec<D>>& positions_;
+    std::unique_ptr<Impl> impl_;
+};
+
+extern template class NeighbourSearch<2>;
+extern template class NeighbourSearch<3>;
+
+} // namespace conflux

@@ -1,0 +1,665 @@
+#include "linearSolvers/LinearSolver.hpp"
+
+#include "core/Error.hpp"
+#include "core/Log.hpp"
+#include "linearSolvers/CallCheck.hpp"
+
+#include <HYPRE.h>
+#include <HYPRE_IJ_mv.h>
+#include <HYPRE_parcsr_ls.h>
+#include <_hypre_parcsr_mv.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <type_traits>
+
+namespace conflux {
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// The one table from dictionary names to hypre: our enums carry hypre's integer codes (see the header),
+// the solvers carry hypre's functions. Keys, readLinearSolverSettings and toString all read it.
+
+template <class E> struct Named {
+    const char* name;
+    E value;
+};
+
+struct KrylovFunctions {
+    const char* prefix; // for messages: prefix + "Setup" names the hypre call
+    HYPRE_Int (*create)(MPI_Comm, HYPRE_Solver*);
+    HYPRE_Int (*destroy)(HYPRE_Solver);
+    HYPRE_Int (*setTol)(HYPRE_Solver, HYPRE_Real);
+    HYPRE_Int (*setAbsoluteTol)(HYPRE_Solver, HYPRE_Real);
+    HYPRE_Int (*setMaxIter)(HYPRE_Solver, HYPRE_Int);
+    HYPRE_Int (*setPrecond)(HYPRE_Solver, HYPRE_PtrToParSolverFcn, HYPRE_PtrToParSolverFcn, HYPRE_Solver);
+    HYPRE_PtrToParSolverFcn setup;
+    HYPRE_PtrToParSolverFcn solve;
+    HYPRE_Int (*numIterations)(HYPRE_Solver, HYPRE_Int*);
+    /// The solver's own options beyond the common ones (GMRES restart, PCG norm).
+    void (*configure)(HYPRE_Solver, const LinearSolverSettings&);
+};
+
+const KrylovFunctions gmresFunctions{"HYPRE_ParCSRGMRES",
+                                     HYPRE_ParCSRGMRESCreate,
+                                     HYPRE_ParCSRGMRESDestroy,
+                                     HYPRE_ParCSRGMRESSetTol,
+                                     HYPRE_ParCSRGMRESSetAbsoluteTol,
+                                     HYPRE_ParCSRGMRESSetMaxIter,
+                                     HYPRE_ParCSRGMRESSetPrecond,
+                                     HYPRE_ParCSRGMRESSetup,
+                                     HYPRE_ParCSRGMRESSolve,
+                                     HYPRE_ParCSRGMRESGetNumIterations,
+                                     [](HYPRE_Solver s, const LinearSolverSettings& settings) {
+                                         checkHypre(HYPRE_ParCSRGMRESSetKDim(s, settings.gmresRestart),
+                                                    "HYPRE_ParCSRGMRESSetKDim");
+                                     }};
+
+const KrylovFunctions bicgstabFunctions{"HYPRE_ParCSRBiCGSTAB",
+                                        HYPRE_ParCSRBiCGSTABCreate,
+                                        HYPRE_ParCSRBiCGSTABDestroy,
+                                        HYPRE_ParCSRBiCGSTABSetTol,
+                                        HYPRE_ParCSRBiCGSTABSetAbsoluteTol,
+                                        HYPRE_ParCSRBiCGSTABSetMaxIter,
+                                        HYPRE_ParCSRBiCGSTABSetPrecond,
+                                        HYPRE_ParCSRBiCGSTABSetup,
+                                        HYPRE_ParCSRBiCGSTABSolve,
+                                        HYPRE_ParCSRBiCGSTABGetNumIterations,
+                                        [](HYPRE_Solver, const LinearSolverSettings&) {}};
+
+const KrylovFunctions pcgFunctions{"HYPRE_ParCSRPCG",
+                                   HYPRE_ParCSRPCGCreate,
+                                   HYPRE_ParCSRPCGDestroy,
+                                   HYPRE_ParCSRPCGSetTol,
+                                   HYPRE_ParCSRPCGSetAbsoluteTol,
+                                   HYPRE_ParCSRPCGSetMaxIter,
+                                   HYPRE_ParCSRPCGSetPrecond,
+                                   HYPRE_ParCSRPCGSetup,
+                                   HYPRE_ParCSRPCGSolve,
+                                   HYPRE_ParCSRPCGGetNumIterations,
+                                   [](HYPRE_Solver s, const LinearSolverSettings&) {
+                                       // The 2-norm makes `tolerance` mean ‖r‖/‖b‖ as for the other solvers (hypre's
+                                       // PCG default is the preconditioned C-norm).
+                                       checkHypre(HYPRE_ParCSRPCGSetTwoNorm(s, 1), "HYPRE_ParCSRPCGSetTwoNorm");
+                                   }};
+
+struct SolverEntry {
+    const char* name;
+    SolverType value;
+    const KrylovFunctions* krylov; // nullptr: BoomerAMG cycles alone
+};
+
+const SolverEntry solverTable[] = {{"gmres", SolverType::gmres, &gmresFunctions},
+                                   {"bicgstab", SolverType::bicgstab, &bicgstabFunctions},
+                                   {"pcg", SolverType::pcg, &pcgFunctions},
+                                   {"boomerAMG", SolverType::boomerAMG, nullptr}};
+const Named<PreconditionerType> preconditionerTable[] = {{"boomerAMG", PreconditionerType::boomerAMG},
+                                                         {"jacobi", PreconditionerType::jacobi},
+                                                         {"none", PreconditionerType::none}};
+const Named<AmgCoarsening> coarseningTable[] = {{"CLJP", AmgCoarsening::CLJP},
+                                             {"RugeStuben", AmgCoarsening::RugeStuben},
+                                             {"Falgout", AmgCoarsening::Falgout},
+                                             {"PMIS", AmgCoarsening::PMIS},
+                                             {"HMIS", AmgCoarsening::HMIS}};
+const Named<AmgInterpolation> interpolationTable[] = {{"classical", AmgInterpolation::classical},
+                                                   {"direct", AmgInterpolation::direct},
+                                                   {"extendedI", AmgInterpolation::extendedI}};
+const Named<AmgRelaxation> relaxationTable[] = {
+    {"jacobi", AmgRelaxation::jacobi},
+    {"hybridSymmetricGaussSeidel", AmgRelaxation::hybridSymmetricGaussSeidel},
+    {"l1HybridSymmetricGaussSeidel", AmgRelaxation::l1HybridSymmetricGaussSeidel}};
+
+template <class Table> std::vector<std::string> namesOf(const Table& table) {
+    std::vector<std::string> names;
+    for (const auto& entry : table)
+        names.emplace_back(entry.name);
+    return names;
+}
+
+template <class Table, class E> const char* nameOf(const Table& table, E value) {
+    for (const auto& entry : table)
+        if (entry.value == value) return entry.name;
+    return "?";
+}
+
+// Only called on checked dictionaries, so the name is always in the table.
+template <class Table> const auto& entryOf(const Table& table, const std::string& name) {
+    for (const auto& entry : table)
+        if (name == entry.name) return entry;
+    throw RuntimeError("linear solver: no table entry '" + name + "'");
+}
+
+const SolverEntry& solverEntry(SolverType type) {
+    for (const SolverEntry& entry : solverTable)
+        if (entry.value == type) return entry;
+    throw RuntimeError("linear solver: unknown solver type");
+}
+
+std::string scientific(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Destructors must not throw: a failed destroy is reported through the same check, then logged.
+void checkQuietly(int code, std::string_view call) {
+    try {
+        checkHypre(code, call);
+    } catch (const RuntimeError& e) {
+        Log::warning(e.what());
+    }
+}
+
+// A solver that outlives the MpiSession (a static, say) cannot free its hypre objects any more: MPI
+// would abort the process. They are left to the operating system instead.
+bool canFree() {
+    int finalised = 0;
+    return MPI_Finalized(&finalised) == MPI_SUCCESS && !finalised;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Owning handles of hypre objects.
+
+class Matrix {
+public:
+    Matrix(MPI_Comm comm, HYPRE_BigInt first, HYPRE_BigInt last) {
+        checkHypre(HYPRE_IJMatrixCreate(comm, first, last, first, last, &ij_), "HYPRE_IJMatrixCreate");
+        checkHypre(HYPRE_IJMatrixSetObjectType(ij_, HYPRE_PARCSR), "HYPRE_IJMatrixSetObjectType");
+    }
+    ~Matrix() {
+        if (canFree()) checkQuietly(HYPRE_IJMatrixDestroy(ij_), "HYPRE_IJMatrixDestroy");
+    }
+    Matrix(const Matrix&) = delete;
+    Matrix& operator=(const Matrix&) = delete;
+
+    HYPRE_IJMatrix ij() const { return ij_; }
+    HYPRE_ParCSRMatrix parcsr() const { return par_; }
+    void fetch() {
+        void* object = nullptr;
+        checkHypre(HYPRE_IJMatrixGetObject(ij_, &object), "HYPRE_IJMatrixGetObject");
+        par_ = static_cast<HYPRE_ParCSRMatrix>(object);
+    }
+
+private:
+    HYPRE_IJMatrix ij_ = nullptr;
+    HYPRE_ParCSRMatrix par_ = nullptr;
+};
+
+class Vector {
+public:
+    Vector(MPI_Comm comm, HYPRE_BigInt first, HYPRE_BigInt last) {
+        checkHypre(HYPRE_IJVectorCreate(comm, first, last, &ij_), "HYPRE_IJVectorCreate");
+        checkHypre(HYPRE_IJVectorSetObjectType(ij_, HYPRE_PARCSR), "HYPRE_IJVectorSetObjectType");
+        checkHypre(HYPRE_IJVectorInitialize(ij_), "HYPRE_IJVectorInitialize");
+        checkHypre(HYPRE_IJVectorAssemble(ij_), "HYPRE_IJVectorAssemble");
+        void* object = nullptr;
+        checkHypre(HYPRE_IJVectorGetObject(ij_, &object), "HYPRE_IJVectorGetObject");
+        par_ = static_cast<HYPRE_ParVector>(object);
+    }
+    ~Vector() {
+        if (canFree()) checkQuietly(HYPRE_IJVectorDestroy(ij_), "HYPRE_IJVectorDestroy");
+    }
+    Vector(const Vector&) = delete;
+    Vector& operator=(const Vector&) = delete;
+
+    HYPRE_ParVector par() const { return par_; }
+    /// This rank's entries, written directly: the IJ interface would copy them through index lists.
+    double* data() const {
+        return hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(par_)));
+    }
+
+private:
+    HYPRE_IJVector ij_ = nullptr;
+    HYPRE_ParVector par_ = nullptr;
+};
+
+// The AMG preconditioner applied with the matrix its hierarchy was built from. With a reused (stale)
+// hierarchy this is AMG(A0) of performance-notes B6: a fixed, consistent preconditioner for the new
+// matrix. Handing hypre's BoomerAMGSolve the new matrix instead would smooth the finest level with the
+// new values but the old l1 row norms, which diverges once the values change much (a scaled matrix).
+struct AmgPreconditioner {
+    HYPRE_Solver amg = nullptr;
+    HYPRE_ParCSRMatrix matrix = nullptr;
+};
+
+HYPRE_Int applyAmg(HYPRE_Solver data, HYPRE_ParCSRMatrix, HYPRE_ParVector b, HYPRE_ParVector x) {
+    const auto* p = reinterpret_cast<const AmgPreconditioner*>(data);
+    return HYPRE_BoomerAMGSolve(p->amg, p->matrix, b, x);
+}
+
+double norm(const Vector& v) {
+    HYPRE_Real product = 0;
+    checkHypre(HYPRE_ParVectorInnerProd(v.par(), v.par(), &product), "HYPRE_ParVectorInnerProd");
+    return std::sqrt(product);
+}
+
+} // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Settings
+
+const char* toString(SolverType type) {
+    return solverEntry(type).name;
+}
+const char* toString(PreconditionerType type) {
+    return nameOf(preconditionerTable, type);
+}
+const char* toString(AmgCoarsening type) {
+    return nameOf(coarseningTable, type);
+}
+const char* toString(AmgInterpolation type) {
+    return nameOf(interpolationTable, type);
+}
+const char* toString(AmgRelaxation type) {
+    return nameOf(relaxationTable, type);
+}
+
+const Keys& linearSolverKeys() {
+    static const Keys keys = [] {
+        Keys k("linearSolver", "A hypre linear solver (one sub-dictionary of system/gfdmSolution)");
+        k.word("solver", "Krylov method, or boomerAMG for AMG cycles alone").required().oneOf(namesOf(solverTable));
+        k.word("preconditioner", "preconditioner of the Krylov method (not used by solver boomerAMG)")
+            .defaultValue("boomerAMG")
+            .oneOf(namesOf(preconditionerTable));
+        // Solver tolerance is itself a source of volume error in the projection (METHOD §4.5).
+        k.scalar("tolerance", "relative residual |b - A x| / |b| to reach")
+            .defaultValue("1e-8")
+            .positive()
+            .max(1, false);
+        k.scalar("absTolerance", "or stop once |b - A x| <= absTolerance (0: off)").defaultValue("0").min(0);
+        k.integer("maxIter", "iterations (or AMG cycles) before the solve counts as failed").defaultValue("300").min(1);
+        k.integer("gmresRestart", "Krylov vectors kept by GMRES before it restarts").defaultValue("30").min(1);
+        k.word("coarsening", "BoomerAMG coarsening").defaultValue("HMIS").oneOf(namesOf(coarseningTable));
+        k.word("interpolation", "BoomerAMG interpolation").defaultValue("extendedI").oneOf(namesOf(interpolationTable));
+        k.word("relaxation", "BoomerAMG smoother")
+            .defaultValue("l1HybridSymmetricGaussSeidel")
+            .oneOf(namesOf(relaxationTable));
+        k.scalar("strongThreshold", "BoomerAMG strength threshold theta")
+            .defaultValue("0.25")
+            .min(0, false)
+            .max(1, false);
+        k.integer("pMaxElements", "largest number of interpolation entries per row (0: no limit)")
+            .defaultValue("4")
+            .min(0);
+        // Performance-notes B6: a stale hierarchy costs at most an iteration or two while points move
+        // by less than ~0.1 h between rebuilds, and the AMG setup is 2-3x the solve.
+        k.integer("reuseSetup", "rebuild the AMG hierarchy on every k-th matrix only (1: always)")
+            .defaultValue("1")
+            .min(1);
+        return k;
+    }();
+    return keys;
+}
+
+LinearSolverSettings readLinearSolverSettings(const Dictionary& dictionary) {
+    const Dictionary d = linearSolverKeys().check(dictionary);
+    LinearSolverSettings s;
+    s.solver = entryOf(solverTable, d.get<std::string>("solver")).value;
+    s.preconditioner = entryOf(preconditionerTable, d.get<std::string>("preconditioner")).value;
+    s.tolerance = d.get<double>("tolerance");
+    s.absTolerance = d.get<double>("absTolerance");
+    s.maxIter = d.get<int>("maxIter");
+    s.gmresRestart = d.get<int>("gmresRestart");
+    s.coarsening = entryOf(coarseningTable, d.get<std::string>("coarsening")).value;
+    s.interpolation = entryOf(interpolationTable, d.get<std::string>("interpolation")).value;
+    s.relaxation = entryOf(relaxationTable, d.get<std::string>("relaxation")).value;
+    s.strongThreshold = d.get<double>("strongThreshold");
+    s.pMaxElements = d.get<int>("pMaxElements");
+    s.reuseSetup = d.get<int>("reuseSetup");
+    return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The hypre side
+
+struct LinearSolver::Hypre {
+    MPI_Comm comm = MPI_COMM_NULL;
+    // The row partition the vectors and the Krylov solver were made for.
+    GlobalIndex globalRows = -1, firstRow = -1;
+    LocalIndex rows = -1;
+    std::unique_ptr<Vector> b, x, r;
+    std::shared_ptr<Matrix> matrix;
+    // The matrix the AMG hierarchy was built from: kept, values included, while the hierarchy is
+    // reused, since the preconditioner applies the hierarchy with it (applyAmg).
+    std::shared_ptr<Matrix> amgMatrix;
+    AmgPreconditioner preconditioner;
+    HYPRE_Solver krylov = nullptr;
+    HYPRE_Solver amg = nullptr;
+    const KrylovFunctions* functions = nullptr;
+
+    // The pattern of `matrix` and, for each of its nonzeros in CsrMatrix order, where hypre keeps it:
+    // slot >= 0 in the diagonal block's data, ~slot in the off-diagonal block's.
+    std::vector<LocalIndex> patternOffsets;
+    std::vector<GlobalIndex> patternColumns;
+    std::vector<HYPRE_Int> slot;
+    // Assembly scratch, kept to avoid reallocating every time step.
+    std::vector<HYPRE_Int> diagSizes, offdSizes, rowSizes, marker;
+    std::vector<HYPRE_BigInt> rowIndices, columns;
+
+    ~Hypre() {
+        destroyKrylov();
+        destroyAmg();
+    }
+    void destroyKrylov() {
+        if (krylov && canFree()) checkQuietly(functions->destroy(krylov), std::string(functions->prefix) + "Destroy");
+        krylov = nullptr;
+    }
+    void destroyAmg() {
+        if (amg && canFree()) checkQuietly(HYPRE_BoomerAMGDestroy(amg), "HYPRE_BoomerAMGDestroy");
+        amg = nullptr;
+        amgMatrix.reset();
+        preconditioner = {};
+    }
+
+    bool samePartition(const CsrMatrix& A) const {
+        return A.globalRows() == globalRows && A.firstRow() == firstRow && A.rows() == rows;
+    }
+    bool samePattern(const CsrMatrix& A) const {
+        if (!matrix || !samePartition(A)) return false;
+        const auto offsets = A.rowOffsets();
+        const auto cols = A.columns();
+        return offsets.size() == patternOffsets.size() && cols.size() == patternColumns.size() &&
+               std::memcmp(offsets.data(), patternOffsets.data(), offsets.size_bytes()) == 0 &&
+               std::memcmp(cols.data(), patternColumns.data(), cols.size_bytes()) == 0;
+    }
+
+    void newPartition(const CsrMatrix& A) {
+        destroyKrylov();
+        destroyAmg();
+        matrix.reset();
+        b.reset(), x.reset(), r.reset();
+        const auto first = static_cast<HYPRE_BigInt>(A.firstRow());
+        const auto last = static_cast<HYPRE_BigInt>(A.firstRow() + A.rows() - 1);
+        b = std::make_unique<Vector>(comm, first, last);
+        x = std::make_unique<Vector>(comm, first, last);
+        r = std::make_unique<Vector>(comm, first, last);
+        globalRows = A.globalRows(), firstRow = A.firstRow(), rows = A.rows();
+    }
+
+    void assemble(const CsrMatrix& A);
+    void mapSlots(const CsrMatrix& A);
+    void updateValues(const CsrMatrix& A);
+    void createAmg(const LinearSolverSettings& s);
+};
+
+void LinearSolver::Hypre::assemble(const CsrMatrix& A) {
+    const auto n = static_cast<std::size_t>(A.rows());
+    const auto offsets = A.rowOffsets();
+    const auto cols = A.columns();
+    const GlobalIndex first = A.firstRow(), end = A.firstRow() + A.rows();
+    diagSizes.assign(n, 0);
+    offdSizes.assign(n, 0);
+    rowSizes.resize(n);
+    rowIndices.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        for (auto k = offsets[i]; k < offsets[i + 1]; ++k) {
+            const GlobalIndex c = cols[static_cast<std::size_t>(k)];
+            if (c < 0 || c >= A.globalRows())
+                throw RuntimeError("LinearSolver: row " + std::to_string(first + GlobalIndex(i)) + " has column " +
+                                   std::to_string(c) + " outside [0, " + std::to_string(A.globalRows()) + ")");
+            ++(c >= first && c < end ? diagSizes[i] : offdSizes[i]);
+        }
+        rowSizes[i] = offsets[i + 1] - offsets[i];
+        rowIndices[i] = static_cast<HYPRE_BigInt>(first + GlobalIndex(i));
+    }
+
+    auto m = std::make_shared<Matrix>(comm, static_cast<HYPRE_BigInt>(first), static_cast<HYPRE_BigInt>(end - 1));
+    // Exact per-row sizes of both blocks let hypre write the rows straight into the final ParCSR
+    // arrays, without its auxiliary row-by-row structure (performance-notes B4, finding 5).
+    checkHypre(HYPRE_IJMatrixSetDiagOffdSizes(m->ij(), diagSizes.data(), offdSizes.data()),
+               "HYPRE_IJMatrixSetDiagOffdSizes");
+    checkHypre(HYPRE_IJMatrixInitialize(m->ij()), "HYPRE_IJMatrixInitialize");
+    const HYPRE_BigInt* hypreColumns = nullptr;
+    if constexpr (std::is_same_v<HYPRE_BigInt, GlobalIndex>) {
+        // Same type (a 64-bit hypre build): hypre reads our columns directly. The cast only names it.
+        hypreColumns = reinterpret_cast<const HYPRE_BigInt*>(cols.data());
+    } else {
+        columns.assign(cols.begin(), cols.end()); // range checked above
+        hypreColumns = columns.data();
+    }
+    if (n > 0)
+        checkHypre(HYPRE_IJMatrixSetValues(m->ij(), static_cast<HYPRE_Int>(n), rowSizes.data(), rowIndices.data(),
+                                           hypreColumns, A.values().data()),
+                   "HYPRE_IJMatrixSetValues");
+    checkHypre(HYPRE_IJMatrixAssemble(m->ij()), "HYPRE_IJMatrixAssemble");
+    m->fetch();
+    matrix = std::move(m);
+    patternOffsets.clear(); // no valid pattern until the slots are mapped
+    mapSlots(A);
+    patternOffsets.assign(offsets.begin(), offsets.end());
+    patternColumns.assign(cols.begin(), cols.end());
+}
+
+// Where hypre put each of our nonzeros (it moves the diagonal first and renumbers off-rank columns),
+// so that a matrix with the same pattern can later be written straight into hypre's arrays. The same
+// pass checks what the solvers rely on: every row has its diagonal and no column twice.
+void LinearSolver::Hypre::mapSlots(const CsrMatrix& A) {
+    auto* par = reinterpret_cast<hypre_ParCSRMatrix*>(matrix->parcsr());
+    const hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(par);
+    const hypre_CSRMatrix* offd = hypre_ParCSRMatrixOffd(par);
+    const HYPRE_Int* di = hypre_CSRMatrixI(diag);
+    const HYPRE_Int* dj = hypre_CSRMatrixJ(diag);
+    const HYPRE_Int* oi = hypre_CSRMatrixI(offd);
+    const HYPRE_Int* oj = hypre_CSRMatrixJ(offd);
+    const HYPRE_BigInt* colMap = hypre_ParCSRMatrixColMapOffd(par);
+    const HYPRE_Int offdColumns = hypre_CSRMatrixNumCols(offd);
+
+    const auto offsets = A.rowOffsets();
+    const auto cols = A.columns();
+    const GlobalIndex first = A.firstRow();
+    const auto rows = static_cast<std::size_t>(A.rows());
+    slot.resize(cols.size());
+    // marker[local column] (diagonal block), then marker[rows + offd column]: the hypre position of
+    // that column in the current row, or -1.
+    marker.assign(rows + static_cast<std::size_t>(offdColumns), -1);
+    auto fail = [&](std::size_t i, const std::string& what) {
+        throw RuntimeError("LinearSolver: row " + std::to_string(first + GlobalIndex(i)) + " " + what);
+    };
+    for (std::size_t i = 0; i < rows; ++i) {
+        const HYPRE_Int hypreLength = (di[i + 1] - di[i]) + (oi ? oi[i + 1] - oi[i] : 0);
+        if (hypreLength != offsets[i + 1] - offsets[i]) fail(i, "has a column twice");
+        for (HYPRE_Int p = di[i]; p < di[i + 1]; ++p)
+            marker[static_cast<std::size_t>(dj[p])] = p;
+        if (oi)
+            for (HYPRE_Int p = oi[i]; p < oi[i + 1]; ++p)
+                marker[rows + static_cast<std::size_t>(oj[p])] = p;
+        bool diagonal = false;
+        for (auto k = static_cast<std::size_t>(offsets[i]); k < static_cast<std::size_t>(offsets[i + 1]); ++k) {
+            const GlobalIndex c = cols[k];
+            std::size_t m = 0;
+            bool inDiag = c >= first && c < first + GlobalIndex(rows);
+            if (inDiag) {
+                m = static_cast<std::size_t>(c - first);
+                diagonal = diagonal || m == i;
+            } else {
+                const HYPRE_BigInt* at = std::lower_bound(colMap, colMap + offdColumns, static_cast<HYPRE_BigInt>(c));
+                if (at == colMap + offdColumns || *at != c) fail(i, "lost column " + std::to_string(c) + " in hypre");
+                m = rows + static_cast<std::size_t>(at - colMap);
+            }
+            if (marker[m] < 0) fail(i, "has column " + std::to_string(c) + " twice");
+            slot[k] = inDiag ? marker[m] : ~marker[m];
+            marker[m] = -1;
+        }
+        if (!diagonal) fail(i, "has no diagonal entry");
+    }
+}
+
+void LinearSolver::Hypre::updateValues(const CsrMatrix& A) {
+    auto* par = reinterpret_cast<hypre_ParCSRMatrix*>(matrix->parcsr());
+    double* diag = hypre_CSRMatrixData(hypre_ParCSRMatrixDiag(par));
+    double* offd = hypre_CSRMatrixData(hypre_ParCSRMatrixOffd(par));
+    const auto values = A.values();
+    const HYPRE_Int* s = slot.data();
+    for (std::size_t k = 0; k < values.size(); ++k)
+        (s[k] >= 0 ? diag[s[k]] : offd[~s[k]]) = values[k];
+}
+
+void LinearSolver::Hypre::createAmg(const LinearSolverSettings& s) {
+    destroyAmg();
+    checkHypre(HYPRE_BoomerAMGCreate(&amg), "HYPRE_BoomerAMGCreate");
+    checkHypre(HYPRE_BoomerAMGSetPrintLevel(amg, 0), "HYPRE_BoomerAMGSetPrintLevel");
+    checkHypre(HYPRE_BoomerAMGSetCoarsenType(amg, static_cast<int>(s.coarsening)), "HYPRE_BoomerAMGSetCoarsenType");
+    checkHypre(HYPRE_BoomerAMGSetInterpType(amg, static_cast<int>(s.interpolation)), "HYPRE_BoomerAMGSetInterpType");
+    checkHypre(HYPRE_BoomerAMGSetRelaxType(amg, static_cast<int>(s.relaxation)), "HYPRE_BoomerAMGSetRelaxType");
+    checkHypre(HYPRE_BoomerAMGSetNumSweeps(amg, 1), "HYPRE_BoomerAMGSetNumSweeps");
+    checkHypre(HYPRE_BoomerAMGSetStrongThreshold(amg, s.strongThreshold), "HYPRE_BoomerAMGSetStrongThreshold");
+    checkHypre(HYPRE_BoomerAMGSetPMaxElmts(amg, s.pMaxElements), "HYPRE_BoomerAMGSetPMaxElmts");
+    // As a preconditioner: exactly one V-cycle per application, no convergence test of its own.
+    const bool alone = s.solver == SolverType::boomerAMG;
+    checkHypre(HYPRE_BoomerAMGSetTol(amg, alone ? s.tolerance : 0.0), "HYPRE_BoomerAMGSetTol");
+    checkHypre(HYPRE_BoomerAMGSetMaxIter(amg, alone ? s.maxIter : 1), "HYPRE_BoomerAMGSetMaxIter");
+}
+
+// ---------------------------------------------------------------------------------------------
+// LinearSolver
+
+LinearSolver::LinearSolver(const Dictionary& settings, const Communicator& comm)
+    : LinearSolver(readLinearSolverSettings(settings), comm) {}
+
+LinearSolver::LinearSolver(const LinearSolverSettings& settings, const Communicator& comm)
+    : settings_(settings), comm_(comm), hypre_(std::make_unique<Hypre>()) {
+    if (!(settings.tolerance > 0) || settings.maxIter < 1 || settings.reuseSetup < 1 || settings.gmresRestart < 1)
+        throw RuntimeError("LinearSolver: tolerance, maxIter, gmresRestart and reuseSetup must be positive");
+    hypre_->comm = MPI_Comm_f2c(comm.fortranHandle());
+    hypre_->functions = solverEntry(settings.solver).krylov;
+}
+
+LinearSolver::~LinearSolver() = default;
+
+std::string LinearSolver::description() const {
+    std::string text = toString(settings_.solver);
+    if (settings_.solver != SolverType::boomerAMG) text += std::string(" + ") + toString(settings_.preconditioner);
+    return text + " (tolerance " + scientific(settings_.tolerance) + ", maxIter " + std::to_string(settings_.maxIter) +
+           ")";
+}
+
+void LinearSolver::setMatrix(const CsrMatrix& A) {
+    Hypre& h = *hypre_;
+    if (!A.complete())
+        throw RuntimeError("LinearSolver::setMatrix: " + std::to_string(A.filledRows()) + " of " +
+                           std::to_string(A.rows()) + " rows filled");
+    if (A.globalRows() < 1) throw RuntimeError("LinearSolver::setMatrix: the matrix has no rows");
+    if (A.globalRows() > std::numeric_limits<HYPRE_BigInt>::max())
+        throw RuntimeError("LinearSolver::setMatrix: " + std::to_string(A.globalRows()) +
+                           " rows exceed this hypre build's index range");
+
+    // Rebuild the hierarchy on the first matrix, on every reuseSetup-th one after, and whenever the
+    // rows changed (a hierarchy of another size cannot precondition this matrix).
+    const bool partitionChanged = !h.samePartition(A);
+    const bool rebuild =
+        settings_.usesAmg() && (!h.amg || partitionChanged || matricesSinceSetup_ >= settings_.reuseSetup);
+
+    auto start = std::chrono::steady_clock::now();
+    if (partitionChanged) h.newPartition(A);
+    // In place, unless the values to be overwritten are still the reused hierarchy's own.
+    if (h.samePattern(A) && (rebuild || h.matrix != h.amgMatrix)) {
+        h.updateValues(A);
+        ++valueUpdates_;
+    } else {
+        h.assemble(A);
+        ++assemblies_;
+    }
+    timings_.assembly = secondsSince(start);
+
+    start = std::chrono::steady_clock::now();
+    HYPRE_ParCSRMatrix parA = h.matrix->parcsr();
+    if (rebuild) {
+        h.createAmg(settings_);
+        checkHypre(HYPRE_BoomerAMGSetup(h.amg, parA, h.b->par(), h.x->par()), "HYPRE_BoomerAMGSetup");
+        h.amgMatrix = h.matrix;
+        h.preconditioner = {h.amg, parA};
+        matricesSinceSetup_ = 0;
+        ++setupsDone_;
+    }
+    if (settings_.usesAmg()) ++matricesSinceSetup_;
+    if (const KrylovFunctions* f = h.functions) {
+        const std::string name = f->prefix;
+        if (!h.krylov) {
+            checkHypre(f->create(h.comm, &h.krylov), (name + "Create").c_str());
+            checkHypre(f->setTol(h.krylov, settings_.tolerance), (name + "SetTol").c_str());
+            checkHypre(f->setAbsoluteTol(h.krylov, settings_.absTolerance), (name + "SetAbsoluteTol").c_str());
+            f->configure(h.krylov, settings_);
+            // The hierarchy is set up above, only when due: the Krylov set-up, which calls the
+            // preconditioner's, gets one that does nothing (performance-notes §6, item 1).
+            switch (settings_.preconditioner) {
+            case PreconditionerType::boomerAMG:
+                checkHypre(f->setPrecond(h.krylov, applyAmg, HYPRE_ParCSRDiagScaleSetup,
+                                         reinterpret_cast<HYPRE_Solver>(&h.preconditioner)),
+                           (name + "SetPrecond").c_str());
+                break;
+            case PreconditionerType::jacobi:
+                // Reads the diagonal of the matrix it is applied with, so it is never stale.
+                checkHypre(f->setPrecond(h.krylov, HYPRE_ParCSRDiagScale, HYPRE_ParCSRDiagScaleSetup, nullptr),
+                           (name + "SetPrecond").c_str());
+                break;
+            case PreconditionerType::none:
+                break;
+            }
+        }
+        checkHypre(f->setup(h.krylov, parA, h.b->par(), h.x->par()), (name + "Setup").c_str());
+    }
+    timings_.setup = secondsSince(start);
+}
+
+SolveResult LinearSolver::trySolve(std::span<const double> b, std::span<double> x) {
+    Hypre& h = *hypre_;
+    if (!h.matrix) throw RuntimeError("LinearSolver::solve: no matrix (call setMatrix first)");
+    const auto n = static_cast<std::size_t>(h.rows);
+    if (b.size() != n || x.size() != n)
+        throw RuntimeError("LinearSolver::solve: b has " + std::to_string(b.size()) + " and x " +
+                           std::to_string(x.size()) + " entries for " + std::to_string(n) + " rows");
+    const auto start = std::chrono::steady_clock::now();
+    std::copy(b.begin(), b.end(), h.b->data());
+    std::copy(x.begin(), x.end(), h.x->data());
+
+    SolveResult result;
+    const double bNorm = norm(*h.b);
+    if (bNorm == 0) {
+        std::fill(x.begin(), x.end(), 0.0);
+        result.converged = true;
+        timings_.solve = secondsSince(start);
+        return result;
+    }
+    HYPRE_ParCSRMatrix parA = h.matrix->parcsr();
+    const KrylovFunctions* f = h.functions;
+    double rNorm = 0;
+    // hypre stops on its own (recursively updated) residual; the true one of the returned x decides.
+    // If they disagree, the solve continues from x with the iterations left, at most twice.
+    for (int attempt = 0; attempt < 3 && result.iterations < settings_.maxIter; ++attempt) {
+        const int budget = settings_.maxIter - result.iterations;
+        HYPRE_Int iterations = 0;
+        if (f) {
+            const std::string name = f->prefix;
+            checkHypre(f->setMaxIter(h.krylov, budget), (name + "SetMaxIter").c_str());
+            checkHypre(f->solve(h.krylov, parA, h.b->par(), h.x->par()), (name + "Solve").c_str());
+            checkHypre(f->numIterations(h.krylov, &iterations), (name + "GetNumIterations").c_str());
+        } else {
+            checkHypre(HYPRE_BoomerAMGSetMaxIter(h.amg, budget), "HYPRE_BoomerAMGSetMaxIter");
+            checkHypre(HYPRE_BoomerAMGSolve(h.amg, parA, h.b->par(), h.x->par()), "HYPRE_BoomerAMGSolve");
+            checkHypre(HYPRE_BoomerAMGGetNumIterations(h.amg, &iterations), "HYPRE_BoomerAMGGetNumIterations");
+        }
+        result.iterations += iterations;
+        checkHypre(HYPRE_ParVectorCopy(h.b->par(), h.r->par()), "HYPRE_ParVectorCopy");
+        checkHypre(HYPRE_ParCSRMatrixMatvec(-1.0, parA, h.x->par(), 1.0, h.r->par()), "HYPRE_ParCSRMatrixMatvec");
+        rNorm = norm(*h.r);
+        result.converged = rNorm <= settings_.tolerance * bNorm || rNorm <= settings_.absTolerance;
+        if (result.converged || iterations == 0) break;
+    }
+    result.finalRelativeResidual = rNorm / bNorm;
+    const double* solution = h.x->data();
+    std::copy(solution, solution + n, x.begin());
+    timings_.solve = secondsSince(start);
+    return result;
+}
+
+} // namespace conflux

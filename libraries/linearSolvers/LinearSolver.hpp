@@ -1,0 +1,127 @@
+// LinearSolver: hypre's Krylov solvers (GMRES, BiCGSTAB, PCG) and BoomerAMG for the distributed sparse
+// systems of the GFDM solver (pressure, viscosity), configured by one sub-dictionary of gfdmSolution.
+//
+// Usage (system/gfdmSolution; every key but `solver` has the default shown):
+//     pressure
+//     {
+//         solver          gmres;          // gmres | bicgstab | pcg | boomerAMG (AMG cycles alone)
+//         preconditioner  boomerAMG;      // boomerAMG | jacobi | none (ignored by solver boomerAMG)
+//         tolerance       1e-8;           // ‖b − A x‖ / ‖b‖ to reach (> 0)
+//         absTolerance    0;              // or ‖b − A x‖ ≤ absTolerance (0: off)
+//         maxIter         300;
+//         gmresRestart    30;
+//         coarsening      HMIS;           // CLJP | RugeStuben | Falgout | PMIS | HMIS
+//         interpolation   extendedI;      // classical | direct | extendedI
+//         relaxation      l1HybridSymmetricGaussSeidel;   // | hybridSymmetricGaussSeidel | jacobi
+//         strongThreshold 0.25;           // AMG strength threshold θ (0.5 is often better in 3D)
+//         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
+//         reuseSetup      1;              // rebuild the AMG hierarchy every k-th setMatrix
+//     }
+//
+//     LinearSolver solver(gfdmSolution.subDict("pressure"));     // checked: InputError with file:line
+//     solver.setMatrix(A);                                       // a CsrMatrix (this rank's rows)
+//     SolveResult r = solver.solve(b, p);                        // p: previous pressure in, new out
+//
+// Notes: the matrix is copied into hypre, so A may be refilled right after setMatrix. When the next
+// matrix has the same rows and columns (only the values changed), its values are written in place into
+// hypre's matrix (no re-assembly); a changed pattern is assembled afresh (preallocated, all rows in one
+// call). With reuseSetup k > 1 the AMG hierarchy is rebuilt only on every k-th setMatrix (and whenever
+// the number or partition of rows changes); in between, the Krylov method preconditions the new matrix
+// with the stale hierarchy applied with the matrix it was built from (kept for that purpose), which
+// costs at most an iteration or two while points move by less than ~0.1 h per rebuild
+// (performance-notes B6). Solver boomerAMG cycles on the new matrix itself, with the stale coarse
+// levels and smoother weights: reuse suits it only for small changes. The convergence test is on the
+// true residual ‖b − A x‖/‖b‖ of the returned x, recomputed after hypre stops. setupsDone() counts AMG
+// hierarchies built (it stays 0 with jacobi or none). Every rank must make the same calls (they are
+// collective). Needs an MpiSession that outlives the solver.
+#pragma once
+
+#include "core/Keys.hpp"
+#include "linearSolvers/Communicator.hpp"
+#include "linearSolvers/SparseSolver.hpp"
+
+#include <memory>
+
+namespace conflux {
+
+enum class SolverType { gmres, bicgstab, pcg, boomerAMG };
+enum class PreconditionerType { boomerAMG, jacobi, none };
+/// The values are hypre's own codes (HYPRE_BoomerAMGSetCoarsenType).
+enum class AmgCoarsening { CLJP = 0, RugeStuben = 3, Falgout = 6, PMIS = 8, HMIS = 10 };
+/// The values are hypre's own codes (HYPRE_BoomerAMGSetInterpType).
+enum class AmgInterpolation { classical = 0, direct = 3, extendedI = 6 };
+/// The values are hypre's own codes (HYPRE_BoomerAMGSetRelaxType).
+enum class AmgRelaxation { jacobi = 0, hybridSymmetricGaussSeidel = 6, l1HybridSymmetricGaussSeidel = 8 };
+
+const char* toString(SolverType type);
+const char* toString(PreconditionerType type);
+const char* toString(AmgCoarsening type);
+const char* toString(AmgInterpolation type);
+const char* toString(AmgRelaxation type);
+
+struct LinearSolverSettings {
+    SolverType solver = SolverType::gmres;
+    PreconditionerType preconditioner = PreconditionerType::boomerAMG;
+    double tolerance = 1e-8;
+    double absTolerance = 0;
+    int maxIter = 300;
+    int gmresRestart = 30;
+    AmgCoarsening coarsening = AmgCoarsening::HMIS;
+    AmgInterpolation interpolation = AmgInterpolation::extendedI;
+    AmgRelaxation relaxation = AmgRelaxation::l1HybridSymmetricGaussSeidel;
+    double strongThreshold = 0.25;
+    int pMaxElements = 4;
+    int reuseSetup = 1;
+
+    /// Whether a BoomerAMG hierarchy is built (as the solver or as its preconditioner).
+    bool usesAmg() const { return solver == SolverType::boomerAMG || preconditioner == PreconditionerType::boomerAMG; }
+};
+
+/// The declared keys of one linear-solver sub-dictionary (for checking and -printDict).
+const Keys& linearSolverKeys();
+/// Check d against linearSolverKeys() (InputError with file:line and keyword) and read it.
+LinearSolverSettings readLinearSolverSettings(const Dictionary& d);
+
+/// Wall time (seconds) of the phases of the last setMatrix and the last solve.
+struct SolverTimings {
+    double assembly = 0; ///< copying A into hypre (fresh assembly or in-place value update)
+    double setup = 0;    ///< the AMG setup (0 when the hierarchy was reused) and the Krylov set-up
+    double solve = 0;    ///< the iterations, including the final true-residual check
+};
+
+class LinearSolver : public SparseSolver {
+public:
+    /// Settings from a dictionary such as `pressure { ... }` (checked, defaults logged).
+    explicit LinearSolver(const Dictionary& settings, const Communicator& comm = Communicator::world());
+    explicit LinearSolver(const LinearSolverSettings& settings, const Communicator& comm = Communicator::world());
+    ~LinearSolver() override;
+    LinearSolver(const LinearSolver&) = delete;
+    LinearSolver& operator=(const LinearSolver&) = delete;
+
+    /// Copy A into hypre and prepare the preconditioner. A must be complete, each row must hold its
+    /// diagonal and no column twice (RuntimeError naming the row otherwise); collective.
+    void setMatrix(const CsrMatrix& A) override;
+    SolveResult trySolve(std::span<const double> b, std::span<double> x) override;
+    std::string description() const override;
+
+    const LinearSolverSettings& settings() const { return settings_; }
+    /// AMG hierarchies built so far (BoomerAMG setups).
+    int setupsDone() const { return setupsDone_; }
+    /// Fresh hypre assemblies (new pattern) and in-place value updates (same pattern) so far.
+    int matrixAssemblies() const { return assemblies_; }
+    int valueUpdates() const { return valueUpdates_; }
+    const SolverTimings& lastTimings() const { return timings_; }
+
+private:
+    struct Hypre; // the hypre objects, kept out of this header
+    LinearSolverSettings settings_;
+    Communicator comm_;
+    std::unique_ptr<Hypre> hypre_;
+    int setupsDone_ = 0;
+    int assemblies_ = 0;
+    int valueUpdates_ = 0;
+    int matricesSinceSetup_ = 0;
+    SolverTimings timings_;
+};
+
+} // namespace conflux

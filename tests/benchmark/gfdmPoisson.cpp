@@ -1,0 +1,143 @@
+// Benchmark: the cost per point of a GFDM pressure solve, phase by phase, against the anchor measured in
+// the same run: hypre on the 5-point (2D) / 7-point (3D) Poisson matrix of about the same size, with the
+// same solver (GMRES + BoomerAMG, ‖b − A x‖/‖b‖ = 1e-8). Problem: −Δu = −f on the unit square / cube
+// cloud of pointCloudGenerate's algorithm, Dirichlet on the top, embedded Neumann elsewhere.
+//   neighbours  k-d tree build and the supports S_i        stencils  every operator of every point
+//   fill        the CsrMatrix rows from the stencils         assemble  LinearSolver::setMatrix (to hypre)
+//   setup       BoomerAMG setup                              solve     GMRES iterations
+// ratio = (setup + solve) per unknown of the GFDM matrix / the same of the anchor.
+//
+//     benchmarkGfdmPoisson            # 2D N ≈ 1e4, 1e5, 1e6; 3D N ≈ 1e4, 1e5, 3e5
+//     benchmarkGfdmPoisson -quick     # the two smallest of each
+// Writes gfdmPoisson.dat (a `#` header, one row per case) in the working directory.
+#include "GridPoisson.hpp"
+#include "cloud/PointGenerator.hpp"
+#include "core/Log.hpp"
+#include "geometry/Primitives.hpp"
+#include "gfdm/Stencils.hpp"
+#include "linearSolvers/LinearSolver.hpp"
+#include "linearSolvers/MpiSession.hpp"
+#include "linearSolvers/StencilAssembly.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+using namespace conflux;
+
+namespace {
+
+double now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string loadAverage() {
+    std::ifstream in("/proc/loadavg");
+    std::string one;
+    in >> one;
+    return one;
+}
+
+struct Anchor {
+    double setup = 0, solve = 0;
+    int iterations = 0;
+};
+
+// Not inlined: GCC 12 reports a false -Wfree-nonheap-object on its vectors when it is.
+[[gnu::noinline]] Anchor anchor(int dim, std::size_t unknowns) {
+    const int n = static_cast<int>(std::lround(std::pow(static_cast<double>(unknowns), 1.0 / dim)));
+    const GlobalIndex N = dim == 2 ? GlobalIndex(n) * n : GlobalIndex(n) * n * n;
+    CsrMatrix A(N);
+    std::vector<LocalIndex> sizes;
+    fillGridPoisson(A, dim, n, sizes);
+    const auto size = static_cast<std::size_t>(N);
+    std::vector<double> b(size);
+    std::vector<double> x(size, 0.0);
+    for (std::size_t i = 0; i < size; ++i)
+        b[i] = 1.0 + 0.5 * std::sin(0.001 * double(i));
+    LinearSolver solver(LinearSolverSettings{});
+    solver.setMatrix(A);
+    const SolveResult r = solver.solve(b, x);
+    return {solver.lastTimings().setup / N, solver.lastTimings().solve / N, r.iterations};
+}
+
+template <int D> void run(double target, std::FILE* dat) {
+    const double packing = D == 2 ? 0.885 : 0.9;
+    PointCloudSpec<D> spec;
+    spec.fluid = std::make_shared<Box<D>>(Vec<D>::Zero(), Vec<D>::Ones());
+    spec.spacing = SpacingField<D>(std::pow(packing / target, 1.0 / D) / spec.spacingRatio);
+    const Cloud<D> cloud = generatePointCloud(spec);
+    const std::size_t n = cloud.size();
+
+    double t = now();
+    NeighbourSearch<D> search(cloud.positions());
+    const NeighbourLists supports = search.supports(cloud.h());
+    const double neighbours = now() - t;
+    t = now();
+    Stencils<D> stencils;
+    stencils.compute(cloud, search, supports);
+    const double stencilTime = now() - t;
+
+    std::vector<Condition> bc(n, Condition::pde());
+    std::vector<double> f(n, 1.0), rhs(n), x(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!isBoundary(cloud.kinds()[i]) && stencils.hasLaplacian(i)) continue;
+        const bool top = cloud.positions()[i][D - 1] > 1 - 1e-9;
+        bc[i] = top || !stencils.hasLaplacian(i) ? Condition::dirichlet(0.0) : Condition::neumann(0.0);
+    }
+    CsrMatrix A(static_cast<GlobalIndex>(n));
+    assembleScalarSystem(stencils, 0.0, -1.0, f, bc, A, rhs); // first fill: allocation
+    t = now();
+    assembleScalarSystem(stencils, 0.0, -1.0, f, bc, A, rhs);
+    const double fill = now() - t;
+    LinearSolver solver(LinearSolverSettings{});
+    solver.setMatrix(A);
+    const SolveResult r = solver.solve(rhs, x);
+    const SolverTimings timings = solver.lastTimings();
+    const Anchor a = anchor(D, n);
+
+    const double k = 1e9 / static_cast<double>(n);
+    const double ratio = (timings.setup + timings.solve) * k / ((a.setup + a.solve) * 1e9);
+    const double nnz = static_cast<double>(A.nonzeros()) / n;
+    std::printf("%2dD %8zu %6.1f %9.0f %9.0f %7.0f %8.0f %8.0f %8.0f %4d | %8.0f %8.0f %4d | %5.2f\n", D, n, nnz,
+                neighbours * k, stencilTime * k, fill * k, timings.assembly * k, timings.setup * k, timings.solve * k,
+                r.iterations, a.setup * 1e9, a.solve * 1e9, a.iterations, ratio);
+    std::fprintf(dat, "%d %zu %.3g %.6g %.6g %.6g %.6g %.6g %.6g %d %.6g %.6g %d %.4g\n", D, n, nnz, neighbours * k,
+                 stencilTime * k, fill * k, timings.assembly * k, timings.setup * k, timings.solve * k, r.iterations,
+                 a.setup * 1e9, a.solve * 1e9, a.iterations, ratio);
+    std::fflush(stdout);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    MpiSession mpi(argc, argv);
+    const bool quick = argc > 1 && std::strcmp(argv[1], "-quick") == 0;
+    Log::setQuiet(true);
+    std::FILE* dat = std::fopen("gfdmPoisson.dat", "w");
+    if (!dat) {
+        std::perror("gfdmPoisson.dat");
+        return 1;
+    }
+    std::fprintf(dat,
+                 "# dimension points nnzPerRow neighboursNs stencilsNs fillNs assembleNs setupNs solveNs iterations "
+                 "anchorSetupNs anchorSolveNs anchorIterations ratio\n");
+    std::printf("GFDM Poisson (mixed Dirichlet / embedded Neumann), ns per point, one core; load %s\n",
+                loadAverage().c_str());
+    std::printf("%3s %8s %6s %9s %9s %7s %8s %8s %8s %4s | %8s %8s %4s | %5s\n", "dim", "N", "nnz/r", "neighbrs",
+                "stencils", "fill", "assemble", "setup", "solve", "its", "anchorSu", "anchorSo", "its", "ratio");
+    const double sizes2[] = {1e4, 1e5, 1e6}, sizes3[] = {1e4, 1e5, 3e5};
+    const int count = quick ? 2 : 3;
+    for (int k = 0; k < count; ++k)
+        run<2>(sizes2[k], dat);
+    for (int k = 0; k < count; ++k)
+        run<3>(sizes3[k], dat);
+    std::fclose(dat);
+    std::printf("anchor: hypre on the 5-/7-point Poisson matrix of the same size, same run; load now %s\n",
+                loadAverage().c_str());
+    return 0;
+}

@@ -1,0 +1,178 @@
+// Neighbour search against brute force: supports, symmetric pairs, arbitrary queries, rebuild (issue:
+// GFDM operators, item 1).
+#include "gfdm/NeighbourSearch.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+using namespace conflux;
+
+namespace {
+
+template <int D> struct RandomCloud {
+    std::vector<Vec<D>> x;
+    std::vector<double> h;
+};
+
+/// n uniform points in the unit square/cube with h uniform in [hMin, hMax].
+template <int D> RandomCloud<D> randomCloud(std::size_t n, double hMin, double hMax, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1), uh(hMin, hMax);
+    RandomCloud<D> c;
+    for (std::size_t i = 0; i < n; ++i) {
+        Vec<D> p;
+        for (int k = 0; k < D; ++k)
+            p[k] = u(rng);
+        c.x.push_back(p);
+        c.h.push_back(uh(rng));
+    }
+    return c;
+}
+
+/// The squared distance summed axis by axis, as any k-d tree computes it.
+template <int D> double distanceSquared(const Vec<D>& a, const Vec<D>& b) {
+    double s = 0;
+    for (int k = 0; k < D; ++k)
+        s += (a[k] - b[k]) * (a[k] - b[k]);
+    return s;
+}
+
+std::vector<std::uint32_t> sorted(std::span<const std::uint32_t> s) {
+    std::vector<std::uint32_t> v(s.begin(), s.end());
+    std::sort(v.begin(), v.end());
+    return v;
+}
+
+template <int D> void expectSupportsMatchBruteForce(const RandomCloud<D>& c, double factor) {
+    NeighbourSearch<D> search(c.x);
+    const NeighbourLists s = search.supports(c.h, factor);
+    ASSERT_EQ(s.size(), c.x.size());
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+        std::vector<std::uint32_t> expected;
+        const double r = factor * c.h[i];
+        for (std::size_t j = 0; j < c.x.size(); ++j)
+            if (distanceSquared<D>(c.x[i], c.x[j]) <= r * r) expected.push_back(static_cast<std::uint32_t>(j));
+        ASSERT_EQ(sorted(s[i]), expected) << "point " << i;
+        total += expected.size();
+    }
+    EXPECT_EQ(s.entries(), total);
+    EXPECT_GT(static_cast<double>(total) / static_cast<double>(c.x.size()), 10.0); // a meaningful test
+}
+
+template <int D> void expectPairsMatchBruteForce(const RandomCloud<D>& c) {
+    NeighbourSearch<D> search(c.x);
+    const NeighbourLists p = search.pairs(c.h);
+    ASSERT_EQ(p.size(), c.x.size());
+    std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+        std::vector<std::uint32_t> expected;
+        for (std::size_t j = 0; j < c.x.size(); ++j)
+            if (j != i && distanceSquared<D>(c.x[i], c.x[j]) <= 0.5 * (c.h[i] * c.h[i] + c.h[j] * c.h[j]))
+                expected.push_back(static_cast<std::uint32_t>(j));
+        ASSERT_EQ(sorted(p[i]), expected) << "point " << i;
+        for (std::uint32_t j : p[i])
+            listed.insert({static_cast<std::uint32_t>(i), j});
+    }
+    for (const auto& [i, j] : listed)
+        EXPECT_TRUE(listed.count({j, i})) << i << " " << j;
+}
+
+} // namespace
+
+TEST(NeighbourSearch, SupportsMatchBruteForceIn2DWithVariableH) {
+    expectSupportsMatchBruteForce(randomCloud<2>(2000, 0.03, 0.08, 1), 1.0);
+}
+
+TEST(NeighbourSearch, SupportsMatchBruteForceIn3DWithVariableH) {
+    expectSupportsMatchBruteForce(randomCloud<3>(2500, 0.1, 0.2, 2), 1.0);
+}
+
+TEST(NeighbourSearch, WidenedSupportsMatchBruteForce) {
+    expectSupportsMatchBruteForce(randomCloud<2>(1500, 0.03, 0.08, 3), 1.25);
+    expectSupportsMatchBruteForce(randomCloud<3>(1500, 0.1, 0.2, 4), 1.25);
+}
+
+TEST(NeighbourSearch, LargeCloudsFilledInParallelMatchBruteForce) {
+    // Above the threshold where the lists are filled by several threads and spliced.
+    expectSupportsMatchBruteForce(randomCloud<2>(9000, 0.01, 0.03, 5), 1.0);
+}
+
+TEST(NeighbourSearch, SymmetricPairsMatchBruteForceAndAreSymmetricIn2D) {
+    expectPairsMatchBruteForce(randomCloud<2>(2000, 0.02, 0.1, 6));
+}
+
+TEST(NeighbourSearch, SymmetricPairsMatchBruteForceAndAreSymmetricIn3D) {
+    expectPairsMatchBruteForce(randomCloud<3>(2500, 0.08, 0.25, 7));
+}
+
+TEST(NeighbourSearch, WithinFindsExactlyThePointsInsideThePlainRadius) {
+    const auto c = randomCloud<3>(3000, 0.1, 0.1, 8);
+    NeighbourSearch<3> search(c.x);
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> u(-0.1, 1.1), ur(0.01, 0.3);
+    std::vector<std::uint32_t> found;
+    for (int q = 0; q < 200; ++q) {
+        const Vec<3> x(u(rng), u(rng), u(rng));
+        const double r = ur(rng);
+        search.within(x, r, found);
+        std::vector<std::uint32_t> expected;
+        for (std::size_t j = 0; j < c.x.size(); ++j)
+            if (distanceSquared<3>(x, c.x[j]) <= r * r) expected.push_back(static_cast<std::uint32_t>(j));
+        ASSERT_EQ(sorted(found), expected);
+    }
+}
+
+TEST(NeighbourSearch, CountsAPointExactlyAtTheRadiusAsInside) {
+    const std::vector<Vec<2>> x{Vec<2>(0, 0), Vec<2>(0.5, 0), Vec<2>(0, 0.25), Vec<2>(0.75, 0)};
+    NeighbourSearch<2> search(x);
+    std::vector<std::uint32_t> found;
+    search.within(Vec<2>(0, 0), 0.5, found);
+    EXPECT_EQ(sorted(found), (std::vector<std::uint32_t>{0, 1, 2}));
+}
+
+TEST(NeighbourSearch, RebuildFollowsMovedAddedAndRemovedPoints) {
+    auto c = randomCloud<2>(1500, 0.04, 0.06, 10);
+    NeighbourSearch<2> search(c.x);
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> jitter(0, 0.01);
+    for (auto& p : c.x)
+        p += Vec<2>(jitter(rng), jitter(rng));
+    c.x.resize(1200); // remove some points...
+    c.h.resize(1200);
+    const auto more = randomCloud<2>(400, 0.04, 0.06, 12); // ...and add others
+    c.x.insert(c.x.end(), more.x.begin(), more.x.end());
+    c.h.insert(c.h.end(), more.h.begin(), more.h.end());
+    EXPECT_EQ(search.size(), 1500u); // the old snapshot until rebuilt
+    search.rebuild();
+    EXPECT_EQ(search.size(), c.x.size());
+    expectSupportsMatchBruteForce(c, 1.0);
+    const NeighbourLists s = search.supports(c.h);
+    for (std::size_t i = 0; i < c.x.size(); ++i)
+        for (std::uint32_t j : s[i])
+            ASSERT_LE(distanceSquared<2>(c.x[i], c.x[j]), c.h[i] * c.h[i]);
+}
+
+TEST(NeighbourSearch, EmptyCloudGivesEmptyLists) {
+    const std::vector<Vec<2>> x;
+    NeighbourSearch<2> search(x);
+    std::vector<std::uint32_t> found{7};
+    search.within(Vec<2>(0, 0), 1, found);
+    EXPECT_TRUE(found.empty());
+    const NeighbourLists s = search.supports({});
+    EXPECT_EQ(s.size(), 0u);
+    EXPECT_EQ(s.entries(), 0u);
+}
+
+TEST(NeighbourSearch, ReusedListsGiveTheSameResult) {
+    const auto c = randomCloud<2>(5000, 0.02, 0.03, 13);
+    NeighbourSearch<2> search(c.x);
+    NeighbourLists reused = search.supports(c.h, 2.0); // larger lists first
+    search.supports(c.h, reused);
+    const NeighbourLists fresh = search.supports(c.h);
+    EXPECT_EQ(reused.offsets, fresh.offsets);
+    EXPECT_EQ(reused.indices, fresh.indices);
+}

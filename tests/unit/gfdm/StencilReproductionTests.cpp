@@ -1,0 +1,202 @@
+// Every stored operator reproduces every quadratic (METHOD.md §3.1, verification ladder step 1), at
+// interior and boundary points, in 2D and 3D, also on widened supports (issue: GFDM operators, item 2).
+#include "GfdmTestSupport.hpp"
+
+#include "gfdm/Stencils.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+using namespace conflux;
+using namespace conflux::test;
+
+namespace {
+
+// Measured maxima (relative to the scale round-off acts on, see relativeError): 1e-15 at interior and
+// 2e-14 at boundary points, 2D and 3D, widened or not; the issue's bound keeps a margin of 10^4.
+constexpr double tolerance = 1e-10;
+
+struct Worst {
+    double interior = 0, boundary = 0, neumann = 0;
+};
+
+/// Max relative error of every operator at every point with a Laplacian, for every quadratic.
+template <int D> Worst reproductionErrors(const Cloud<D>& cloud, const Stencils<D>& stencils) {
+    Worst worst;
+    const auto& x = cloud.positions();
+    for (const Quadratic<D>& q : quadratics<D>()) {
+        const std::vector<double> phi = q.sample(x);
+        for (std::size_t i = 0; i < cloud.size(); ++i) {
+            if (!stencils.hasLaplacian(i)) continue;
+            const auto cols = stencils.columns(i);
+            const Vec<D> g = q.gradient(x[i]);
+            double e = relativeError(stencils.coefficients(Operator::laplacian, i), cols, phi, q.laplacian());
+            for (int a = 0; a < D; ++a)
+                e = std::max(e, relativeError(stencils.coefficients(derivative(a), i), cols, phi, g[a]));
+            if (!stencils.hasBoundaryStencils(i)) {
+                worst.interior = std::max(worst.interior, e);
+                continue;
+            }
+            const Vec<D> n = stencils.normal(i);
+            e = std::max(e, relativeError(stencils.coefficients(Operator::normalDerivative, i), cols, phi, n.dot(g)));
+            worst.boundary = std::max(worst.boundary, e);
+            // Embedded Neumann: Σ L^N φ + c_N ∂nφ = Δφ given the exact Neumann datum.
+            const double cN = stencils.neumannCoefficient(i);
+            worst.neumann =
+                std::max(worst.neumann, relativeError(stencils.coefficients(Operator::neumannLaplacian, i), cols, phi,
+                                                      q.laplacian(), cN * n.dot(g), cN * n.dot(g)));
+        }
+    }
+    return worst;
+}
+
+template <int D> void expectReproduction(const Cloud<D>& cloud, const Stencils<D>& stencils, const char* what) {
+    const Worst w = reproductionErrors(cloud, stencils);
+    std::printf("[ measured ] %s: max relative error interior %.2e, boundary %.2e, embedded Neumann %.2e "
+                "(%zu points, %zu widened, %zu QR)\n",
+                what, w.interior, w.boundary, w.neumann, cloud.size(), stencils.report().widened, stencils.report().qr);
+    EXPECT_LE(w.interior, tolerance);
+    EXPECT_LE(w.boundary, tolerance);
+    EXPECT_LE(w.neumann, tolerance);
+}
+
+template <int D> std::size_t boundaryStencilCount(const Stencils<D>& s) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        n += s.hasBoundaryStencils(i) && s.hasLaplacian(i);
+    return n;
+}
+
+class StencilReproduction : public ::testing::Test {
+protected:
+    void SetUp() override { Log::setQuiet(true); }
+    void TearDown() override { Log::setQuiet(false); }
+};
+
+} // namespace
+
+TEST_F(StencilReproduction, ReproducesQuadraticsAtInteriorAndWallPointsIn2D) {
+    const Cloud<2> cloud = unitBoxCloud<2>(0.05, true);
+    NeighbourSearch<2> search(cloud.positions());
+    Stencils<2> stencils;
+    stencils.compute(cloud, search);
+    ASSERT_EQ(stencils.size(), cloud.size());
+    EXPECT_GT(boundaryStencilCount(stencils), 100u);
+    EXPECT_EQ(stencils.report().isolated + stencils.report().linear, 0u);
+    expectReproduction(cloud, stencils, "2D unit square with walls, h = 0.05");
+}
+
+TEST_F(StencilReproduction, ReproducesQuadraticsAtFreeSurfacePointsIn2D) {
+    const Cloud<2> cloud = unitBoxCloud<2>(0.05, false, 4);
+    NeighbourSearch<2> search(cloud.positions());
+    Stencils<2> stencils;
+    stencils.compute(cloud, search);
+    EXPECT_GT(boundaryStencilCount(stencils), 100u);
+    expectReproduction(cloud, stencils, "2D unit square, free surface, h = 0.05");
+}
+
+TEST_F(StencilReproduction, ReproducesQuadraticsAtInteriorAndWallPointsIn3D) {
+    const Cloud<3> cloud = unitBoxCloud<3>(0.25, true);
+    NeighbourSearch<3> search(cloud.positions());
+    Stencils<3> stencils;
+    stencils.compute(cloud, search);
+    EXPECT_GT(boundaryStencilCount(stencils), 300u);
+    EXPECT_EQ(stencils.report().isolated + stencils.report().linear, 0u);
+    expectReproduction(cloud, stencils, "3D unit cube with walls, h = 0.25");
+}
+
+/// Points whose own h holds too few neighbours (h_i = 0.4 h: about 4 of them in 2D and 3D) take the
+/// widened radius; widenFactor 2 makes that 0.8 h, where the quadratic stencil exists.
+template <int D> void expectReproductionOnWidenedSupports(double h, const char* what) {
+    Cloud<D> cloud = unitBoxCloud<D>(h, true, 5);
+    std::size_t shrunk = 0;
+    for (std::size_t i = 0; i < cloud.size(); i += 7, ++shrunk)
+        cloud.h()[i] *= 0.4;
+    NeighbourSearch<D> search(cloud.positions());
+    StencilSettings settings;
+    settings.widenFactor = 2;
+    Stencils<D> stencils(settings);
+    stencils.compute(cloud, search);
+    std::size_t widened = 0;
+    for (std::size_t i = 0; i < cloud.size(); i += 7)
+        widened += stencils.status(i) == StencilStatus::widened;
+    EXPECT_GT(widened, shrunk * 9 / 10);
+    EXPECT_EQ(stencils.report().widened, widened);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (stencils.status(i) != StencilStatus::widened) continue;
+        for (std::uint32_t j : stencils.columns(i))
+            ASSERT_LE((cloud.positions()[j] - cloud.positions()[i]).norm(), 2 * cloud.h()[i] * (1 + 1e-12));
+        ASSERT_GE(stencils.columns(i).size(), static_cast<std::size_t>(D == 2 ? 6 : 10));
+    }
+    expectReproduction(cloud, stencils, what);
+}
+
+TEST_F(StencilReproduction, ReproducesQuadraticsOnWidenedSupportsIn2D) {
+    expectReproductionOnWidenedSupports<2>(0.05, "2D, every 7th point widened");
+}
+
+TEST_F(StencilReproduction, ReproducesQuadraticsOnWidenedSupportsIn3D) {
+    expectReproductionOnWidenedSupports<3>(0.25, "3D, every 7th point widened");
+}
+
+TEST_F(StencilReproduction, SweepsDifferentiateQuadraticFieldsExactly) {
+    const Cloud<3> cloud = unitBoxCloud<3>(0.3, false);
+    NeighbourSearch<3> search(cloud.positions());
+    Stencils<3> stencils;
+    stencils.compute(cloud, search);
+    const auto q = quadratics<3>(3, 11);
+    const auto& x = cloud.positions();
+    std::vector<Vec<3>> u(cloud.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+        u[i] = Vec<3>(q[10].value(x[i]), q[11].value(x[i]), q[12].value(x[i]));
+    const std::vector<double> phi = q[10].sample(x);
+    const auto gradPhi = stencils.gradient(phi);
+    const auto dy = stencils.apply(Operator::dy, phi);
+    const auto lapPhi = stencils.laplacian(phi);
+    const auto gradU = stencils.gradient(u);
+    const auto divU = stencils.divergence(u);
+    const auto lapU = stencils.laplacian(u);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        Eigen::Matrix3d exact;
+        for (int a = 0; a < 3; ++a)
+            exact.row(a) = q[static_cast<std::size_t>(10 + a)].gradient(x[i]).transpose();
+        ASSERT_LE((gradPhi[i] - exact.row(0).transpose()).norm(), 1e-11);
+        ASSERT_NEAR(dy[i], gradPhi[i][1], 1e-13);
+        ASSERT_NEAR(lapPhi[i], q[10].laplacian(), 1e-10);
+        ASSERT_LE((gradU[i] - exact).norm(), 1e-11);
+        ASSERT_NEAR(divU[i], exact.trace(), 1e-11);
+        ASSERT_LE((lapU[i] - Vec<3>(q[10].laplacian(), q[11].laplacian(), q[12].laplacian())).norm(), 1e-10);
+    }
+    std::vector<double> out(cloud.size());
+    stencils.apply(Operator::dz, phi, out);
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+        ASSERT_NEAR(out[i], gradPhi[i][2], 1e-13);
+}
+
+TEST_F(StencilReproduction, RejectsASearchOverOtherPositionsOrAStaleOne) {
+    Cloud<2> cloud = unitBoxCloud<2>(0.2, false);
+    const std::vector<Vec<2>> copy = cloud.positions();
+    NeighbourSearch<2> other(copy);
+    Stencils<2> stencils;
+    EXPECT_THROW(stencils.compute(cloud, other), std::invalid_argument);
+    NeighbourSearch<2> search(cloud.positions());
+    cloud.add(Vec<2>(0.5, 0.5), PointKind::interior, Vec<2>::Zero(), 0.2);
+    EXPECT_THROW(stencils.compute(cloud, search), std::invalid_argument);
+    search.rebuild();
+    EXPECT_NO_THROW(stencils.compute(cloud, search));
+    std::vector<double> wrongSize(3);
+    EXPECT_THROW(stencils.apply(Operator::dx, wrongSize), std::invalid_argument);
+    EXPECT_THROW(stencils.apply(Operator::dz, std::vector<double>(cloud.size())), std::invalid_argument);
+}
+
+TEST_F(StencilReproduction, PutsEachPointFirstInItsSupport) {
+    const Cloud<2> cloud = unitBoxCloud<2>(0.1, true);
+    NeighbourSearch<2> search(cloud.positions());
+    Stencils<2> stencils;
+    stencils.compute(cloud, search);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        ASSERT_EQ(stencils.columns(i)[0], i);
+        ASSERT_EQ(stencils.coefficients(Operator::laplacian, i).size(), stencils.columns(i).size());
+    }
+}

@@ -1,0 +1,40 @@
+#include "linearSolvers/Communicator.hpp"
+#include "linearSolvers/MpiSession.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace conflux;
+
+// The test binary runs as one process (no mpirun): the serial case is one rank.
+TEST(Communicator, SerialRunIsOneRankWhoseReductionsAreIdentities) {
+    const Communicator world = Communicator::world();
+    EXPECT_EQ(world.rank(), 0);
+    EXPECT_EQ(world.size(), 1);
+    EXPECT_DOUBLE_EQ(world.sum(2.5), 2.5);
+    EXPECT_DOUBLE_EQ(world.min(-1.5), -1.5);
+    EXPECT_DOUBLE_EQ(world.max(3.25), 3.25);
+    EXPECT_EQ(world.sum(7), 7);
+    EXPECT_EQ(world.min(-7), -7);
+    EXPECT_EQ(world.max(9), 9);
+    EXPECT_EQ(world.sum(std::int64_t(1) << 40), std::int64_t(1) << 40);
+    EXPECT_EQ(world.exclusiveSum(std::int64_t(42)), 0);
+    EXPECT_NO_THROW(world.barrier());
+}
+
+TEST(Communicator, RoundTripsThroughItsFortranHandle) {
+    const Communicator world = Communicator::world();
+    const Communicator same = Communicator::fromFortranHandle(world.fortranHandle());
+    EXPECT_EQ(same.size(), world.size());
+    EXPECT_EQ(same.sum(1), world.size());
+}
+
+TEST(MpiSession, NestedSessionOwnsNothingAndLeavesMpiRunning) {
+    {
+        MpiSession nested;
+        EXPECT_FALSE(nested.ownsMpi());
+        EXPECT_FALSE(nested.ownsHypre());
+        EXPECT_EQ(nested.world().size(), 1);
+    }
+    EXPECT_TRUE(MpiSession::mpiActive());
+    EXPECT_EQ(Communicator::world().sum(1), 1);
+}
