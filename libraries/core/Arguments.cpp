@@ -18,14 +18,6 @@ namespace {
 
 const SourceLocation commandLine{"command line", 0};
 
-std::string words(const std::vector<std::string>& list) {
-    std::string out;
-    for (const std::string& w : list) {
-        if (!out.empty()) out += ' ';
-        out += w;
-    }
-    return out;
-}
 
 // Boost names options "--case"; we write them as the user does, "-case".
 std::string dashed(std::string name) {
@@ -70,7 +62,7 @@ std::string Arguments::help() const {
         if (std::find(printables.begin(), printables.end(), t->family()) == printables.end())
             printables.push_back(t->family());
     std::string printDoc = "print the annotated default dictionary NAME and exit";
-    if (!printables.empty()) printDoc += " (NAME: " + words(printables) + ", or a type name)";
+    if (!printables.empty()) printDoc += " (NAME: " + joinWords(printables) + ", or a type name)";
     all.push_back({"printDict", "NAME", printDoc, false});
     all.push_back({"help", "", "print this help and exit", true});
     all.push_back({"version", "", "print the version and exit", true});
@@ -175,7 +167,7 @@ bool Arguments::parse(int argc, const char* const* argv) {
         std::sort(names.begin(), names.end());
         names.erase(std::unique(names.begin(), names.end()), names.end());
         const std::string suggestion = nearest(name, names);
-        throw InputError(commandLine, "-printDict", "a printable name, one of: " + words(names),
+        throw InputError(commandLine, "-printDict", "a printable name, one of: " + joinWords(names),
                          "'" + name + "'" + (suggestion.empty() ? "" : "; did you mean '" + suggestion + "'?"));
     }
     return true;

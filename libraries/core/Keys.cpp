@@ -23,14 +23,6 @@ std::string number(double x) {
     return os.str();
 }
 
-std::string words(const std::vector<std::string>& list, const std::string& separator = " ") {
-    std::string out;
-    for (const std::string& w : list) {
-        if (!out.empty()) out += separator;
-        out += w;
-    }
-    return out;
-}
 
 std::string got(const Entry& e) {
     std::string out;
@@ -163,7 +155,7 @@ std::string KeySpec::expected() const {
     } else if (max_) {
         range = (maxInclusive_ ? " <= " : " < ") + number(*max_);
     }
-    const std::string choices = oneOf_.empty() ? "" : "one of: " + words(oneOf_);
+    const std::string choices = oneOf_.empty() ? "" : "one of: " + joinWords(oneOf_);
     const std::string components = size_ > 0      ? " of " + std::to_string(size_) + " components"
                                    : dimensioned_ ? " of 2 or 3 components (the space dimension)"
                                                   : "";
@@ -277,7 +269,7 @@ Dictionary Keys::check(const Dictionary& d, const CheckContext& context) const {
         if (find(key)) continue;
         const std::string suggestion = nearest(key, declared);
         const std::string hint =
-            suggestion.empty() ? "; valid keywords are: " + words(declared) : "; did you mean '" + suggestion + "'?";
+            suggestion.empty() ? "; valid keywords are: " + joinWords(declared) : "; did you mean '" + suggestion + "'?";
         throw InputError(d.whereOf(key), key, "a keyword of " + d.name(), "unknown keyword '" + key + "'" + hint);
     }
 
@@ -408,13 +400,13 @@ std::string Keys::annotated(int indent) const {
         // "the doc (required; the type)": what the key means first, then what it takes.
         std::string hint;
         if (s.table_) {
-            hint = ", one of: " + words(s.table_->typeNames()) + "; run -printDict " + s.table_->family() +
+            hint = ", one of: " + joinWords(s.table_->typeNames()) + "; run -printDict " + s.table_->family() +
                    " or -printDict TYPE for their keys";
         }
         const std::string status = s.required_ ? "required; " : s.default_ ? "default; " : "optional; ";
         const std::string comment = (s.doc_.empty() ? std::string() : s.doc_ + " ") + "(" + status + noun + hint + ")";
 
-        const std::string choices = "<one of: " + words(s.oneOf_) + ">";
+        const std::string choices = "<one of: " + joinWords(s.oneOf_) + ">";
         const std::string xyz = s.size_ == 1     ? "(<x>)"
                                 : s.size_ == 2   ? "(<x> <y>)"
                                 : s.size_ == 3   ? "(<x> <y> <z>)"
@@ -450,10 +442,10 @@ std::string Keys::annotated(int indent) const {
             placeholder = "(" + xyz + " ...)";
             break;
         case ValueType::dictionary:
-            placeholder = s.table_ ? "{ type <one of: " + words(s.table_->typeNames()) + ">; }" : "{ }";
+            placeholder = s.table_ ? "{ type <one of: " + joinWords(s.table_->typeNames()) + ">; }" : "{ }";
             break;
         case ValueType::dictionaryList:
-            placeholder = s.table_ ? "( { type <one of: " + words(s.table_->typeNames()) + ">; } )" : "( )";
+            placeholder = s.table_ ? "( { type <one of: " + joinWords(s.table_->typeNames()) + ">; } )" : "( )";
             break;
         }
 
@@ -518,6 +510,15 @@ std::string nearest(const std::string& word, const std::vector<std::string>& can
         }
     }
     return best;
+}
+
+std::string joinWords(const std::vector<std::string>& list, const std::string& separator) {
+    std::string out;
+    for (const std::string& w : list) {
+        if (!out.empty()) out += separator;
+        out += w;
+    }
+    return out;
 }
 
 } // namespace conflux

@@ -153,6 +153,8 @@ private:
 
 /// Edit distance used to suggest the nearest valid name ("did you mean 'spacingRatio'?").
 std::size_t editDistance(const std::string& a, const std::string& b);
+/// "a b c": the words joined by the separator (for messages listing valid names).
+std::string joinWords(const std::vector<std::string>& words, const std::string& separator = " ");
 /// The nearest candidate to `word`, or "" when none is reasonably close.
 std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
 

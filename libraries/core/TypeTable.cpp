@@ -6,14 +6,6 @@
 namespace conflux {
 
 namespace {
-std::string words(const std::vector<std::string>& list) {
-    std::string out;
-    for (const std::string& w : list) {
-        if (!out.empty()) out += ' ';
-        out += w;
-    }
-    return out;
-}
 
 std::string withArticle(const std::string& noun) {
     const bool vowel = !noun.empty() && std::string("aeiou").find(noun.front()) != std::string::npos;
@@ -41,7 +33,7 @@ const Keys& TypeTable::keysOf(const std::string& type, const SourceLocation& whe
     for (const auto& t : types_)
         if (t.first == type) return t.second;
     const std::string suggestion = nearest(type, typeNames());
-    throw InputError(where, "type", withArticle(family_ + " type, one of: " + words(typeNames())),
+    throw InputError(where, "type", withArticle(family_ + " type, one of: " + joinWords(typeNames())),
                      "unknown type '" + type + "'" +
                          (suggestion.empty() ? "" : "; did you mean '" + suggestion + "'?"));
 }
@@ -55,7 +47,7 @@ std::vector<std::string> TypeTable::typeNames() const {
 }
 
 Dictionary TypeTable::check(const Dictionary& d, const CheckContext& context) const {
-    const std::string expected = withArticle(family_ + " type, one of: " + words(typeNames()));
+    const std::string expected = withArticle(family_ + " type, one of: " + joinWords(typeNames()));
     if (!d.has("type")) throw InputError(d.where(), "type", expected + " (required; not found in " + d.name() + ")");
     const Entry& typeEntry = d.entry("type");
     if (typeEntry.tokens.size() != 1 || typeEntry.tokens.front().kind != Token::Kind::word) {
@@ -81,7 +73,7 @@ Dictionary TypeTable::check(const Dictionary& d, const CheckContext& context) co
 
 std::string TypeTable::annotated() const {
     std::string out = "// " + family_ + ": " + doc_ + "\n";
-    out += "// Chosen by `type`; one of: " + words(typeNames()) + ". Each type's keys follow.\n";
+    out += "// Chosen by `type`; one of: " + joinWords(typeNames()) + ". Each type's keys follow.\n";
     for (const std::string& type : typeNames()) {
         const Keys& keys = keysOf(type, {});
         // Keys::annotated opens with its "// name: doc" line; `type` goes right after it.

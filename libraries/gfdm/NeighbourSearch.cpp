@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #ifdef _OPENMP
@@ -49,6 +50,12 @@ template <class Accept> struct AppendResult {
 
 double justAbove(double radiusSquared) {
     return std::nextafter(radiusSquared, std::numeric_limits<double>::infinity());
+}
+
+void checkSizes(std::size_t hSize, std::size_t treeSize) {
+    if (hSize != treeSize)
+        throw std::invalid_argument("NeighbourSearch: " + std::to_string(hSize) + " smoothing lengths for a tree of " +
+                                    std::to_string(treeSize) + " points (rebuild the search after points change)");
 }
 
 // Below this many points the thread start-up costs more than the queries.
@@ -160,7 +167,7 @@ void NeighbourSearch<D>::within(const Vec<D>& x, double radius, std::vector<std:
 
 template <int D>
 void NeighbourSearch<D>::supports(const std::vector<double>& h, NeighbourLists& out, double factor) const {
-    CONFLUX_ASSERT(h.size() == size());
+    checkSizes(h.size(), size());
     impl_->fill(out, [&](std::size_t i, std::vector<std::uint32_t>& list) {
         const double r = factor * h[i];
         impl_->query(positions_[i], r * r, list, [](double, std::uint32_t) { return true; });
@@ -174,7 +181,7 @@ template <int D> NeighbourLists NeighbourSearch<D>::supports(const std::vector<d
 }
 
 template <int D> void NeighbourSearch<D>::pairs(const std::vector<double>& h, NeighbourLists& out) const {
-    CONFLUX_ASSERT(h.size() == size());
+    checkSizes(h.size(), size());
     const double hMax = h.empty() ? 0.0 : *std::max_element(h.begin(), h.end());
     impl_->fill(out, [&](std::size_t i, std::vector<std::uint32_t>& list) {
         const double hi2 = h[i] * h[i];

@@ -66,13 +66,13 @@ public:
     /// Replace `out` by the indices of all points with |x_j - x| <= radius, unsorted.
     void within(const Vec<D>& x, double radius, std::vector<std::uint32_t>& out) const;
 
-    /// S_i = {j : |x_j - x_i| <= factor h_i} for every point (i itself included); h.size() == size().
-    /// Reuses the capacity of `out`.
+    /// S_i = {j : |x_j - x_i| <= factor h_i} for every point (i itself included). Reuses the capacity
+    /// of `out`. std::invalid_argument unless h.size() == size() (a stale tree).
     void supports(const std::vector<double>& h, NeighbourLists& out, double factor = 1.0) const;
     NeighbourLists supports(const std::vector<double>& h, double factor = 1.0) const;
 
     /// P_i = {j != i : |x_j - x_i|² <= (h_i² + h_j²)/2}: the symmetric pairs for exchanges between
-    /// points (mass transfer); i itself is not listed. Reuses the capacity of `out`.
+    /// points (mass transfer); i itself is not listed. Reuses the capacity of `out`; h as for supports().
     void pairs(const std::vector<double>& h, NeighbourLists& out) const;
     NeighbourLists pairs(const std::vector<double>& h) const;
 

@@ -288,9 +288,9 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
     }
     if (report_.linear + report_.isolated > 0) {
         std::ostringstream message;
-        message << "gfdm: " << report_.linear << " points with linear (gradient-only) stencils and " << report_.isolated
-                << " isolated points without stencils, of " << n << " (no quadratic stencil within "
-                << settings_.widenFactor << " h)";
+        message << "gfdm: of " << n << " points, " << report_.linear << " have linear (gradient-only) stencils and "
+                << report_.isolated << " are isolated (no stencil): no quadratic stencil within "
+                << settings_.widenFactor << " h";
         Log::warning(message.str());
     }
 }

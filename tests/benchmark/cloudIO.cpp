@@ -4,6 +4,7 @@
 //
 //     benchmarkCloudIO            # 1e5 and 1e6 points
 #include "cloud/CloudIO.hpp"
+#include "BenchmarkSupport.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -15,30 +16,36 @@
 #include <unistd.h>
 
 using namespace conflux;
+using conflux::benchmark::loadAverage;
+using conflux::benchmark::now;
 namespace fs = std::filesystem;
 
-namespace {
-
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-
-} // namespace
+namespace {} // namespace
 
 int main() {
     const fs::path dir = fs::temp_directory_path() / ("confluxCloudIO." + std::to_string(::getpid()));
     fs::create_directories(dir);
     std::FILE* dat = std::fopen("cloudIO.dat", "w");
-    if (!dat) { std::perror("cloudIO.dat"); return 1; }
-    std::fprintf(dat, "# points writeNsPerPoint readNsPerPoint baselineWriteNsPerPoint baselineReadNsPerPoint bytesPerPoint\n");
-    std::printf("cloud.vtp I/O, 3D, fields volume + velocity\n%10s %12s %12s %14s %14s %10s\n", "points", "write ns/pt",
-                "read ns/pt", "base wr ns/pt", "base rd ns/pt", "bytes/pt");
+    if (!dat) {
+        std::perror("cloudIO.dat");
+        return 1;
+    }
+    std::fprintf(
+        dat, "# points writeNsPerPoint readNsPerPoint baselineWriteNsPerPoint baselineReadNsPerPoint bytesPerPoint\n");
+    std::printf("cloud.vtp I/O, 3D, fields volume + velocity; load %s\n%10s %12s %12s %14s %14s %10s\n",
+                loadAverage().c_str(), "points", "write ns/pt", "read ns/pt", "base wr ns/pt", "base rd ns/pt",
+                "bytes/pt");
     for (std::size_t n : {std::size_t(100000), std::size_t(1000000)}) {
         Cloud<3> c;
         c.reserve(n);
         std::mt19937_64 rng(1);
         std::uniform_real_distribution<double> u(0, 1);
-        for (std::size_t i = 0; i < n; ++i) c.add(Vec<3>(u(rng), u(rng), u(rng)), PointKind::interior, Vec<3>::Zero(), 0.01);
-        for (double& v : c.scalarField("volume")) v = u(rng);
-        for (auto& v : c.vectorField("velocity")) v = Vec<3>(u(rng), u(rng), u(rng));
+        for (std::size_t i = 0; i < n; ++i)
+            c.add(Vec<3>(u(rng), u(rng), u(rng)), PointKind::interior, Vec<3>::Zero(), 0.01);
+        for (double& v : c.scalarField("volume"))
+            v = u(rng);
+        for (auto& v : c.vectorField("velocity"))
+            v = Vec<3>(u(rng), u(rng), u(rng));
         const fs::path file = dir / "cloud.vtp";
         double t0 = now();
         writeCloud(c, file, 0.0);
@@ -50,10 +57,16 @@ int main() {
         // Baseline: the same number of bytes through plain streams.
         std::vector<char> buffer(bytes, 1);
         t0 = now();
-        { std::ofstream os(dir / "raw", std::ios::binary); os.write(buffer.data(), static_cast<std::streamsize>(bytes)); }
+        {
+            std::ofstream os(dir / "raw", std::ios::binary);
+            os.write(buffer.data(), static_cast<std::streamsize>(bytes));
+        }
         const double rawWrite = now() - t0;
         t0 = now();
-        { std::ifstream is(dir / "raw", std::ios::binary); is.read(buffer.data(), static_cast<std::streamsize>(bytes)); }
+        {
+            std::ifstream is(dir / "raw", std::ios::binary);
+            is.read(buffer.data(), static_cast<std::streamsize>(bytes));
+        }
         const double rawRead = now() - t0;
         const double k = 1e9 / static_cast<double>(n);
         std::printf("%10zu %12.1f %12.1f %14.1f %14.1f %10.1f\n", back.size(), write * k, read * k, rawWrite * k,

@@ -10,6 +10,7 @@
 //     benchmarkGfdmPoisson            # 2D N ≈ 1e4, 1e5, 1e6; 3D N ≈ 1e4, 1e5, 3e5
 //     benchmarkGfdmPoisson -quick     # the two smallest of each
 // Writes gfdmPoisson.dat (a `#` header, one row per case) in the working directory.
+#include "BenchmarkSupport.hpp"
 #include "GridPoisson.hpp"
 #include "cloud/PointGenerator.hpp"
 #include "core/Log.hpp"
@@ -28,19 +29,10 @@
 #include <vector>
 
 using namespace conflux;
+using conflux::benchmark::loadAverage;
+using conflux::benchmark::now;
 
 namespace {
-
-double now() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-std::string loadAverage() {
-    std::ifstream in("/proc/loadavg");
-    std::string one;
-    in >> one;
-    return one;
-}
 
 struct Anchor {
     double setup = 0, solve = 0;

@@ -14,6 +14,7 @@
 // Each phase is the minimum over 3 rounds (2 for N > 1e5). Writes poissonAnchor.dat (a `#`
 // header, then one row per case) in the working directory. Serial (one rank); the machine's load
 // average is printed before and after, since the machine is shared.
+#include "BenchmarkSupport.hpp"
 #include "GridPoisson.hpp"
 #include "core/Log.hpp"
 #include "linearSolvers/LinearSolver.hpp"
@@ -29,19 +30,10 @@
 #include <vector>
 
 using namespace conflux;
+using conflux::benchmark::loadAverage;
+using conflux::benchmark::now;
 
 namespace {
-
-double now() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-std::string loadAverage() {
-    std::ifstream in("/proc/loadavg");
-    std::string one, five, fifteen;
-    in >> one >> five >> fifteen;
-    return one + " " + five + " " + fifteen;
-}
 
 struct Phases {
     double fill = 1e300, fill0 = 1e300, assemble = 1e300, update = 1e300, setup = 1e300, solve = 1e300;

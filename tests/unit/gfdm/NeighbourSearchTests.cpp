@@ -149,6 +149,7 @@ TEST(NeighbourSearch, RebuildFollowsMovedAddedAndRemovedPoints) {
     EXPECT_EQ(search.size(), 1500u); // the old snapshot until rebuilt
     search.rebuild();
     EXPECT_EQ(search.size(), c.x.size());
+    EXPECT_THROW(search.supports(std::vector<double>(c.h.begin(), c.h.end() - 1)), std::invalid_argument);
     expectSupportsMatchBruteForce(c, 1.0);
     const NeighbourLists s = search.supports(c.h);
     for (std::size_t i = 0; i < c.x.size(); ++i)

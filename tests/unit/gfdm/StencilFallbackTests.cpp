@@ -110,8 +110,8 @@ TEST_F(StencilFallbacks, MarksAndReportsIsolatedPoints) {
     }
     EXPECT_EQ(stencils.report().isolated, strays.size());
     EXPECT_EQ(stencils.report().points, cloud.size());
-    EXPECT_NE(warnings.find("3 isolated points"), std::string::npos) << warnings;
-    EXPECT_NE(warnings.find("4 points with linear"), std::string::npos) << warnings;
+    EXPECT_NE(warnings.find("3 are isolated"), std::string::npos) << warnings;
+    EXPECT_NE(warnings.find("4 have linear"), std::string::npos) << warnings;
     // The lone free-surface point still gets its Dirichlet row.
     std::vector<double> values(1);
     EXPECT_EQ(stencils.laplacianRow(strays[0], 0, 1, 0, Condition::dirichlet(0.5), values), 0.5);
