@@ -57,7 +57,7 @@ struct Anchor {
     return {solver.lastTimings().setup / N, solver.lastTimings().solve / N, r.iterations};
 }
 
-template <int D> void run(double target, std::FILE* dat) {
+template <int D> void run(double target, double strongThreshold, std::FILE* dat) {
     const double packing = D == 2 ? 0.885 : 0.9;
     PointCloudSpec<D> spec;
     spec.fluid = std::make_shared<Box<D>>(Vec<D>::Zero(), Vec<D>::Ones());
@@ -86,7 +86,9 @@ template <int D> void run(double target, std::FILE* dat) {
     t = now();
     assembleScalarSystem(stencils, 0.0, -1.0, f, bc, A, rhs);
     const double fill = now() - t;
-    LinearSolver solver(LinearSolverSettings{});
+    LinearSolverSettings settings;
+    settings.strongThreshold = strongThreshold;
+    LinearSolver solver(settings);
     solver.setMatrix(A);
     const SolveResult r = solver.solve(rhs, x);
     const SolverTimings timings = solver.lastTimings();
@@ -95,12 +97,12 @@ template <int D> void run(double target, std::FILE* dat) {
     const double k = 1e9 / static_cast<double>(n);
     const double ratio = (timings.setup + timings.solve) * k / ((a.setup + a.solve) * 1e9);
     const double nnz = static_cast<double>(A.nonzeros()) / n;
-    std::printf("%2dD %8zu %6.1f %9.0f %9.0f %7.0f %8.0f %8.0f %8.0f %4d | %8.0f %8.0f %4d | %5.2f\n", D, n, nnz,
-                neighbours * k, stencilTime * k, fill * k, timings.assembly * k, timings.setup * k, timings.solve * k,
-                r.iterations, a.setup * 1e9, a.solve * 1e9, a.iterations, ratio);
-    std::fprintf(dat, "%d %zu %.3g %.6g %.6g %.6g %.6g %.6g %.6g %d %.6g %.6g %d %.4g\n", D, n, nnz, neighbours * k,
-                 stencilTime * k, fill * k, timings.assembly * k, timings.setup * k, timings.solve * k, r.iterations,
-                 a.setup * 1e9, a.solve * 1e9, a.iterations, ratio);
+    std::printf("%2dD %4.2f %8zu %6.1f %9.0f %9.0f %7.0f %8.0f %8.0f %8.0f %4d | %8.0f %8.0f %4d | %5.2f\n", D,
+                strongThreshold, n, nnz, neighbours * k, stencilTime * k, fill * k, timings.assembly * k,
+                timings.setup * k, timings.solve * k, r.iterations, a.setup * 1e9, a.solve * 1e9, a.iterations, ratio);
+    std::fprintf(dat, "%d %.2f %zu %.3g %.6g %.6g %.6g %.6g %.6g %.6g %d %.6g %.6g %d %.4g\n", D, strongThreshold, n,
+                 nnz, neighbours * k, stencilTime * k, fill * k, timings.assembly * k, timings.setup * k,
+                 timings.solve * k, r.iterations, a.setup * 1e9, a.solve * 1e9, a.iterations, ratio);
     std::fflush(stdout);
 }
 
@@ -115,19 +117,23 @@ int main(int argc, char** argv) {
         std::perror("gfdmPoisson.dat");
         return 1;
     }
-    std::fprintf(dat,
-                 "# dimension points nnzPerRow neighboursNs stencilsNs fillNs assembleNs setupNs solveNs iterations "
-                 "anchorSetupNs anchorSolveNs anchorIterations ratio\n");
+    std::fprintf(dat, "# dimension strongThreshold points nnzPerRow neighboursNs stencilsNs fillNs assembleNs setupNs "
+                      "solveNs iterations "
+                      "anchorSetupNs anchorSolveNs anchorIterations ratio\n");
     std::printf("GFDM Poisson (mixed Dirichlet / embedded Neumann), ns per point, one core; load %s\n",
                 loadAverage().c_str());
-    std::printf("%3s %8s %6s %9s %9s %7s %8s %8s %8s %4s | %8s %8s %4s | %5s\n", "dim", "N", "nnz/r", "neighbrs",
-                "stencils", "fill", "assemble", "setup", "solve", "its", "anchorSu", "anchorSo", "its", "ratio");
+    std::printf("%3s %4s %8s %6s %9s %9s %7s %8s %8s %8s %4s | %8s %8s %4s | %5s\n", "dim", "thr", "N", "nnz/r",
+                "neighbrs", "stencils", "fill", "assemble", "setup", "solve", "its", "anchorSu", "anchorSo", "its",
+                "ratio");
     const double sizes2[] = {1e4, 1e5, 1e6}, sizes3[] = {1e4, 1e5, 3e5};
     const int count = quick ? 2 : 3;
+    // 3D also with the strength threshold 0.5, which performance-notes B4 found halves the setup.
     for (int k = 0; k < count; ++k)
-        run<2>(sizes2[k], dat);
+        run<2>(sizes2[k], 0.25, dat);
     for (int k = 0; k < count; ++k)
-        run<3>(sizes3[k], dat);
+        run<3>(sizes3[k], 0.25, dat);
+    for (int k = 0; k < count; ++k)
+        run<3>(sizes3[k], 0.5, dat);
     std::fclose(dat);
     std::printf("anchor: hypre on the 5-/7-point Poisson matrix of the same size, same run; load now %s\n",
                 loadAverage().c_str());
