@@ -61,12 +61,19 @@ void checkSizes(std::size_t hSize, std::size_t treeSize) {
 // Below this many points the thread start-up costs more than the queries.
 constexpr std::size_t parallelThreshold = 4096;
 
+// Runs of points sharing one tree query (see Impl::lists): at most maxRun points, spread (half-
+// diagonal of their box) at most runSpread times their smallest reach. Measured optimum on generated
+// clouds (±10 % over 16-128 points and 1-2 h in 2D, 0.5-1.25 h in 3D); larger spreads cost more in
+// the filter (its candidates grow like (spread + 1)^D) than they save in the tree.
+constexpr std::size_t maxRun = 64;
+template <int D> constexpr double runSpread = D == 2 ? 1.5 : 1.0;
+
 } // namespace
 
 template <int D> struct NeighbourSearch<D>::Impl {
     using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PositionsAdaptor<D>>,
                                                      PositionsAdaptor<D>, D, std::uint32_t>;
-    // Leaf size 10: the measured optimum for radius queries with ~20-50 results (performance-notes B2).
+    // Leaf size 10 (performance-notes B2); 16-64 measured no different with the run queries below.
     explicit Impl(const std::vector<Vec<D>>& points)
         : adaptor{points}, tree(D, adaptor,
                                 nanoflann::KDTreeSingleIndexAdaptorParams(
@@ -85,8 +92,66 @@ template <int D> struct NeighbourSearch<D>::Impl {
         tree.findNeighbors(result, x.data(), nanoflann::SearchParams(32, 0.0f, false));
     }
 
-    /// Fill `out` with one list per point; `listOf(i, indices)` appends the neighbours of point i.
-    template <class ListOf> void fill(NeighbourLists& out, ListOf listOf) const {
+    /// Lists of the points [begin, end) appended to `part`, with offsets[i + 1] = part.size() after
+    /// point i. Runs of consecutive points (near in space: the clouds are Morton-ordered) share one
+    /// tree query about their bounding box, whose result is then filtered per point: one traversal
+    /// per run instead of per point, and the filter is a unit-stride loop. A run ends after
+    /// maxRun points or when its box's half-diagonal ρ would exceed runSpread times the smallest
+    /// reach in it, so an unordered cloud degrades to single-point runs, never to huge candidate sets.
+    /// reach(i) bounds the distance of every neighbour of i; accept(i, j, d²) is the exact test. Exact:
+    /// |x_j - c| <= |x_j - x_i| + |x_i - c| <= reach(i) + ρ for the box centre c.
+    template <class Reach, class Accept>
+    void lists(std::size_t begin, std::size_t end, std::vector<std::uint32_t>& part, std::vector<std::size_t>& offsets,
+               Reach reach, Accept accept) const {
+        const auto& x = adaptor.points;
+        std::vector<std::uint32_t> candidates, accepted;
+        std::vector<double> coordinates, d2;
+        for (std::size_t i = begin; i < end;) {
+            Vec<D> lo = x[i], hi = x[i];
+            double reachMin = reach(i), reachMax = reachMin;
+            std::size_t next = i + 1;
+            for (; next < end && next - i < maxRun; ++next) {
+                const Vec<D> lo2 = lo.cwiseMin(x[next]), hi2 = hi.cwiseMax(x[next]);
+                const double r = reach(next);
+                if (0.5 * (hi2 - lo2).norm() > runSpread<D> * std::min(reachMin, r)) break;
+                lo = lo2, hi = hi2;
+                reachMin = std::min(reachMin, r), reachMax = std::max(reachMax, r);
+            }
+            // The margin covers the rounding of ρ and of the centre.
+            const double radius = (0.5 * (hi - lo).norm() + reachMax) * (1 + 1e-12);
+            candidates.clear();
+            query(0.5 * (lo + hi), radius * radius, candidates, [](double, std::uint32_t) { return true; });
+            const std::size_t m = candidates.size();
+            coordinates.resize(D * m);
+            d2.resize(m);
+            accepted.resize(m);
+            for (std::size_t c = 0; c < m; ++c)
+                for (int a = 0; a < D; ++a)
+                    coordinates[static_cast<std::size_t>(a) * m + c] = x[candidates[c]][a];
+            for (std::size_t q = i; q < next; ++q) {
+                // Summed axis by axis from zero, as nanoflann and a brute-force check compute it.
+                std::fill(d2.begin(), d2.end(), 0.0);
+                for (int a = 0; a < D; ++a) {
+                    const double xa = x[q][a];
+                    const double* ca = coordinates.data() + static_cast<std::size_t>(a) * m;
+                    for (std::size_t c = 0; c < m; ++c)
+                        d2[c] += (xa - ca[c]) * (xa - ca[c]);
+                }
+                // Branch-free compaction: most candidates are rejected, unpredictably.
+                std::size_t kept = 0;
+                for (std::size_t c = 0; c < m; ++c) {
+                    accepted[kept] = candidates[c];
+                    kept += accept(q, candidates[c], d2[c]) ? 1 : 0;
+                }
+                part.insert(part.end(), accepted.begin(), accepted.begin() + static_cast<std::ptrdiff_t>(kept));
+                offsets[q + 1] = part.size();
+            }
+            i = next;
+        }
+    }
+
+    /// Fill `out` with the lists of every point; `listsOf(begin, end, part, offsets)` as lists() above.
+    template <class ListsOf> void fill(NeighbourLists& out, ListsOf listsOf) const {
         const std::size_t n = size;
         out.offsets.resize(n + 1);
         out.offsets[0] = 0;
@@ -97,10 +162,7 @@ template <int D> struct NeighbourSearch<D>::Impl {
         const int threads = 1;
 #endif
         if (threads <= 1) {
-            for (std::size_t i = 0; i < n; ++i) {
-                listOf(i, out.indices);
-                out.offsets[i + 1] = out.indices.size();
-            }
+            listsOf(0, n, out.indices, out.offsets);
             return;
         }
 #ifdef _OPENMP
@@ -116,10 +178,7 @@ template <int D> struct NeighbourSearch<D>::Impl {
             const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
             std::vector<std::uint32_t>& part = t == 0 ? out.indices : parts[t];
             part.clear();
-            for (std::size_t i = begin; i < end; ++i) {
-                listOf(i, part);
-                out.offsets[i + 1] = part.size();
-            }
+            listsOf(begin, end, part, out.offsets);
 #pragma omp barrier
 #pragma omp single
             {
@@ -168,9 +227,14 @@ void NeighbourSearch<D>::within(const Vec<D>& x, double radius, std::vector<std:
 template <int D>
 void NeighbourSearch<D>::supports(const std::vector<double>& h, NeighbourLists& out, double factor) const {
     checkSizes(h.size(), size());
-    impl_->fill(out, [&](std::size_t i, std::vector<std::uint32_t>& list) {
-        const double r = factor * h[i];
-        impl_->query(positions_[i], r * r, list, [](double, std::uint32_t) { return true; });
+    impl_->fill(out, [&](std::size_t begin, std::size_t end, std::vector<std::uint32_t>& part,
+                         std::vector<std::size_t>& offsets) {
+        impl_->lists(
+            begin, end, part, offsets, [&](std::size_t i) { return factor * h[i]; },
+            [&](std::size_t i, std::uint32_t, double d2) {
+                const double r = factor * h[i];
+                return d2 <= r * r;
+            });
     });
 }
 
@@ -183,11 +247,14 @@ template <int D> NeighbourLists NeighbourSearch<D>::supports(const std::vector<d
 template <int D> void NeighbourSearch<D>::pairs(const std::vector<double>& h, NeighbourLists& out) const {
     checkSizes(h.size(), size());
     const double hMax = h.empty() ? 0.0 : *std::max_element(h.begin(), h.end());
-    impl_->fill(out, [&](std::size_t i, std::vector<std::uint32_t>& list) {
-        const double hi2 = h[i] * h[i];
-        // The largest h_ij any j can have bounds the query; the exact test is per pair.
-        impl_->query(positions_[i], 0.5 * (hi2 + hMax * hMax), list,
-                     [&](double d2, std::uint32_t j) { return j != i && d2 <= 0.5 * (hi2 + h[j] * h[j]); });
+    // The largest h_ij any j can have bounds the reach; the exact test is per pair.
+    impl_->fill(out, [&](std::size_t begin, std::size_t end, std::vector<std::uint32_t>& part,
+                         std::vector<std::size_t>& offsets) {
+        impl_->lists(
+            begin, end, part, offsets, [&](std::size_t i) { return std::sqrt(0.5 * (h[i] * h[i] + hMax * hMax)); },
+            [&](std::size_t i, std::uint32_t j, double d2) {
+                return j != i && d2 <= 0.5 * (h[i] * h[i] + h[j] * h[j]);
+            });
     });
 }
 

@@ -1,7 +1,7 @@
 // Benchmark: per-point cost of the neighbour search (k-d tree build, supports query) and of the GFDM
 // stencils (every operator of a point: ∂x, ∂y(, ∂z), Laplacian, and at wall points ∂n and the
 // embedded-Neumann Laplacian), on generated unit-square / unit-cube clouds in the generator's Morton
-// order, spacing 0.37 h (≈ 20 neighbours in 2D, ≈ 45 in 3D).
+// order, spacing 0.37 h (≈ 20 neighbours in 2D, ≈ 60-65 in 3D).
 //
 //     benchmarkGfdmStencils            # 2D: 1e4, 1e5, 1e6 points; 3D: 1e4, 1e5, 3e5
 //     benchmarkGfdmStencils -quick     # 1e4 and 1e5 only
@@ -10,6 +10,8 @@
 // the least disturbed on a shared machine. Writes gfdmStencils.dat (columns in its # header) in the
 // working directory. Targets (performance-notes B2/B3): stencils <= 1 µs/pt in 2D, <= 4 µs in 3D;
 // neighbour search <= 0.5 µs in 2D, <= 1.5 µs in 3D at 1e6 points.
+#include "BenchmarkSupport.hpp"
+
 #include "cloud/PointGenerator.hpp"
 #include "core/Log.hpp"
 #include "geometry/Primitives.hpp"
@@ -17,7 +19,6 @@
 #include "gfdm/Stencils.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -29,9 +30,8 @@ using namespace conflux;
 
 namespace {
 
-double now() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+using conflux::benchmark::loadAverage;
+using conflux::benchmark::now;
 
 template <class F> double fastest(int rounds, F&& f) {
     double best = 1e300;
@@ -99,12 +99,13 @@ int main(int argc, char** argv) {
     }
     const char* threads = std::getenv("OMP_NUM_THREADS");
     const std::string threadText = threads ? threads : "all cores";
-    std::fprintf(dat, "# GFDM neighbour search and stencils, unit square/cube with walls, OMP_NUM_THREADS=%s\n",
-                 threadText.c_str());
+    std::fprintf(dat,
+                 "# GFDM neighbour search and stencils, unit square/cube with walls, OMP_NUM_THREADS=%s, load %s\n",
+                 threadText.c_str(), loadAverage().c_str());
     std::fprintf(dat, "# dimension points meanNeighbours buildUsPerPoint queryUsPerPoint searchUsPerPoint "
                       "stencilUsPerPoint gradientUsPerPoint widened qr linearOrIsolated\n");
-    std::printf("GFDM neighbour search and stencils (µs per point, fastest round), OMP_NUM_THREADS=%s\n",
-                threadText.c_str());
+    std::printf("GFDM neighbour search and stencils (µs per point, fastest round), OMP_NUM_THREADS=%s, load %s\n",
+                threadText.c_str(), loadAverage().c_str());
     std::printf("%4s %9s %7s %10s %10s %10s %10s %10s %8s %8s %8s\n", "dim", "points", "nbrs", "kd build", "query",
                 "search", "stencils", "gradient", "widened", "QR", "lin/iso");
     std::vector<double> sizes2{1e4, 1e5}, sizes3{1e4, 1e5};
@@ -116,7 +117,9 @@ int main(int argc, char** argv) {
         run<2>(n, dat);
     for (double n : sizes3)
         run<3>(n, dat);
+    std::fprintf(dat, "# load at the end: %s\n", loadAverage().c_str());
     std::fclose(dat);
+    std::printf("load at the end: %s\n", loadAverage().c_str());
     std::printf(
         "search = kd build + supports query; stencils = all operators of every point from given supports;\n"
         "gradient = one explicit gradient sweep. Targets: stencils <= 1 µs (2D), <= 4 µs (3D); search <= 0.5 µs\n"

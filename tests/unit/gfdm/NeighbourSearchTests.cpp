@@ -1,10 +1,14 @@
 // Neighbour search against brute force: supports, symmetric pairs, arbitrary queries, rebuild (issue:
 // GFDM operators, item 1).
+#include "GfdmTestSupport.hpp"
+
 #include "gfdm/NeighbourSearch.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <random>
 #include <set>
 
@@ -40,13 +44,34 @@ template <int D> double distanceSquared(const Vec<D>& a, const Vec<D>& b) {
     return s;
 }
 
+/// The cloud reordered along rows of cells (a space-filling order like the generator's Morton curve),
+/// so that consecutive points are near each other and the lists are found by multi-point runs.
+template <int D> RandomCloud<D> spatiallySorted(const RandomCloud<D>& c, double cell) {
+    std::vector<std::size_t> order(c.x.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    auto key = [&](std::size_t i) {
+        std::array<long, D> k;
+        for (int a = 0; a < D; ++a)
+            k[static_cast<std::size_t>(D - 1 - a)] = static_cast<long>(std::floor(c.x[i][a] / cell));
+        return k;
+    };
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    RandomCloud<D> s;
+    for (std::size_t i : order) {
+        s.x.push_back(c.x[i]);
+        s.h.push_back(c.h[i]);
+    }
+    return s;
+}
+
 std::vector<std::uint32_t> sorted(std::span<const std::uint32_t> s) {
     std::vector<std::uint32_t> v(s.begin(), s.end());
     std::sort(v.begin(), v.end());
     return v;
 }
 
-template <int D> void expectSupportsMatchBruteForce(const RandomCloud<D>& c, double factor) {
+template <int D> void expectSupportsMatchBruteForce(const RandomCloud<D>& c, double factor, double minMeanCount = 10) {
     NeighbourSearch<D> search(c.x);
     const NeighbourLists s = search.supports(c.h, factor);
     ASSERT_EQ(s.size(), c.x.size());
@@ -60,7 +85,7 @@ template <int D> void expectSupportsMatchBruteForce(const RandomCloud<D>& c, dou
         total += expected.size();
     }
     EXPECT_EQ(s.entries(), total);
-    EXPECT_GT(static_cast<double>(total) / static_cast<double>(c.x.size()), 10.0); // a meaningful test
+    EXPECT_GT(static_cast<double>(total) / static_cast<double>(c.x.size()), minMeanCount); // a meaningful test
 }
 
 template <int D> void expectPairsMatchBruteForce(const RandomCloud<D>& c) {
@@ -91,6 +116,25 @@ TEST(NeighbourSearch, SupportsMatchBruteForceIn3DWithVariableH) {
     expectSupportsMatchBruteForce(randomCloud<3>(2500, 0.1, 0.2, 2), 1.0);
 }
 
+TEST(NeighbourSearch, SupportsOfSpatiallySortedCloudsMatchBruteForce) {
+    // Consecutive points share tree queries (runs); random order above exercises single-point runs.
+    expectSupportsMatchBruteForce(spatiallySorted(randomCloud<2>(3000, 0.02, 0.06, 21), 0.02), 1.0);
+    expectSupportsMatchBruteForce(spatiallySorted(randomCloud<3>(3000, 0.08, 0.16, 22), 0.1), 1.0);
+    expectSupportsMatchBruteForce(spatiallySorted(randomCloud<3>(2000, 0.1, 0.1, 23), 0.05), 1.25);
+}
+
+TEST(NeighbourSearch, SymmetricPairsOfSpatiallySortedCloudsMatchBruteForce) {
+    expectPairsMatchBruteForce(spatiallySorted(randomCloud<2>(3000, 0.01, 0.08, 24), 0.03));
+    expectPairsMatchBruteForce(spatiallySorted(randomCloud<3>(2500, 0.06, 0.2, 25), 0.1));
+}
+
+TEST(NeighbourSearch, SupportsOfAGeneratedCloudMatchBruteForce) {
+    const Cloud<2> cloud = test::unitBoxCloud<2>(0.03, true);
+    expectSupportsMatchBruteForce(RandomCloud<2>{cloud.positions(), cloud.h()}, 1.0);
+    const Cloud<3> cloud3 = test::unitBoxCloud<3>(0.2, false);
+    expectSupportsMatchBruteForce(RandomCloud<3>{cloud3.positions(), cloud3.h()}, 1.0);
+}
+
 TEST(NeighbourSearch, WidenedSupportsMatchBruteForce) {
     expectSupportsMatchBruteForce(randomCloud<2>(1500, 0.03, 0.08, 3), 1.25);
     expectSupportsMatchBruteForce(randomCloud<3>(1500, 0.1, 0.2, 4), 1.25);
@@ -99,6 +143,7 @@ TEST(NeighbourSearch, WidenedSupportsMatchBruteForce) {
 TEST(NeighbourSearch, LargeCloudsFilledInParallelMatchBruteForce) {
     // Above the threshold where the lists are filled by several threads and spliced.
     expectSupportsMatchBruteForce(randomCloud<2>(9000, 0.01, 0.03, 5), 1.0);
+    expectSupportsMatchBruteForce(spatiallySorted(randomCloud<2>(9000, 0.01, 0.03, 5), 0.01), 1.0);
 }
 
 TEST(NeighbourSearch, SymmetricPairsMatchBruteForceAndAreSymmetricIn2D) {
@@ -132,6 +177,19 @@ TEST(NeighbourSearch, CountsAPointExactlyAtTheRadiusAsInside) {
     std::vector<std::uint32_t> found;
     search.within(Vec<2>(0, 0), 0.5, found);
     EXPECT_EQ(sorted(found), (std::vector<std::uint32_t>{0, 1, 2}));
+    // A row-major grid of spacing 1/8 with h = 1/8 (all distances exact): self and 4 grid neighbours.
+    RandomCloud<3> grid;
+    for (int k = 0; k < 9; ++k)
+        for (int j = 0; j < 9; ++j)
+            for (int i = 0; i < 9; ++i) {
+                grid.x.push_back(Vec<3>(i, j, k) / 8);
+                grid.h.push_back(0.125);
+            }
+    NeighbourSearch<3> gridSearch(grid.x);
+    const NeighbourLists s = gridSearch.supports(grid.h);
+    EXPECT_EQ(s.count(9 * 9 * 4 + 9 * 4 + 4), 7u);
+    EXPECT_EQ(s.count(0), 4u);
+    expectSupportsMatchBruteForce(grid, 1.0, 6);
 }
 
 TEST(NeighbourSearch, RebuildFollowsMovedAddedAndRemovedPoints) {
