@@ -286,6 +286,14 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
         report_.linear += s == StencilStatus::linear;
         report_.isolated += s == StencilStatus::isolated;
     }
+    // Too few neighbours everywhere is a cloud/h mismatch (h too small for the spacing), not a local
+    // defect: no operator could be built, so stop with what to change.
+    if (n > 0 && report_.linear + report_.isolated == n)
+        throw RuntimeError("gfdm: none of the " + std::to_string(n) + " points has the " +
+                           std::to_string(D == 2 ? 6 : 10) + " neighbours a quadratic stencil needs within " +
+                           std::to_string(settings_.widenFactor) +
+                           " h: h is too small for the point spacing (pointCloudDict spacingRatio is spacing / h, "
+                           "about 0.37)");
     if (report_.linear + report_.isolated > 0) {
         std::ostringstream message;
         message << "gfdm: of " << n << " points, " << report_.linear << " have linear (gradient-only) stencils and "

@@ -130,12 +130,16 @@ TEST(StencilFallback, ReportsCollinearPointsAsIsolated) {
     Cloud<2> c;
     for (int k = 0; k < 8; ++k)
         c.add(Vec<2>(0.1 * k, 0.2 * k), PointKind::interior, Vec<2>::Zero(), 2.0);
+    // A healthy patch far away, so that not every point is isolated (that would be an error).
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) c.add(Vec<2>(100 + 0.3 * i, 0.3 * j), PointKind::interior, Vec<2>::Zero(), 1.0);
     NeighbourSearch<2> search(c.positions());
     Stencils<2> stencils;
     ::testing::internal::CaptureStderr();
     stencils.compute(c, search);
     ::testing::internal::GetCapturedStderr();
-    EXPECT_EQ(stencils.report().isolated, c.size());
+    EXPECT_EQ(stencils.report().isolated, 8u);
+    for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(stencils.status(k), StencilStatus::isolated);
     Log::setQuiet(false);
 }
 
@@ -179,4 +183,20 @@ TEST(LocalFitNumerics, TakesTheQrRouteForNearlyDegenerateNeighbourhoods) {
     EXPECT_EQ(fit.factor(x, columns, Vec<2>::Zero(), 1.0), FitStatus::illConditioned);
     // And with fewer points than monomials there is nothing to factor.
     EXPECT_EQ(fit.factor(x, std::span(columns).first(5), Vec<2>::Zero(), 1.0), FitStatus::tooFewPoints);
+}
+
+TEST(StencilFallback, TooFewNeighboursEverywhereIsAClearError) {
+    // A grid of spacing 1 with h = 0.5: no point sees any other, so no operator can be built at all.
+    Cloud<2> cloud;
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 5; ++j) cloud.add(Vec<2>(i, j), PointKind::interior, Vec<2>::Zero(), 0.5);
+    NeighbourSearch<2> search(cloud.positions());
+    Stencils<2> stencils;
+    try {
+        stencils.compute(cloud, search);
+        FAIL() << "expected a RuntimeError";
+    } catch (const RuntimeError& e) {
+        EXPECT_NE(std::string(e.what()).find("h is too small for the point spacing"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("none of the 25 points"), std::string::npos) << e.what();
+    }
 }
