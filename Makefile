@@ -2,7 +2,7 @@
 #   make deps       install the missing Debian packages listed in etc/debian-packages
 #   make            build everything (Release) into build/
 #   make test       deps + build + all tests (ctest)
-#   make run        deps + build + the default tutorial (tutorials/damBreak)
+#   make run        deps + build + the default tutorials (hydrostatic: the solver; damBreak: its cloud)
 #   make benchmark  Release build with -march=native in build-benchmark/, then the benchmarks
 #   make clean      remove build directories and tutorial results
 
@@ -29,7 +29,8 @@ test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 900
 
 run: build
-	@cd tutorials/damBreak && ./Allrun
+	@cd tutorials/hydrostatic && ./Allclean && ./Allrun
+	@cd tutorials/damBreak && ./Allclean && ./Allrun
 
 benchmark: deps
 	@cmake -S . -B build-benchmark -DCMAKE_BUILD_TYPE=Release -DCONFLUX_NATIVE=ON >/dev/null

@@ -65,7 +65,8 @@ void tangents(const Vec<3>& n, Vec<3>& t1, Vec<3>& t2) {
 template <int D>
 class Generator {
 public:
-    explicit Generator(const PointCloudSpec<D>& spec) : spec_(spec), rng_(spec.seed), index_(cloud_.positions()) {}
+    explicit Generator(const PointCloudSpec<D>& spec)
+        : spec_(spec), rng_(spec.seed), wallRng_(spec.seed ^ 0x9e3779b97f4a7c15ull), index_(cloud_.positions()) {}
 
     Cloud<D> run() {
         const AxisBox<D> bounds = spec_.fluid->bounds();
@@ -75,6 +76,7 @@ public:
         scale_ = (bounds.max - bounds.min).maxCoeff();
         onTolerance_ = 1e-9 * std::max(scale_, 1e-300);
         wallTolerance_ = 1e-6 * spec_.spacingRatio * spec_.spacing.minimum();
+        fluidJunctions_.merge = 1e3 * onTolerance_;
         for (const auto& w : spec_.walls) cloud_.wallPatches().push_back(w.name);
 
         AxisBox<D> within = bounds;
@@ -83,19 +85,23 @@ public:
         BoundaryPieces<D> pieces;
         spec_.fluid->boundaryPieces(within, false, pieces);
 
+        auto addFluidJunction = [this](const Vec<D>& x) { return addBoundaryPoint(x, Vec<D>::Zero()); };
         for (const Vec<D>& c : pieces.corners)
-            if (onBoundary(c)) addJunction(c, Vec<D>::Zero(), -1);
+            if (onBoundary(c)) addJunction(fluidJunctions_, c, Vec<D>::Zero(), -1, addFluidJunction);
         for (std::size_t k = 0; k < pieces.curves.size(); ++k) discretiseCurve(pieces.curves[k], static_cast<int>(k));
         if constexpr (D == 3) {
-            resolveJunctionNormals3D(pieces);
+            resolveNormals3D(0, pieces, 1.0, fluidJunctions_.merge, *spec_.fluid);
             for (const auto& patch : pieces.patches) fillPatch(*patch);
         } else {
-            resolveJunctionNormals2D();
+            resolveJunctionNormals2D(fluidJunctions_, 1.0, *spec_.fluid);
         }
         if (cloud_.empty())
             throw InputError(spec_.fluidWhere, "fluid", "a non-empty fluid region", "a region with no boundary");
+        dryBegin_ = cloud_.size();
+        discretiseDryWalls(bounds);
+        dryEnd_ = cloud_.size();
         fillInterior();
-        if (cloud_.count(PointKind::interior) == 0 && cloud_.size() < 3)
+        if (cloud_.count(PointKind::interior) == 0 && cloud_.size() - (dryEnd_ - dryBegin_) < 3)
             throw InputError(spec_.fluidWhere, "fluid", "a fluid region larger than the point spacing",
                              "a region no point fits in");
         checkWalls();
@@ -104,13 +110,30 @@ public:
     }
 
 private:
+    /// Corners and the ends of boundary runs of one pass (the fluid's boundary, or one wall's dry part).
+    struct Junctions {
+        std::vector<std::size_t> index;
+        std::vector<Vec<D>> normalSum;
+        std::vector<std::vector<int>> curves;
+        double merge = 0; ///< a run end this close to a junction is that junction
+    };
+
+    /// A run [a, b] of a curve's parameter where the class is cls.
+    struct Run {
+        double a, b;
+        int cls;
+    };
+
     double spacing(const Vec<D>& x) const { return spec_.spacingRatio * spec_.spacing(x); }
     bool onBoundary(const Vec<D>& x) const { return std::abs(spec_.fluid->signedDistance(x)) <= onTolerance_; }
+    bool onWall(int w, const Vec<D>& x) const {
+        return std::abs(spec_.walls[w].shape->signedDistance(x)) <= wallTolerance_;
+    }
 
     /// The wall a boundary point lies on, or -1 (free surface).
     int wallOf(const Vec<D>& x) const {
         for (std::size_t w = 0; w < spec_.walls.size(); ++w)
-            if (std::abs(spec_.walls[w].shape->signedDistance(x)) <= wallTolerance_) return static_cast<int>(w);
+            if (onWall(static_cast<int>(w), x)) return static_cast<int>(w);
         return -1;
     }
 
@@ -130,40 +153,47 @@ private:
     /// Corners and the ends of boundary runs: one point however many pieces meet there; the normal is
     /// the normalised sum of the meeting pieces' normals (resolved once all pieces are in).
     /// `curve` identifies the piece, so that a curve meeting a junction twice (two runs of different
-    /// class ending there) adds its normal once.
-    void addJunction(const Vec<D>& x, const Vec<D>& normal, int curve) {
-        for (std::size_t j = 0; j < junctions_.size(); ++j) {
-            if ((cloud_.positions()[junctions_[j]] - x).norm() <= 1e3 * onTolerance_) {
-                auto& seen = junctionCurves_[j];
+    /// class ending there) adds its normal once. A junction where another point already stands (an
+    /// acute corner's neighbour, or for a dry wall the fluid's point) adds nothing; `add(x)` adds the
+    /// point and returns its index.
+    template <class Add>
+    void addJunction(Junctions& junctions, const Vec<D>& x, const Vec<D>& normal, int curve, Add&& add) {
+        for (std::size_t j = 0; j < junctions.index.size(); ++j) {
+            if ((cloud_.positions()[junctions.index[j]] - x).norm() <= junctions.merge) {
+                auto& seen = junctions.curves[j];
                 if (curve >= 0 && std::find(seen.begin(), seen.end(), curve) == seen.end()) {
                     seen.push_back(curve);
-                    junctionNormalSum_[j] += normal;
+                    junctions.normalSum[j] += normal;
                 }
                 return;
             }
         }
-        if (tooClose(x, zeta * spacing(x))) return; // an acute corner: a neighbouring junction stands in
-        junctions_.push_back(addBoundaryPoint(x, Vec<D>::Zero()));
-        junctionNormalSum_.push_back(curve >= 0 ? normal : Vec<D>::Zero());
-        junctionCurves_.push_back(curve >= 0 ? std::vector<int>{curve} : std::vector<int>{});
+        if (tooClose(x, zeta * spacing(x))) return;
+        junctions.index.push_back(add(x));
+        junctions.normalSum.push_back(curve >= 0 ? normal : Vec<D>::Zero());
+        junctions.curves.push_back(curve >= 0 ? std::vector<int>{curve} : std::vector<int>{});
     }
 
-    void resolveJunctionNormals2D() {
-        for (std::size_t j = 0; j < junctions_.size(); ++j) {
-            Vec<D> n = junctionNormalSum_[j];
-            const Vec<D>& x = cloud_.positions()[junctions_[j]];
-            cloud_.normals()[junctions_[j]] = n.norm() > 1e-12 ? Vec<D>(n.normalized()) : spec_.fluid->normal(x);
+    /// 2D junction normals: the normalised sum, else sign times the shape's normal.
+    void resolveJunctionNormals2D(const Junctions& junctions, double sign, const Shape<D>& shape) {
+        for (std::size_t j = 0; j < junctions.index.size(); ++j) {
+            const Vec<D> n = junctions.normalSum[j];
+            const Vec<D>& x = cloud_.positions()[junctions.index[j]];
+            cloud_.normals()[junctions.index[j]] =
+                n.norm() > 1e-12 ? Vec<D>(n.normalized()) : Vec<D>(sign * shape.normal(x));
         }
     }
 
-    /// In 3D, curve points and corners take the normalised sum of the normals of the patches they lie on.
-    void resolveJunctionNormals3D(const BoundaryPieces<D>& pieces) {
-        for (std::size_t i = 0; i < cloud_.size(); ++i) {
+    /// In 3D, the curve points and corners from `begin` on take the normalised sum of the normals of
+    /// the patches they lie on, times sign (else sign times the shape's normal).
+    void resolveNormals3D(std::size_t begin, const BoundaryPieces<D>& pieces, double sign, double tolerance,
+                          const Shape<D>& shape) {
+        for (std::size_t i = begin; i < cloud_.size(); ++i) {
             const Vec<D>& x = cloud_.positions()[i];
             Vec<D> sum = Vec<D>::Zero();
             for (const auto& patch : pieces.patches)
-                if ((patch->project(x) - x).norm() <= 1e3 * onTolerance_) sum += patch->normal(x);
-            cloud_.normals()[i] = sum.norm() > 1e-12 ? Vec<D>(sum.normalized()) : spec_.fluid->normal(x);
+                if ((patch->project(x) - x).norm() <= tolerance) sum += patch->normal(x);
+            cloud_.normals()[i] = sign * (sum.norm() > 1e-12 ? Vec<D>(sum.normalized()) : shape.normal(x));
         }
     }
 
@@ -173,39 +203,47 @@ private:
     /// Split a curve into runs of one class (on the fluid boundary, on one wall or free surface), then
     /// place points on each run at equal shares of ∫ds/Δx, so no spacing is below Δx.
     void discretiseCurve(const BoundaryCurve<D>& curve, int id) {
+        bool loop = false;
+        const std::vector<Run> runs = runsOf(curve, [this](const Vec<D>& x) { return classOf(x); }, loop);
+        auto end = [&](const Vec<D>& x, const Vec<D>& n) {
+            addJunction(fluidJunctions_, x, n, id,
+                        [this](const Vec<D>& y) { return addBoundaryPoint(y, Vec<D>::Zero()); });
+        };
+        auto inner = [this](const Vec<D>& x, const Vec<D>& n) { addBoundaryPoint(x, n); };
+        for (const Run& r : runs) placeOnRun(curve, r.a, r.b, loop, end, inner);
+    }
+
+    /// The runs [a, b] of equal class of a curve (classify(x) = -2: in no run), with their ends found by
+    /// bisection between unequal samples. loop: the curve is closed and one run covers it all.
+    template <class Classify>
+    std::vector<Run> runsOf(const BoundaryCurve<D>& curve, Classify&& classify, bool& loop) const {
         const int samples = curveSamples(curve);
         std::vector<double> t(samples + 1);
         std::vector<int> cls(samples + 1);
         for (int k = 0; k <= samples; ++k) {
             t[k] = static_cast<double>(k) / samples;
-            cls[k] = classOf(curve.point(t[k]));
+            cls[k] = classify(curve.point(t[k]));
         }
-        // Runs [a, b] of equal class, with their ends found by bisection between unequal samples.
-        struct Run { double a, b; int cls; };
         std::vector<Run> runs;
         int k = 0;
         while (k <= samples) {
             if (cls[k] == -2) { ++k; continue; }
             const int c = cls[k];
-            double a = k == 0 ? 0.0 : bisect(curve, t[k - 1], t[k], c);
+            double a = k == 0 ? 0.0 : bisect(curve, t[k - 1], t[k], c, classify);
             int e = k;
             while (e + 1 <= samples && cls[e + 1] == c) ++e;
-            double b = e == samples ? 1.0 : bisect(curve, t[e + 1], t[e], c);
+            double b = e == samples ? 1.0 : bisect(curve, t[e + 1], t[e], c, classify);
             runs.push_back({a, b, c});
             k = e + 1;
         }
-        if (runs.empty()) return;
+        loop = curve.closed && runs.size() == 1 && runs[0].a == 0.0 && runs[0].b == 1.0;
         // A closed curve whose first and last runs have the same class: they are one run across t = 0.
-        if (curve.closed && runs.size() == 1 && runs[0].a == 0.0 && runs[0].b == 1.0) {
-            placeOnRun(curve, 0.0, 1.0, true, id);
-            return;
-        }
         if (curve.closed && runs.size() > 1 && runs.front().a == 0.0 && runs.back().b == 1.0 &&
             runs.front().cls == runs.back().cls) {
             runs.front().a = runs.back().a - 1.0; // parameters beyond [0, 1] wrap around
             runs.pop_back();
         }
-        for (const Run& r : runs) placeOnRun(curve, r.a, r.b, false, id);
+        return runs;
     }
 
     int curveSamples(const BoundaryCurve<D>& curve) const {
@@ -221,17 +259,21 @@ private:
     }
 
     /// The parameter between tOut (class ≠ c) and tIn (class c) where the class changes.
-    double bisect(const BoundaryCurve<D>& curve, double tOut, double tIn, int c) const {
+    template <class Classify>
+    double bisect(const BoundaryCurve<D>& curve, double tOut, double tIn, int c, Classify&& classify) const {
         for (int it = 0; it < 60; ++it) {
             const double mid = 0.5 * (tOut + tIn);
-            (classOf(curve.point(mid)) == c ? tIn : tOut) = mid;
+            (classify(curve.point(mid)) == c ? tIn : tOut) = mid;
         }
         return tIn;
     }
 
     static Vec<D> at(const BoundaryCurve<D>& curve, double t) { return curve.point(t < 0 ? t + 1 : (t > 1 ? t - 1 : t)); }
 
-    void placeOnRun(const BoundaryCurve<D>& curve, double a, double b, bool loop, int id) {
+    /// Points on the run [a, b] at equal shares of ∫ds/Δx: the ends through end(x, normal) (not for a
+    /// loop), the others through inner(x, normal) unless a point stands within ζΔx.
+    template <class End, class Inner>
+    void placeOnRun(const BoundaryCurve<D>& curve, double a, double b, bool loop, End&& end, Inner&& inner) {
         // Cumulative ∫ds/Δx along the run, on a fine parameter table.
         const int m = std::max(64, static_cast<int>(curveSamples(curve) * (b - a)));
         std::vector<double> t(m + 1), integral(m + 1, 0.0);
@@ -253,14 +295,14 @@ private:
             return t[k - 1] + w * (t[k] - t[k - 1]);
         };
         if (!loop) {
-            addJunction(at(curve, a), normalOn(curve, a), id);
-            addJunction(at(curve, b), normalOn(curve, b), id);
+            end(at(curve, a), normalOn(curve, a));
+            end(at(curve, b), normalOn(curve, b));
         }
         for (int s = loop ? 0 : 1; s < segments; ++s) {
             const double tp = parameterAt(total * s / segments);
             const Vec<D> x = at(curve, tp);
             if (tooClose(x, zeta * spacing(x))) continue;
-            addBoundaryPoint(x, normalOn(curve, tp));
+            inner(x, normalOn(curve, tp));
         }
     }
 
@@ -269,25 +311,45 @@ private:
         return curve.normal(t < 0 ? t + 1 : (t > 1 ? t - 1 : t));
     }
 
+    /// Cloud indices of the points on a patch (projection within `tolerance`).
+    std::vector<std::size_t> pointsOn(const SurfacePatch& patch, double tolerance) const {
+        std::vector<std::size_t> on;
+        if constexpr (D == 3) {
+            for (std::size_t i = 0; i < cloud_.size(); ++i)
+                if ((patch.project(cloud_.positions()[i]) - cloud_.positions()[i]).norm() <= tolerance) on.push_back(i);
+        }
+        (void)patch;
+        (void)tolerance;
+        return on;
+    }
+
     /// Advancing front on one smooth surface patch (3D), seeded by the points already on it.
     void fillPatch(const SurfacePatch& patch) {
+        std::vector<std::size_t> front = pointsOn(patch, 1e3 * onTolerance_);
+        auto accept = [this](const Vec<D>& q) { return onBoundary(q); };
+        if (front.empty()) {
+            const auto seed = seedOn(patch, spec_.fluid->bounds(), rng_, accept);
+            if (!seed) return;
+            front.push_back(addBoundaryPoint(*seed, patch.normal(*seed)));
+        }
+        advanceOnPatch(patch, front, rng_, accept,
+                       [this, &patch](const Vec<D>& q) { return addBoundaryPoint(q, patch.normal(q)); });
+    }
+
+    /// The surface front of Duh, Kosec & Slak on a patch (METHOD.md §8.3): every front point proposes
+    /// `candidates` points one spacing away along the patch; a candidate is added (add(q) returns its
+    /// index, which joins the front) when accept(q) holds and no point is within ζΔx.
+    template <class Accept, class Add>
+    void advanceOnPatch(const SurfacePatch& patch, std::vector<std::size_t>& front, std::mt19937_64& rng,
+                        Accept&& accept, Add&& add) {
         if constexpr (D == 3) {
-            std::vector<std::size_t> front;
-            for (std::size_t i = 0; i < cloud_.size(); ++i)
-                if ((patch.project(cloud_.positions()[i]) - cloud_.positions()[i]).norm() <= 1e3 * onTolerance_)
-                    front.push_back(i);
-            if (front.empty()) {
-                const auto seed = seedOn(patch);
-                if (!seed) return;
-                front.push_back(addBoundaryPoint(*seed, patch.normal(*seed)));
-            }
             std::uniform_real_distribution<double> angle(0.0, 2 * std::numbers::pi);
             for (std::size_t f = 0; f < front.size(); ++f) {
                 const Vec<3> p = cloud_.positions()[front[f]];
                 const double r = spacing(p);
                 Vec<3> t1, t2;
                 tangents(patch.normal(p), t1, t2);
-                const double phi0 = angle(rng_);
+                const double phi0 = angle(rng);
                 for (int k = 0; k < spec_.candidates; ++k) {
                     const double phi = phi0 + 2 * std::numbers::pi * k / spec_.candidates;
                     const Vec<3> u = std::cos(phi) * t1 + std::sin(phi) * t2;
@@ -302,36 +364,125 @@ private:
                         step *= r / chord;
                         q = patch.project(p + step * u);
                     }
-                    if ((q - p).norm() < 0.5 * r || !onBoundary(q) || tooClose(q, zeta * r)) continue;
-                    front.push_back(addBoundaryPoint(q, patch.normal(q)));
+                    if ((q - p).norm() < 0.5 * r || !accept(q) || tooClose(q, zeta * r)) continue;
+                    front.push_back(add(q));
                 }
             }
         }
+        (void)patch;
+        (void)front;
+        (void)rng;
+        (void)accept;
+        (void)add;
     }
 
-    /// A point of the patch on the fluid boundary and free of other points (for patches without edges).
-    std::optional<Vec<D>> seedOn(const SurfacePatch& patch) {
+    /// A point of the patch where accept() holds, free of other points (for patches without edges):
+    /// the patch's seed, else projections of random points of `box`.
+    template <class Accept>
+    std::optional<Vec<D>> seedOn(const SurfacePatch& patch, const AxisBox<D>& box, std::mt19937_64& rng,
+                                 Accept&& accept) {
         if constexpr (D == 3) {
             const Vec<3> s = patch.seed();
-            if (onBoundary(s) && !tooClose(s, zeta * spacing(s))) return s;
-            const AxisBox<3> box = spec_.fluid->bounds();
+            if (accept(s) && !tooClose(s, zeta * spacing(s))) return s;
             std::uniform_real_distribution<double> unit(0.0, 1.0);
             for (int attempt = 0; attempt < 1000; ++attempt) {
                 Vec<3> x;
-                for (int k = 0; k < 3; ++k) x[k] = box.min[k] + unit(rng_) * (box.max[k] - box.min[k]);
+                for (int k = 0; k < 3; ++k) x[k] = box.min[k] + unit(rng) * (box.max[k] - box.min[k]);
                 const Vec<3> q = patch.project(x);
-                if (onBoundary(q) && !tooClose(q, zeta * spacing(q))) return q;
+                if (accept(q) && !tooClose(q, zeta * spacing(q))) return q;
             }
         }
         (void)patch;
+        (void)box;
+        (void)rng;
+        (void)accept;
         return std::nullopt;
     }
 
-    /// The advancing front into the fluid, seeded by every boundary point (METHOD.md §8.1).
+    /// Class of a point of wall w's pieces: 0 dry (on the wall, outside the fluid), -1 wet (on the
+    /// wall and the fluid boundary: the fluid's pass placed its points), -2 neither. "On the wall" is
+    /// tighter here than for wallOf, so that the ends of runs found by bisection (corners of CSG walls)
+    /// are as close to the true corners as the fluid's are.
+    int dryClassOf(int w, const Vec<D>& x) const {
+        if (std::abs(spec_.walls[w].shape->signedDistance(x)) > dryTolerance_) return -2;
+        const double d = spec_.fluid->signedDistance(x);
+        return d > onTolerance_ ? 0 : (d >= -onTolerance_ ? -1 : -2);
+    }
+
+    /// The dry rest of every `wallPoints whole` wall (METHOD.md §7.6, §8.3). Unbounded walls are
+    /// clipped to the box of the fluid and the bounded walls, enlarged by 3 h.
+    void discretiseDryWalls(const AxisBox<D>& fluidBounds) {
+        AxisBox<D> clip = fluidBounds;
+        for (const auto& wall : spec_.walls) {
+            const AxisBox<D> b = wall.shape->bounds();
+            if (b.finite() && !b.empty()) clip = clip.unite(b);
+        }
+        clip.min.array() -= 3 * spec_.spacing.maximum();
+        clip.max.array() += 3 * spec_.spacing.maximum();
+        for (std::size_t w = 0; w < spec_.walls.size(); ++w)
+            if (spec_.walls[w].points == WallPoints::whole) discretiseDryWall(static_cast<int>(w), clip);
+    }
+
+    /// Wall w's corners, then its curves' dry runs, then (3D) the dry parts of its patches, all as
+    /// wall points of patch w with normals pointing out of the fluid side.
+    void discretiseDryWall(int w, const AxisBox<D>& clip) {
+        const WallSurface<D>& wall = spec_.walls[w];
+        AxisBox<D> within = wall.shape->bounds();
+        if (within.finite() && !within.empty()) {
+            const double pad = 0.01 * (within.max - within.min).maxCoeff();
+            within.min.array() -= pad;
+            within.max.array() += pad;
+        } else {
+            within = clip;
+        }
+        BoundaryPieces<D> pieces;
+        wall.shape->boundaryPieces(within, false, pieces);
+        const double sign = wall.fluidInside ? 1.0 : -1.0; // out of the fluid side
+        Junctions junctions;
+        dryTolerance_ = std::min(wallTolerance_, 1e-9 * (within.max - within.min).maxCoeff());
+        junctions.merge = 1e-6 * (within.max - within.min).maxCoeff();
+        const std::size_t begin = cloud_.size();
+        auto addJunctionPoint = [this, w](const Vec<D>& x) { return addPoint(x, PointKind::wall, Vec<D>::Zero(), w); };
+        auto classify = [this, w](const Vec<D>& x) { return dryClassOf(w, x); };
+
+        for (const Vec<D>& c : pieces.corners)
+            if (dryClassOf(w, c) != -2) addJunction(junctions, c, Vec<D>::Zero(), -1, addJunctionPoint);
+        for (std::size_t k = 0; k < pieces.curves.size(); ++k) {
+            const BoundaryCurve<D>& curve = pieces.curves[k];
+            bool loop = false;
+            const std::vector<Run> runs = runsOf(curve, classify, loop);
+            auto end = [&](const Vec<D>& x, const Vec<D>& n) {
+                addJunction(junctions, x, sign * n, static_cast<int>(k), addJunctionPoint);
+            };
+            auto inner = [&](const Vec<D>& x, const Vec<D>& n) { addPoint(x, PointKind::wall, sign * n, w); };
+            for (const Run& r : runs)
+                if (r.cls == 0) placeOnRun(curve, r.a, r.b, loop, end, inner);
+        }
+        if constexpr (D == 3) {
+            resolveNormals3D(begin, pieces, sign, junctions.merge, *wall.shape);
+            auto accept = [&](const Vec<D>& q) { return dryClassOf(w, q) == 0; };
+            for (const auto& patch : pieces.patches) {
+                std::vector<std::size_t> front = pointsOn(*patch, junctions.merge);
+                auto add = [&](const Vec<D>& q) { return addPoint(q, PointKind::wall, sign * patch->normal(q), w); };
+                if (front.empty()) {
+                    const auto seed = seedOn(*patch, within, wallRng_, accept);
+                    if (!seed) continue;
+                    front.push_back(add(*seed));
+                }
+                advanceOnPatch(*patch, front, wallRng_, accept, add);
+            }
+        } else {
+            resolveJunctionNormals2D(junctions, sign, *wall.shape);
+        }
+    }
+
+    /// The advancing front into the fluid, seeded by every point on the fluid boundary (METHOD.md §8.1);
+    /// dry wall points only keep candidates at a distance.
     void fillInterior() {
         std::vector<Vec<D>> directions;
         for (std::size_t cur = 0; cur < cloud_.size(); ++cur) {
             const Vec<D> p = cloud_.positions()[cur];
+            if (cur >= dryBegin_ && cur < dryEnd_ && !onBoundary(p)) continue;
             const double r = spacing(p);
             candidateDirections<D>(rng_, spec_.candidates, directions);
             for (const Vec<D>& u : directions) {
@@ -342,10 +493,13 @@ private:
         }
     }
 
-    /// The fluid must be on the fluid side of every wall: inside containers, outside solid bodies.
+    /// The fluid must be on the fluid side of every wall: inside containers, outside solid bodies
+    /// (checked on the fluid's points; dry wall points may lie beyond other walls).
     void checkWalls() const {
         for (const auto& wall : spec_.walls) {
-            for (const Vec<D>& x : cloud_.positions()) {
+            for (std::size_t i = 0; i < cloud_.size(); ++i) {
+                if (i >= dryBegin_ && i < dryEnd_) continue;
+                const Vec<D>& x = cloud_.positions()[i];
                 const double d = wall.shape->signedDistance(x);
                 if (wall.fluidInside ? d > wallTolerance_ : d < -wallTolerance_)
                     throw InputError(wall.where, "walls", "a fluid region " + std::string(wall.fluidInside ? "inside" : "outside") +
@@ -380,13 +534,14 @@ private:
     }
 
     const PointCloudSpec<D>& spec_;
-    std::mt19937_64 rng_;
+    std::mt19937_64 rng_;     ///< the fluid's boundary and interior
+    std::mt19937_64 wallRng_; ///< the dry walls (so that they leave the fluid's random sequence alone)
     Cloud<D> cloud_;
     NodeIndex<D> index_;
-    std::vector<std::size_t> junctions_;
-    std::vector<Vec<D>> junctionNormalSum_;
-    std::vector<std::vector<int>> junctionCurves_;
+    Junctions fluidJunctions_;
+    std::size_t dryBegin_ = 0, dryEnd_ = 0; ///< the dry wall points are [dryBegin_, dryEnd_)
     double scale_ = 1, onTolerance_ = 0, wallTolerance_ = 0;
+    double dryTolerance_ = 0; ///< "on the wall" for the dry pass of the current wall
 };
 
 } // namespace
@@ -399,12 +554,17 @@ Cloud<D> generatePointCloud(const PointCloudSpec<D>& spec) {
 template <int D>
 const Keys& pointCloudDictKeys() {
     static const Keys wall = [] {
-        Keys k("wall", "A wall surface: fluid-boundary points on its boundary become wall points");
+        Keys k("wall", "A wall surface: fluid-boundary points on its boundary become wall points, and with "
+                       "wallPoints whole its dry boundary gets wall points too");
         k.word("name", "name of the wall patch (cloud.vtp field data wallPatches)").required();
         k.selected("shape", "the wall's shape", shapeSelector<D>()).required();
         k.word("fluidSide", "inside: the shape is a container holding the fluid; outside: a solid body in the fluid")
             .defaultValue("inside")
             .oneOf({"inside", "outside"});
+        k.word("wallPoints", "whole: wall points on the entire boundary of the shape (the dry parts too); "
+                             "wetted: only where the fluid touches it")
+            .defaultValue("whole")
+            .oneOf({"whole", "wetted"});
         return k;
     }();
     static const Keys keys = [] {
@@ -450,6 +610,7 @@ PointCloudSpec<D> readPointCloudSpec(const Dictionary& dict) {
                 throw InputError(w->whereOf("name"), "name", "a wall name not used before", "'" + wall.name + "' again");
         wall.shape = makeShape<D>(w->subDict("shape"));
         wall.fluidInside = w->get<std::string>("fluidSide") == "inside";
+        wall.points = w->get<std::string>("wallPoints") == "whole" ? WallPoints::whole : WallPoints::wetted;
         wall.where = w->where();
         spec.walls.push_back(std::move(wall));
     }

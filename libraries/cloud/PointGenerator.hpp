@@ -1,5 +1,6 @@
 // PointGenerator: the initial point cloud of a case — boundary points first (corners, curves, and in
-// 3D surface patches), then the interior by the advancing front of Slak & Kosec (METHOD.md §8).
+// 3D surface patches: the fluid's boundary, then the dry rest of every wall), then the interior by the
+// advancing front of Slak & Kosec (METHOD.md §8).
 //
 // Usage (system/pointCloudDict; -printDict pointCloudDict shows every key):
 //     dimension     2;
@@ -8,7 +9,7 @@
 //     fluid         { type box; min (0 0); max (0.05715 0.1143); }
 //     walls
 //     (
-//         { name tank; shape { type box; min (0 0); max (0.28575 0.2286); } fluidSide inside; }
+//         { name tank; shape { type box; min (0 0); max (0.28575 0.2286); } fluidSide inside; wallPoints whole; }
 //     );
 //
 //     PointCloudSpec<2> spec = readPointCloudSpec<2>(dict);
@@ -17,7 +18,14 @@
 // Notes: a fluid-boundary point that lies on a wall's boundary becomes a `wall` point (patch = the
 // wall's index), every other fluid-boundary point a `freeSurface` point. Boundary normals are the
 // fluid's outward unit normals; at corners and edges the normalised sum of the meeting pieces'
-// normals. Every accepted point is at least ζ·Δx(parent) from all others (ζ = 1 − 1e-10), with
+// normals. With `wallPoints whole` (the default) the dry rest of the wall's boundary is discretised
+// too (METHOD.md §7.6: the solver activates wall points as the fluid reaches them): `wall` points at
+// the local spacing, every corner of the wall included, with the normal pointing out of the fluid
+// side (the shape's outward normal for fluidSide inside, its negation for outside). An unbounded wall
+// (a half-space) is clipped to the bounding box of the fluid and the bounded walls, enlarged by 3 h.
+// `wallPoints wetted` places wall points only where the fluid touches the wall. Dry wall points lie
+// outside the fluid: they keep interior points at a distance but do not seed the interior fill.
+// Every accepted point is at least ζ·Δx(parent) from all others (ζ = 1 − 1e-10), with
 // Δx = spacingRatio·h(x). The result is deterministic for a given seed. Points are sorted along a
 // Morton curve, so neighbours in space are near in memory.
 #pragma once
@@ -32,12 +40,16 @@
 
 namespace conflux {
 
+/// Which part of a wall's boundary gets wall points (spelt as in the dictionary).
+enum class WallPoints { whole, wetted };
+
 template <int D>
 struct WallSurface {
     std::string name;
     std::shared_ptr<const Shape<D>> shape;
     bool fluidInside = true; ///< true: a container (the fluid is inside the shape); false: a solid body
     SourceLocation where;
+    WallPoints points = WallPoints::whole; ///< whole: the entire boundary; wetted: where the fluid touches it
 };
 
 template <int D>

@@ -241,6 +241,9 @@ KeySpec& Keys::vectorList(const std::string& name, const std::string& doc) {
 KeySpec& Keys::dict(const std::string& name, const std::string& doc, const Keys& sub) {
     return add(name, ValueType::dictionary, doc).keys(sub);
 }
+KeySpec& Keys::anyDict(const std::string& name, const std::string& doc) {
+    return add(name, ValueType::dictionary, doc);
+}
 KeySpec& Keys::dictList(const std::string& name, const std::string& doc, const Keys& sub) {
     return add(name, ValueType::dictionaryList, doc).keys(sub);
 }

@@ -98,6 +98,9 @@ public:
     KeySpec& vectorList(const std::string& name, const std::string& doc);
     /// A sub-dictionary with fixed keys.
     KeySpec& dict(const std::string& name, const std::string& doc, const Keys& sub);
+    /// A sub-dictionary whose entries the consumer checks itself (e.g. one entry per wall patch, named by
+    /// the case): check() only requires that it is a dictionary.
+    KeySpec& anyDict(const std::string& name, const std::string& doc);
     /// A list of sub-dictionaries with fixed keys.
     KeySpec& dictList(const std::string& name, const std::string& doc, const Keys& sub);
     /// A sub-dictionary whose keys depend on its `type` (looked up in table).

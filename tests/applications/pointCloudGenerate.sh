@@ -72,6 +72,15 @@ walls
 );'
 expectFailure outsideWalls "pointCloudDict:6" "tank"
 
+newCase badWallPoints 'dimension 2;
+spacing { h 0.05; }
+fluid { type box; min (0 0); max (0.5 0.5); }
+walls
+(
+    { name tank; shape { type box; min (0 0); max (1 1); } wallPoints dry; }
+);'
+expectFailure badWallPoints "pointCloudDict:6" "wallPoints" "whole" "wetted"
+
 newCase badDimension 'dimension 4;
 spacing { h 0.05; }
 fluid { type box; min (0 0); max (1 1); }'

@@ -9,12 +9,34 @@ mkdir -p "$work/tutorials" "$work/etc"
 cp -r "$src/tutorials/$case" "$work/tutorials/"
 cp "$src/etc/RunFunctions" "$work/etc/"
 cd "$work/tutorials/$case" || exit 1
-./Allrun || { echo "FAILED: Allrun of $case"; cat log.* 2>/dev/null | tail -20; exit 1; }
+./Allrun > Allrun.out 2>&1 || { echo "FAILED: Allrun of $case"; cat Allrun.out; cat log.* 2>/dev/null | tail -20; exit 1; }
+cat Allrun.out
 failures=0
+checks=3
 for f in 0/cloud.vtp cloud.pvd log.pointCloudGenerate; do
     [ -s "$f" ] || { echo "FAILED: $case left no $f"; failures=$((failures + 1)); }
 done
+# Cases the solver runs: its log, the conservation monitor, and the case's own acceptance figures.
+if [ -f system/controlDict ] && [ -f log.meshfreeFoam ]; then
+    checks=$((checks + 2))
+    grep -q "^End at t" log.meshfreeFoam || { echo "FAILED: meshfreeFoam did not reach the end"; failures=$((failures + 1)); }
+    [ -s postProcessing/conservation/0/conservation.dat ] || { echo "FAILED: no conservation.dat"; failures=$((failures + 1)); }
+fi
+# below VALUE LIMIT: awk's numeric comparison (works for 1e-05 and the like).
+below() { awk -v v="$1" -v l="$2" 'BEGIN { exit !(v + 0 <= l + 0) }'; }
+if [ "$case" = hydrostatic ]; then
+    # validation-data.md §E with moving points: volume within 0.1 %, surface within 0.1 dx (dx = 0.0074 m),
+    # max |v| within 1e-3 sqrt(g H) = 1.7e-3 m/s after 1 s.
+    checks=$((checks + 3))
+    dv=$(awk '/largest volume change/ { print $4 }' Allrun.out)
+    dh=$(awk '/largest surface-height change/ { print $4 }' Allrun.out)
+    vmax=$(awk '/^Time =/ { for (i = 1; i <= NF; i++) if ($i == "|v|max") v = $(i + 1) } END { print v }' log.meshfreeFoam)
+    below "${dv:-1}" 1e-3 || { echo "FAILED: volume change $dv > 1e-3"; failures=$((failures + 1)); }
+    below "${dh:-1}" 7.4e-4 || { echo "FAILED: surface-height change $dh > 7.4e-4 m"; failures=$((failures + 1)); }
+    below "${vmax:-1}" 1.7e-3 || { echo "FAILED: max |v| $vmax > 1.7e-3 m/s"; failures=$((failures + 1)); }
+    echo "hydrostatic: volume change $dv, surface change $dh m, max |v| $vmax m/s"
+fi
 ./Allclean
 [ -e 0 ] && { echo "FAILED: Allclean left 0/"; failures=$((failures + 1)); }
-echo "$((3 + 1 - failures)) passed, $failures failed"
+echo "$((checks + 1 - failures)) passed, $failures failed"
 [ "$failures" -eq 0 ]

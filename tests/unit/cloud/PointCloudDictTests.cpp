@@ -48,6 +48,7 @@ TEST_F(PointCloudDict, ReadsTheDamBreakDictionaryWithDefaults) {
     ASSERT_EQ(spec.walls.size(), 1u);
     EXPECT_EQ(spec.walls[0].name, "tank");
     EXPECT_TRUE(spec.walls[0].fluidInside);
+    EXPECT_EQ(spec.walls[0].points, WallPoints::whole); // the default: the dry tank gets wall points too
     EXPECT_TRUE(spec.fluid->inside(Vec<2>(0.02, 0.05)));
     EXPECT_DOUBLE_EQ(spec.spacing(Vec<2>(0, 0)), 0.01);
     const Cloud<2> c = generatePointCloud(spec);
@@ -99,4 +100,25 @@ TEST_F(PointCloudDict, WrongSideKeywordIsRejected) {
                                   "walls ( { name a; shape { type box; min (0 0); max (1 1); } fluidSide in; } );\n");
     EXPECT_NE(e.find("pointCloudDict:4"), std::string::npos) << e;
     EXPECT_NE(e.find("fluidSide"), std::string::npos) << e;
+}
+
+TEST_F(PointCloudDict, WallPointsSelectsWholeOrWettedWalls) {
+    const char* text = "dimension 2;\nspacing { h 0.1; }\nfluid { type box; min (0 0); max (1 1); }\n"
+                       "walls (\n{ name a; shape { type box; min (0 0); max (2 2); } wallPoints wetted; }\n"
+                       "{ name b; shape { type box; min (-1 -1); max (3 3); } wallPoints whole; }\n);\n";
+    const auto spec = readPointCloudSpec<2>(Dictionary::readString(text, "system/pointCloudDict"));
+    ASSERT_EQ(spec.walls.size(), 2u);
+    EXPECT_EQ(spec.walls[0].points, WallPoints::wetted);
+    EXPECT_EQ(spec.walls[1].points, WallPoints::whole);
+}
+
+TEST_F(PointCloudDict, UnknownWallPointsValueNamesTheValidOnes) {
+    const std::string e = errorOf("dimension 2;\nspacing { h 0.1; }\nfluid { type box; min (0 0); max (1 1); }\n"
+                                  "walls\n(\n"
+                                  "    { name a; shape { type box; min (0 0); max (1 1); } wallPoints dry; }\n);\n");
+    EXPECT_NE(e.find("pointCloudDict:6"), std::string::npos) << e;
+    EXPECT_NE(e.find("wallPoints"), std::string::npos) << e;
+    EXPECT_NE(e.find("whole"), std::string::npos) << e;
+    EXPECT_NE(e.find("wetted"), std::string::npos) << e;
+    EXPECT_NE(e.find("dry"), std::string::npos) << e;
 }

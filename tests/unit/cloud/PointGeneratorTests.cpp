@@ -1,4 +1,5 @@
-// Point generation acceptance: spacing, holes, refinement, normals, counts, bad input (issue: suite foundation).
+// Point generation acceptance: spacing, holes, refinement, normals, counts, bad input (issue: suite foundation),
+// and whole walls (the dry parts of the tank discretised too).
 #include "cloud/CloudQuality.hpp"
 #include "cloud/NodeIndex.hpp"
 #include "cloud/PointGenerator.hpp"
@@ -7,7 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -70,7 +74,8 @@ TEST_F(PointGeneration, RectangleInTankHasWallsOnThreeSidesAndFreeSurfaceOnTop) 
     ASSERT_GT(c.size(), 1000u);
     for (std::size_t i = 0; i < c.size(); ++i) {
         const Vec<2>& x = c.positions()[i];
-        const bool onWall = x.y() < 1e-12 || x.x() < 1e-12 || x.x() > 1 - 1e-12;
+        // The whole tank: its dry top (y = 1) and the dry sides above the water are wall points too.
+        const bool onWall = x.y() < 1e-12 || x.y() > 1 - 1e-12 || x.x() < 1e-12 || x.x() > 1 - 1e-12;
         const bool onTop = std::abs(x.y() - 0.7) < 1e-12;
         if (onWall) {
             EXPECT_EQ(c.kinds()[i], PointKind::wall) << x.transpose();
@@ -295,5 +300,230 @@ TEST_F(PointGeneration, CoarseSphereGetsItsWholeSurface) {
     EXPECT_LT(c.count(PointKind::freeSurface), 1.2 * surfaceEstimate);
     const CloudQuality q = assessCloud(c, *sphere, spec.spacingRatio);
     EXPECT_GE(q.minSpacingRatio, 0.99);
+    EXPECT_LE(q.maxEmptyBall, 0.45);
+}
+
+namespace {
+
+constexpr double zeta = 1.0 - 1e-10;
+
+/// The dam-break geometry (Martin & Moyce, a = 0.05715): the column a x 2a in the tank 5a x 4a.
+PointCloudSpec<2> damBreakSpec(WallPoints points) {
+    auto spec = specOf<2>(std::make_shared<Box<2>>(Vec<2>(0, 0), Vec<2>(0.05715, 0.1143)), 0.008);
+    spec.walls.push_back({"tank", std::make_shared<Box<2>>(Vec<2>(0, 0), Vec<2>(0.28575, 0.2286)), true, {}, points});
+    return spec;
+}
+
+/// The smallest distance between two points of the cloud (brute force).
+template <int D>
+double minimumDistance(const Cloud<D>& c) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < c.size(); ++i)
+        for (std::size_t j = i + 1; j < c.size(); ++j)
+            best = std::min(best, (c.positions()[i] - c.positions()[j]).norm());
+    return best;
+}
+
+/// The positions of the points of one kind, sorted (the order of a cloud depends on its extent).
+template <int D>
+std::vector<std::array<double, D>> sortedPositions(const Cloud<D>& c, PointKind kind) {
+    std::vector<std::array<double, D>> out;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        if (c.kinds()[i] != kind) continue;
+        std::array<double, D> x;
+        for (int k = 0; k < D; ++k) x[k] = c.positions()[i][k];
+        out.push_back(x);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+} // namespace
+
+TEST_F(PointGeneration, WholeTankWallIsCoveredAtTheLocalSpacing) {
+    const auto spec = damBreakSpec(WallPoints::whole);
+    const Cloud<2> c = generatePointCloud(spec);
+    const double dx = spec.spacingRatio * 0.008, width = 0.28575, height = 0.2286;
+    // Each side of the tank, in order along it: its wall points from corner to corner.
+    struct Side { int fixed; double value; Vec<2> normal; };
+    const Side sides[] = {
+        {1, 0.0, Vec<2>(0, -1)}, {0, width, Vec<2>(1, 0)}, {1, height, Vec<2>(0, 1)}, {0, 0.0, Vec<2>(-1, 0)}};
+    std::size_t onTank = 0;
+    for (const Side& side : sides) {
+        const int along = 1 - side.fixed;
+        const double length = side.fixed == 1 ? width : height;
+        std::vector<std::pair<double, std::size_t>> points;
+        for (std::size_t i = 0; i < c.size(); ++i)
+            if (std::abs(c.positions()[i][side.fixed] - side.value) < 1e-12)
+                points.push_back({c.positions()[i][along], i});
+        std::sort(points.begin(), points.end());
+        ASSERT_GT(points.size(), 50u);
+        EXPECT_LT(points.front().first, 1e-12) << "a corner is missing";
+        EXPECT_GT(points.back().first, length - 1e-12) << "a corner is missing";
+        double smallest = 1e9, largest = 0;
+        for (std::size_t k = 1; k < points.size(); ++k) {
+            smallest = std::min(smallest, points[k].first - points[k - 1].first);
+            largest = std::max(largest, points[k].first - points[k - 1].first);
+        }
+        EXPECT_GE(smallest, zeta * dx);
+        EXPECT_LE(largest, 1.5 * dx);
+        for (const auto& [s, i] : points) {
+            EXPECT_EQ(c.kinds()[i], PointKind::wall) << c.positions()[i].transpose();
+            EXPECT_EQ(c.patch()[i], 0);
+            EXPECT_NEAR(c.normals()[i].norm(), 1.0, 1e-12);
+            const bool corner = s < 1e-12 || s > length - 1e-12;
+            // Away from the corners and the column's contact points, the side's own outward normal.
+            const bool contact = (side.fixed == 1 && side.value == 0 && std::abs(s - 0.05715) < 1e-12) ||
+                                 (side.fixed == 0 && side.value == 0 && std::abs(s - 0.1143) < 1e-12);
+            if (!corner && !contact) {
+                EXPECT_LT(angleDegrees(c.normals()[i], side.normal), 1e-6) << c.positions()[i].transpose();
+            }
+        }
+        onTank += points.size();
+    }
+    // The corners: the normalised sum of the two sides' normals.
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        const Vec<2>& x = c.positions()[i];
+        const bool atX = x.x() < 1e-12 || x.x() > width - 1e-12, atY = x.y() < 1e-12 || x.y() > height - 1e-12;
+        if (atX && atY) {
+            EXPECT_LT(angleDegrees(c.normals()[i], Vec<2>(x.x() > 0.1 ? 1 : -1, x.y() > 0.1 ? 1 : -1)), 1e-6);
+        }
+    }
+    // The dry left wall above the water: wall points with the wall's normal (-1, 0).
+    std::size_t above = 0;
+    for (std::size_t i = 0; i < c.size(); ++i)
+        if (c.positions()[i].x() < 1e-12 && c.positions()[i].y() > 0.1143 + dx && c.positions()[i].y() < height - dx) {
+            EXPECT_EQ(c.kinds()[i], PointKind::wall);
+            EXPECT_LT(angleDegrees(c.normals()[i], Vec<2>(-1, 0)), 1e-6);
+            ++above;
+        }
+    EXPECT_GT(above, 30u);
+    EXPECT_EQ(c.count(PointKind::wall), onTank - 4); // each corner is on two sides; every wall point is on the tank
+    // Every point (wall and fluid alike) at least ζΔx from all others; the fluid still hole-free.
+    EXPECT_GE(minimumDistance(c), zeta * dx);
+    const CloudQuality q = assessCloud(c, *spec.fluid, spec.spacingRatio);
+    EXPECT_LE(q.maxEmptyBall, 0.45);
+    EXPECT_EQ(samplesWithoutPointWithin(c, *spec.fluid, spec.spacing, 0.45, 20000), 0u);
+}
+
+TEST_F(PointGeneration, WettedWallPointsReproduceTheFormerCloudAndWholeWallsLeaveTheFluidAlone) {
+    // The counts of the generator before whole walls (tutorials/damBreak at h 0.008, seed 1).
+    const Cloud<2> wetted = generatePointCloud(damBreakSpec(WallPoints::wetted));
+    EXPECT_EQ(wetted.count(PointKind::interior), 577u);
+    EXPECT_EQ(wetted.count(PointKind::freeSurface), 56u);
+    EXPECT_EQ(wetted.count(PointKind::wall), 58u);
+    for (std::size_t i = 0; i < wetted.size(); ++i) {
+        if (wetted.kinds()[i] != PointKind::wall) continue;
+        const Vec<2>& x = wetted.positions()[i]; // only where the column touches the tank
+        EXPECT_TRUE((x.y() < 1e-12 && x.x() < 0.05715 + 1e-12) || (x.x() < 1e-12 && x.y() < 0.1143 + 1e-12))
+            << x.transpose();
+    }
+    // Whole walls add dry wall points only: the fluid's points (interior and free surface) are the same.
+    const Cloud<2> whole = generatePointCloud(damBreakSpec(WallPoints::whole));
+    EXPECT_EQ(sortedPositions(whole, PointKind::interior), sortedPositions(wetted, PointKind::interior));
+    EXPECT_EQ(sortedPositions(whole, PointKind::freeSurface), sortedPositions(wetted, PointKind::freeSurface));
+    EXPECT_GT(whole.count(PointKind::wall), 5 * wetted.count(PointKind::wall));
+}
+
+TEST_F(PointGeneration, DrySurfaceOfASolidBodyPointsIntoTheBody) {
+    // A cylinder (2D disk) half out of the water: fluid = the pool minus the disk, wall fluidSide outside.
+    const double h = 0.04;
+    auto pool = std::make_shared<Box<2>>(Vec<2>(0, 0), Vec<2>(1, 0.5));
+    auto body = std::make_shared<Sphere<2>>(Vec<2>(0.5, 0.5), 0.2);
+    auto spec = specOf<2>(std::make_shared<Difference<2>>(std::vector<std::shared_ptr<const Shape<2>>>{pool, body}), h);
+    spec.walls.push_back({"body", body, false, {}});
+    const Cloud<2> c = generatePointCloud(spec);
+    const double dx = spec.spacingRatio * h;
+    std::size_t dry = 0, wet = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        const Vec<2> r = c.positions()[i] - body->centre();
+        if (std::abs(r.norm() - 0.2) > 1e-9) continue;
+        EXPECT_EQ(c.kinds()[i], PointKind::wall) << c.positions()[i].transpose();
+        EXPECT_EQ(c.patch()[i], 0);
+        (r.y() > 1e-9 ? dry : wet) += 1;
+        // Out of the fluid = into the body, above the water as below it (the contact points excepted).
+        if (std::abs(r.y()) > 1e-9) {
+            EXPECT_LT(angleDegrees(c.normals()[i], -r), 1e-6) << c.positions()[i].transpose();
+        }
+    }
+    const double halfCircle = std::numbers::pi * 0.2 / dx;
+    EXPECT_GT(static_cast<double>(dry), 0.9 * halfCircle);
+    EXPECT_LT(static_cast<double>(dry), 1.1 * halfCircle);
+    EXPECT_GT(static_cast<double>(wet), 0.9 * halfCircle);
+    EXPECT_GE(minimumDistance(c), zeta * dx);
+}
+
+TEST_F(PointGeneration, UnboundedWallIsClippedAFewSpacingsBeyondTheFluid) {
+    // A floor given as a half-plane (inside: y > 0) under a block of water.
+    const double h = 0.04;
+    auto spec = specOf<2>(std::make_shared<Box<2>>(Vec<2>(0, 0), Vec<2>(0.5, 0.3)), h);
+    spec.walls.push_back({"floor", std::make_shared<HalfSpace<2>>(Vec<2>(0, 0), Vec<2>(0, -1)), true, {}});
+    const Cloud<2> c = generatePointCloud(spec);
+    double lo = 1e9, hi = -1e9;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        if (c.kinds()[i] != PointKind::wall) continue;
+        EXPECT_LT(std::abs(c.positions()[i].y()), 1e-12);
+        lo = std::min(lo, c.positions()[i].x());
+        hi = std::max(hi, c.positions()[i].x());
+        if (c.positions()[i].x() < -1e-9 || c.positions()[i].x() > 0.5 + 1e-9) {
+            EXPECT_LT(angleDegrees(c.normals()[i], Vec<2>(0, -1)), 1e-6);
+        }
+    }
+    EXPECT_NEAR(lo, -3 * h, 1e-9);
+    EXPECT_NEAR(hi, 0.5 + 3 * h, 1e-9);
+    EXPECT_GE(minimumDistance(c), zeta * spec.spacingRatio * h);
+}
+
+TEST_F(PointGeneration, WholeTankIn3DCoversAllSixFaces) {
+    const double h = 0.1;
+    const Vec<3> tankMax(1.0, 0.8, 0.6);
+    auto fluid = std::make_shared<Box<3>>(Vec<3>(0, 0, 0), Vec<3>(0.4, 0.3, 0.3));
+    auto spec = specOf<3>(fluid, h);
+    spec.walls.push_back({"tank", std::make_shared<Box<3>>(Vec<3>(0, 0, 0), tankMax), true, {}});
+    const Cloud<3> c = generatePointCloud(spec);
+    const double dx = spec.spacingRatio * h;
+    NodeIndex<3> index(c.positions());
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int k = 0; k < 3; ++k) {
+        for (int sideOfAxis = 0; sideOfAxis < 2; ++sideOfAxis) {
+            const double value = sideOfAxis ? tankMax[k] : 0.0;
+            Vec<3> normal = Vec<3>::Zero();
+            normal[k] = sideOfAxis ? 1 : -1;
+            // Points on the face: wall points with the face's normal (away from its rim).
+            std::size_t onFace = 0;
+            for (std::size_t i = 0; i < c.size(); ++i) {
+                const Vec<3>& x = c.positions()[i];
+                if (std::abs(x[k] - value) > 1e-12) continue;
+                ++onFace;
+                EXPECT_EQ(c.kinds()[i], PointKind::wall) << x.transpose();
+                EXPECT_EQ(c.patch()[i], 0);
+                bool rim = false;
+                for (int j = 0; j < 3; ++j) rim = rim || (j != k && (x[j] < 1e-12 || x[j] > tankMax[j] - 1e-12));
+                // The fluid's own points on the tank (its wetted faces and their edges).
+                const bool contact = (x.array() <= Vec<3>(0.4, 0.3, 0.3).array() + 1e-12).all();
+                if (!rim && !contact) {
+                    EXPECT_LT(angleDegrees(c.normals()[i], normal), 1e-6) << x.transpose();
+                }
+            }
+            const int i = (k + 1) % 3, j = (k + 2) % 3;
+            const double area = tankMax[i] * tankMax[j];
+            // Measured 0.94-0.97 of area / Δx² (the fluid's front on its own faces gives the same).
+            EXPECT_GT(static_cast<double>(onFace), 0.85 * area / (dx * dx)) << "face " << k << " " << sideOfAxis;
+            EXPECT_LT(static_cast<double>(onFace), 1.1 * area / (dx * dx)) << "face " << k << " " << sideOfAxis;
+            // No hole: every sample of the face has a point within 0.45 h (measured: within 0.36 h).
+            std::size_t misses = 0;
+            for (int s = 0; s < 2000; ++s) {
+                Vec<3> x;
+                x[k] = value;
+                x[i] = u(rng) * tankMax[i];
+                x[j] = u(rng) * tankMax[j];
+                if (!index.anyWithin(x, 0.45 * h)) ++misses;
+            }
+            EXPECT_EQ(misses, 0u) << "face " << k << " " << sideOfAxis;
+        }
+    }
+    EXPECT_GE(minimumDistance(c), zeta * dx);
+    const CloudQuality q = assessCloud(c, *fluid, spec.spacingRatio);
     EXPECT_LE(q.maxEmptyBall, 0.45);
 }

@@ -1,0 +1,1 @@
+conflux_executable(meshfreeFoam SOURCES main.cpp LIBS flow)

@@ -1,0 +1,60 @@
+// meshfreeFoam: Lagrangian meshfree (GFDM) solver for incompressible free-surface flow, 2D and 3D.
+//
+//     pointCloudGenerate -case damBreak      # the initial cloud 0/cloud.vtp
+//     meshfreeFoam -case damBreak            # to endTime; restart: startFrom latestTime in controlDict
+//
+// One time step is the paper's Algorithm 2 (standard method, no volume correction yet): move the
+// points, triangulate the fluid and find its free surface, manage the points, compute volumes, solve
+// the flow on the moved cloud. The physics is in libraries/flow (FlowSolver).
+#include "cloud/CloudIO.hpp"
+#include "core/Arguments.hpp"
+#include "core/Log.hpp"
+#include "core/Progress.hpp"
+#include "flow/FlowSolver.hpp"
+#include "linearSolvers/MpiSession.hpp"
+
+using namespace conflux;
+
+namespace {
+
+template <int D>
+int run(const Case& theCase, TimeControl& time) {
+    FlowSolver<D> solver(theCase, time);
+    FunctionObjects<D> functions(theCase, time.functions(), time.startTime(), solver.initialVolume());
+    Progress progress(time.startTime(), time.endTime(), Progress::terminal());
+    Log::info("Starting time loop at t = " + Case::timeName(time.time()) + " with " +
+              std::to_string(solver.cloud().size()) + " points");
+
+    while (time.running()) {
+        time.advance(time.nextDeltaT(solver.stableDeltaT()));
+        solver.movePoints();      // x^{n+1} = x^n + dt v^n + dt^2/2 a^n
+        solver.updateFluid();     // Delaunay complex: wetted walls, free surface, normals
+        solver.managePoints();    // merge close points, fill holes, fields of new points
+        solver.updateVolumes();   // V_i
+        solver.solveFlow();       // hydrostatic pressure, viscous predictor, projection
+        functions.execute(solver.fields());
+        if (time.writeTime()) solver.write();
+        // On a terminal the progress line stands in for the per-step log (kept at write times).
+        if (!progress.enabled() || time.writeTime()) Log::info(solver.logLine());
+        progress.update(time.time());
+    }
+    progress.finish();
+    Log::info("End at t = " + Case::timeName(time.time()) + " after " + std::to_string(time.timeIndex()) +
+              " steps. Cost per point-step:\n" + solver.timers().table());
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    MpiSession mpi(argc, argv);
+    Arguments args("meshfreeFoam", "Lagrangian GFDM solver for incompressible free-surface flow (2D and 3D)");
+    args.printable(gfdmSolutionKeys()).printable(transportPropertiesKeys()).printable(gravityKeys())
+        .printable(controlDictKeys()).printable(functionObjectSelector<2>()).printable(volumeSelector<2>());
+    return runMain(args, argc, argv, [](const Arguments& a) {
+        const Case theCase(a.casePath());
+        TimeControl time(theCase, theCase.readSystem("controlDict"));
+        const auto start = theCase.timeDir(time.startTime()) / "cloud.vtp";
+        return readCloudDimension(start) == 2 ? run<2>(theCase, time) : run<3>(theCase, time);
+    });
+}

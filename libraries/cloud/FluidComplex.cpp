@@ -1,0 +1,412 @@
+// FluidComplex: one CGAL Delaunay triangulation of the fluid points and the wall points near them,
+// reduced to the admissible complex (METHOD.md §6.2, §7.6), its open faces, fans and point flags.
+//
+// Implementation: the triangulation is copied once into a flat table (corners and neighbours of
+// every finite cell, neighbour k opposite corner k); everything after that is dimension-generic and
+// works on flat arrays reused from build to build, so a step allocates only the few big arrays (and
+// CGAL its block-allocated cells), never per point.
+#include "cloud/FluidComplex.hpp"
+
+#include "core/Error.hpp"
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_cell_base_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <Eigen/Geometry>
+#include <nanoflann.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace conflux {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+// Vertices carry the cloud index, cells their index in the flat table (-1: infinite).
+using Vb2 = CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, Kernel>;
+using Fb2 = CGAL::Triangulation_face_base_with_info_2<std::int32_t, Kernel>;
+using Triangulation2 = CGAL::Delaunay_triangulation_2<Kernel, CGAL::Triangulation_data_structure_2<Vb2, Fb2>>;
+using Vb3 = CGAL::Triangulation_vertex_base_with_info_3<std::uint32_t, Kernel>;
+using Cb3 =
+    CGAL::Triangulation_cell_base_with_info_3<std::int32_t, Kernel, CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
+using Triangulation3 = CGAL::Delaunay_triangulation_3<Kernel, CGAL::Triangulation_data_structure_3<Vb3, Cb3>>;
+
+/// The finite cells of a triangulation: corners (cloud indices) and neighbours (cell indices, -1 for
+/// the infinite cells outside the convex hull); neighbour k is opposite corner k.
+template <int D> struct CellTable {
+    std::vector<std::array<std::uint32_t, D + 1>> corners;
+    std::vector<std::array<std::int32_t, D + 1>> neighbours;
+};
+
+void triangulate(const std::vector<Vec<2>>& x, const std::vector<std::uint32_t>& members, CellTable<2>& table) {
+    std::vector<std::pair<Kernel::Point_2, std::uint32_t>> points;
+    points.reserve(members.size());
+    for (std::uint32_t i : members)
+        points.emplace_back(Kernel::Point_2(x[i].x(), x[i].y()), i);
+    Triangulation2 tri(points.begin(), points.end());
+    table.corners.clear();
+    table.neighbours.clear();
+    if (tri.dimension() < 2) return;
+    std::int32_t count = 0;
+    for (auto f = tri.all_faces_begin(); f != tri.all_faces_end(); ++f)
+        f->info() = tri.is_infinite(f) ? -1 : count++;
+    table.corners.resize(static_cast<std::size_t>(count));
+    table.neighbours.resize(static_cast<std::size_t>(count));
+    for (auto f = tri.finite_faces_begin(); f != tri.finite_faces_end(); ++f) {
+        const auto c = static_cast<std::size_t>(f->info());
+        for (int k = 0; k < 3; ++k) {
+            table.corners[c][k] = f->vertex(k)->info();
+            table.neighbours[c][k] = f->neighbor(k)->info();
+        }
+    }
+}
+
+void triangulate(const std::vector<Vec<3>>& x, const std::vector<std::uint32_t>& members, CellTable<3>& table) {
+    std::vector<std::pair<Kernel::Point_3, std::uint32_t>> points;
+    points.reserve(members.size());
+    for (std::uint32_t i : members)
+        points.emplace_back(Kernel::Point_3(x[i].x(), x[i].y(), x[i].z()), i);
+    Triangulation3 tri(points.begin(), points.end());
+    table.corners.clear();
+    table.neighbours.clear();
+    if (tri.dimension() < 3) return;
+    std::int32_t count = 0;
+    for (auto c = tri.all_cells_begin(); c != tri.all_cells_end(); ++c)
+        c->info() = tri.is_infinite(c) ? -1 : count++;
+    table.corners.resize(static_cast<std::size_t>(count));
+    table.neighbours.resize(static_cast<std::size_t>(count));
+    for (auto c = tri.finite_cells_begin(); c != tri.finite_cells_end(); ++c) {
+        const auto i = static_cast<std::size_t>(c->info());
+        for (int k = 0; k < 4; ++k) {
+            table.corners[i][k] = c->vertex(k)->info();
+            table.neighbours[i][k] = c->neighbor(k)->info();
+        }
+    }
+}
+
+/// Size and circumsphere of the simplex with corners p (relative coordinates for accuracy).
+void simplexGeometry(const std::array<Vec<2>, 3>& p, double& size, Vec<2>& centre, double& radius) {
+    const Vec<2> u = p[1] - p[0], v = p[2] - p[0];
+    const double d = 2 * (u.x() * v.y() - u.y() * v.x());
+    size = std::abs(d) / 4;
+    if (d == 0) {
+        centre = p[0];
+        radius = std::numeric_limits<double>::infinity();
+        return;
+    }
+    const double uu = u.squaredNorm(), vv = v.squaredNorm();
+    const Vec<2> r((v.y() * uu - u.y() * vv) / d, (u.x() * vv - v.x() * uu) / d);
+    centre = p[0] + r;
+    radius = r.norm();
+}
+
+void simplexGeometry(const std::array<Vec<3>, 4>& p, double& size, Vec<3>& centre, double& radius) {
+    const Vec<3> u = p[1] - p[0], v = p[2] - p[0], w = p[3] - p[0];
+    const Vec<3> vw = v.cross(w), wu = w.cross(u), uv = u.cross(v);
+    const double det = u.dot(vw);
+    size = std::abs(det) / 6;
+    if (det == 0) {
+        centre = p[0];
+        radius = std::numeric_limits<double>::infinity();
+        return;
+    }
+    const Vec<3> r = (u.squaredNorm() * vw + v.squaredNorm() * wu + w.squaredNorm() * uv) / (2 * det);
+    centre = p[0] + r;
+    radius = r.norm();
+}
+
+/// Unnormalised normal of the face (its length is the face size times 1 in 2D, 2 in 3D), centre and
+/// circumradius of the face.
+void faceGeometry(const std::array<Vec<2>, 2>& p, Vec<2>& normal, double& size, Vec<2>& centre, double& radius) {
+    const Vec<2> t = p[1] - p[0];
+    normal = Vec<2>(t.y(), -t.x());
+    size = t.norm();
+    centre = 0.5 * (p[0] + p[1]);
+    radius = 0.5 * size;
+}
+
+void faceGeometry(const std::array<Vec<3>, 3>& p, Vec<3>& normal, double& size, Vec<3>& centre, double& radius) {
+    const Vec<3> u = p[1] - p[0], v = p[2] - p[0];
+    const Vec<3> w = u.cross(v);
+    const double ww = w.squaredNorm();
+    normal = w;
+    size = 0.5 * std::sqrt(ww);
+    if (ww == 0) {
+        centre = p[0];
+        radius = 0;
+        return;
+    }
+    const Vec<3> r = (u.squaredNorm() * v.cross(w) + v.squaredNorm() * w.cross(u)) / (2 * ww);
+    centre = p[0] + r;
+    radius = r.norm();
+}
+
+/// The positions of the listed points (a view for nanoflann).
+template <int D> struct SubsetAdaptor {
+    const std::vector<Vec<D>>& points;
+    const std::vector<std::uint32_t>& members;
+    std::size_t kdtree_get_point_count() const { return members.size(); }
+    double kdtree_get_pt(std::size_t i, std::size_t k) const { return points[members[i]][k]; }
+    template <class Box> bool kdtree_get_bbox(Box&) const { return false; }
+};
+
+/// Append to `members` every wall point within 2 alphaFS h of a fluid point (`members` holds the fluid
+/// points on input). h is the larger of the wall point's and its nearest fluid point's: with smoothly
+/// varying h this admits every wall point an admissible simplex with a fluid corner can reach (its
+/// corners are at most 2 R <= 2 alphaFS h_T apart).
+template <int D>
+void addWallCandidates(const Cloud<D>& cloud, const std::vector<char>& fluid, double alphaFS,
+                       std::vector<std::uint32_t>& members) {
+    const std::size_t fluidCount = members.size();
+    if (fluidCount == 0) return;
+    SubsetAdaptor<D> adaptor{cloud.positions(), members};
+    using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, SubsetAdaptor<D>>,
+                                                     SubsetAdaptor<D>, D, std::uint32_t>;
+    Tree tree(D, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree.buildIndex();
+    const auto& x = cloud.positions();
+    const auto& h = cloud.h();
+    std::vector<std::uint32_t> walls;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (fluid[i]) continue;
+        std::uint32_t nearest = 0;
+        double d2 = 0;
+        tree.knnSearch(x[i].data(), 1, &nearest, &d2);
+        const double reach = 2 * alphaFS * std::max(h[i], h[members[nearest]]);
+        if (d2 <= reach * reach) walls.push_back(static_cast<std::uint32_t>(i));
+    }
+    members.insert(members.end(), walls.begin(), walls.end());
+}
+
+} // namespace
+
+// Simplices with a wall corner are admissible only up to this circumradius / h: a looser bound lets the
+// complex seal the dry wall a few spacings beyond the fluid (up from the water line, ahead of a front),
+// where fluid points then look enclosed and lose their free-surface condition. A healthy cloud's
+// simplices stay below 0.39 h, and holes are filled from rMax = 0.45 h on.
+constexpr double wallAlphaFS = 0.5;
+
+template <int D> void FluidComplex<D>::build(const Cloud<D>& cloud, double alphaFS) {
+    if (!(alphaFS > 0)) throw RuntimeError("FluidComplex: alphaFS must be positive, got " + std::to_string(alphaFS));
+    if (cloud.size() >= std::size_t(std::numeric_limits<std::int32_t>::max()))
+        throw RuntimeError("FluidComplex: too many points for 32-bit indices");
+    alphaFS_ = alphaFS;
+    const std::size_t n = cloud.size();
+    const auto& x = cloud.positions();
+    const auto& h = cloud.h();
+
+    fluid_.assign(n, 0);
+    activeWall_.assign(n, 0);
+    isolated_.assign(n, 0);
+    freeSurface_.assign(n, 0);
+    contactLine_.assign(n, 0);
+    surfaceNormals_.assign(n, Vec<D>::Zero());
+    simplices_.clear();
+    openFaces_.clear();
+
+    // §6.2 step 1: the fluid points and the candidate wall points (§7.6).
+    std::vector<std::uint32_t> members;
+    members.reserve(n);
+    for (std::size_t i = 0; i < n; ++i)
+        if (cloud.kinds()[i] != PointKind::wall) {
+            fluid_[i] = 1;
+            members.push_back(static_cast<std::uint32_t>(i));
+        }
+    addWallCandidates(cloud, fluid_, alphaFS, members);
+    CellTable<D> table;
+    if (members.size() > std::size_t(D)) triangulate(x, members, table);
+    const std::size_t cells = table.corners.size();
+
+    // §6.2 step 2: admissible simplices. Those with a fluid corner enter simplices() at once and
+    // activate their wall corners; all-wall ones wait until every wall point's activation is known.
+    std::vector<std::int32_t> cellSimplex(cells, -1);
+    std::vector<std::uint32_t> simplexCell, pendingWall;
+    simplexCell.reserve(cells);
+    simplices_.reserve(cells);
+    std::array<Vec<D>, D + 1> p;
+    const auto simplexOf = [&](std::size_t c, Simplex<D>& s) {
+        s.h = 0;
+        bool touchesWall = false;
+        for (int k = 0; k <= D; ++k) {
+            s.vertices[k] = table.corners[c][k];
+            p[k] = x[s.vertices[k]];
+            s.h += h[s.vertices[k]];
+            touchesWall = touchesWall || !fluid_[s.vertices[k]];
+        }
+        s.h /= D + 1;
+        simplexGeometry(p, s.size, s.circumcentre, s.circumradius);
+        const double alpha = touchesWall ? std::min(alphaFS, wallAlphaFS) : alphaFS;
+        return s.circumradius <= alpha * s.h && s.size > 1e-12 * std::pow(s.h, D);
+    };
+    Simplex<D> s;
+    for (std::size_t c = 0; c < cells; ++c) {
+        if (!simplexOf(c, s)) continue;
+        bool anyFluid = false;
+        for (int k = 0; k <= D; ++k)
+            anyFluid = anyFluid || fluid_[s.vertices[k]];
+        if (!anyFluid) {
+            pendingWall.push_back(static_cast<std::uint32_t>(c));
+            continue;
+        }
+        for (int k = 0; k <= D; ++k)
+            if (!fluid_[s.vertices[k]]) activeWall_[s.vertices[k]] = 1;
+        cellSimplex[c] = static_cast<std::int32_t>(simplices_.size());
+        simplexCell.push_back(static_cast<std::uint32_t>(c));
+        simplices_.push_back(s);
+    }
+    // The all-wall simplices face-connected (through admissible all-wall simplices) to a simplex with
+    // a fluid corner wet their corners too: the corner point of a tank is often a corner of all-wall
+    // simplices only (a co-circular quadruple's diagonal, a sparse corner in 3D), and without this rule
+    // the wetted corner would be a hole in the fluid. The reach is bounded by the candidate wall points.
+    {
+        std::vector<char> pending(cells, 0);
+        for (std::uint32_t c : pendingWall)
+            pending[c] = 1;
+        std::vector<std::uint32_t> stack;
+        for (std::uint32_t c : pendingWall) {
+            for (std::int32_t across : table.neighbours[c])
+                if (across >= 0 && cellSimplex[static_cast<std::size_t>(across)] >= 0) {
+                    pending[c] = 2;
+                    stack.push_back(c);
+                    break;
+                }
+        }
+        while (!stack.empty()) {
+            const std::uint32_t c = stack.back();
+            stack.pop_back();
+            for (std::uint32_t v : table.corners[c])
+                activeWall_[v] = 1;
+            for (std::int32_t across : table.neighbours[c])
+                if (across >= 0 && pending[static_cast<std::size_t>(across)] == 1) {
+                    pending[static_cast<std::size_t>(across)] = 2;
+                    stack.push_back(static_cast<std::uint32_t>(across));
+                }
+        }
+    }
+    for (std::uint32_t c : pendingWall) {
+        bool allActive = true;
+        for (int k = 0; k <= D; ++k)
+            allActive = allActive && activeWall_[table.corners[c][k]];
+        if (!allActive) continue;
+        simplexOf(c, s);
+        cellSimplex[c] = static_cast<std::int32_t>(simplices_.size());
+        simplexCell.push_back(c);
+        simplices_.push_back(s);
+    }
+
+    // Open faces: a facet whose neighbour across is infinite or not in simplices(). The triangulation
+    // is a simplicial complex, so each such facet is found once, from its only simplex.
+    std::array<Vec<D>, D> q;
+    for (std::size_t t = 0; t < simplices_.size(); ++t) {
+        const std::uint32_t c = simplexCell[t];
+        for (int k = 0; k <= D; ++k) {
+            const std::int32_t across = table.neighbours[c][k];
+            if (across >= 0 && cellSimplex[static_cast<std::size_t>(across)] >= 0) continue;
+            OpenFace<D> f;
+            f.simplex = static_cast<std::uint32_t>(t);
+            f.onWall = true;
+            for (int j = 0, m = 0; j <= D; ++j) {
+                if (j == k) continue;
+                f.vertices[m] = table.corners[c][j];
+                q[m] = x[f.vertices[m]];
+                f.onWall = f.onWall && !fluid_[f.vertices[m]];
+                ++m;
+            }
+            Vec<D> normal;
+            faceGeometry(q, normal, f.size, f.centre, f.circumradius);
+            const double length = normal.norm();
+            if (length > 0) normal /= length;
+            // Away from the simplex: away from the corner opposite the face.
+            if (normal.dot(x[table.corners[c][k]] - q[0]) > 0) normal = -normal;
+            f.normal = normal;
+            openFaces_.push_back(f);
+        }
+    }
+
+    // Fans (CSR), in increasing simplex order.
+    fanOffsets_.assign(n + 1, 0);
+    for (const Simplex<D>& t : simplices_)
+        for (std::uint32_t v : t.vertices)
+            ++fanOffsets_[v + 1];
+    for (std::size_t i = 0; i < n; ++i)
+        fanOffsets_[i + 1] += fanOffsets_[i];
+    fans_.resize(fanOffsets_[n]);
+    {
+        std::vector<std::size_t> next(fanOffsets_.begin(), fanOffsets_.end() - 1);
+        for (std::size_t t = 0; t < simplices_.size(); ++t)
+            for (std::uint32_t v : simplices_[t].vertices)
+                fans_[next[v]++] = static_cast<std::uint32_t>(t);
+    }
+
+    // §6.2 steps 3-4, §6.5: free surface, contact line, isolated points; normals (§6.1, §6.3) are the
+    // size-weighted sums of the outward normals of the free-surface faces.
+    for (const OpenFace<D>& f : openFaces_) {
+        if (f.onWall) continue;
+        for (std::uint32_t v : f.vertices) {
+            if (fluid_[v]) {
+                freeSurface_[v] = 1;
+                surfaceNormals_[v] += f.size * f.normal;
+            } else {
+                contactLine_[v] = 1;
+            }
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!fluid_[i]) continue;
+        if (fanOffsets_[i + 1] == fanOffsets_[i]) {
+            isolated_[i] = 1;
+            freeSurface_[i] = 1;
+            surfaceNormals_[i].setZero();
+        } else if (freeSurface_[i]) {
+            const double length = surfaceNormals_[i].norm();
+            // Opposite faces of equal size cancel (a one-simplex-thick sheet): no direction.
+            if (length > 1e-12 * std::pow(h[i], D - 1))
+                surfaceNormals_[i] /= length;
+            else
+                surfaceNormals_[i].setZero();
+        }
+    }
+}
+
+template <int D> double FluidComplex<D>::volume() const {
+    double v = 0;
+    for (const Simplex<D>& t : simplices_)
+        v += t.size;
+    return v;
+}
+
+template <int D> void classifyFreeSurface(Cloud<D>& cloud, const FluidComplex<D>& complex) {
+    if (cloud.size() != complex.size())
+        throw RuntimeError("classifyFreeSurface: the complex was built on " + std::to_string(complex.size()) +
+                           " points, the cloud has " + std::to_string(cloud.size()));
+    auto& kinds = cloud.kinds();
+    auto& normals = cloud.normals();
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const PointKind k = kinds[i];
+        if (k != PointKind::interior && k != PointKind::freeSurface) continue; // wall, inflow, outflow
+        if (complex.isFreeSurface(i)) {
+            kinds[i] = PointKind::freeSurface;
+            const Vec<D>& n = complex.surfaceNormal(i);
+            if (n.squaredNorm() > 0) normals[i] = n; // isolated (or degenerate) points keep theirs
+        } else {
+            kinds[i] = PointKind::interior;
+            normals[i].setZero();
+        }
+    }
+}
+
+template class FluidComplex<2>;
+template class FluidComplex<3>;
+template void classifyFreeSurface<2>(Cloud<2>&, const FluidComplex<2>&);
+template void classifyFreeSurface<3>(Cloud<3>&, const FluidComplex<3>&);
+
+} // namespace conflux

@@ -1,0 +1,213 @@
+#include "flow/ActiveSystem.hpp"
+
+#include "core/Error.hpp"
+#include "linearSolvers/StencilAssembly.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace conflux {
+
+
+template <int D>
+ActiveSystem<D>::ActiveSystem(StencilSettings stencilSettings, const LinearSolverSettings& pressure,
+                              const LinearSolverSettings& velocity)
+    : search(cloud.positions()), stencils(stencilSettings), pressureSolver(pressure), velocitySolver(velocity) {}
+
+template <int D>
+void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& complex, const std::vector<char>& excluded) {
+    toFull.clear();
+    // Every wetted wall point takes part, those on the contact line (just above the water line, ahead of a
+    // front) included: without them a free-surface point next to the wall has a one-sided stencil that
+    // pushes it further up when it rises (StillWater.RaisedSurfacePointIsPulledBack).
+    for (std::size_t i = 0; i < full.size(); ++i) {
+        const bool wall = complex.isActiveWall(i);
+        if (((complex.isFluid(i) && !complex.isIsolated(i)) || wall) && (excluded.empty() || !excluded[i]))
+            toFull.push_back(static_cast<std::uint32_t>(i));
+    }
+    cloud.clear();
+    cloud.wallPatches() = full.wallPatches();
+    cloud.reserve(toFull.size());
+    const auto& p = full.scalarField("pressure");
+    const auto& pd = full.scalarField("dynamicPressure");
+    pHyd.resize(toFull.size());
+    pDyn.resize(toFull.size());
+    dirichlet.assign(toFull.size(), 0);
+    for (std::size_t k = 0; k < toFull.size(); ++k) {
+        const std::size_t i = toFull[k];
+        cloud.add(full.positions()[i], full.kinds()[i], full.normals()[i], full.h()[i], full.ids()[i], full.patch()[i]);
+        pHyd[k] = p[i] - pd[i]; // the last step's values start the iterations
+        pDyn[k] = pd[i];
+        dirichlet[k] = full.kinds()[i] == PointKind::freeSurface;
+    }
+    search.rebuild();
+}
+
+template <int D>
+std::vector<std::uint32_t> ActiveSystem<D>::computeStencils(const std::vector<WallVelocity>& wallVelocity) {
+    stencils.compute(cloud, search);
+    const std::size_t n = cloud.size();
+    std::vector<std::uint32_t> unusableWalls;
+    for (std::size_t k = 0; k < n; ++k)
+        if (cloud.kinds()[k] == PointKind::wall && (!stencils.hasLaplacian(k) || !stencils.hasBoundaryStencils(k)))
+            unusableWalls.push_back(toFull[k]);
+    if (!unusableWalls.empty()) return unusableWalls;
+    velocityRows.assign(n, VelocityRow::pde);
+    bool anyDirichlet = false;
+    for (std::size_t k = 0; k < n; ++k) {
+        const bool wall = cloud.kinds()[k] == PointKind::wall;
+        if (!stencils.hasLaplacian(k) || (wall && !stencils.hasBoundaryStencils(k))) dirichlet[k] = 1;
+        anyDirichlet = anyDirichlet || dirichlet[k];
+        if (!stencils.hasLaplacian(k))
+            velocityRows[k] = VelocityRow::explicitUpdate;
+        else if (wall)
+            velocityRows[k] = wallVelocity.at(static_cast<std::size_t>(cloud.patch()[k])) == WallVelocity::slip
+                                  ? VelocityRow::slip
+                                  : VelocityRow::noSlip;
+    }
+    if (n > 0 && !anyDirichlet)
+        throw RuntimeError("the fluid has no free surface: a completely filled closed container makes the pressure "
+                           "problem singular, which this version does not handle");
+    return unusableWalls;
+}
+
+template <int D>
+SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
+    const std::size_t n = cloud.size();
+    conditions_.resize(n);
+    f_.assign(n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+        if (dirichlet[k])
+            conditions_[k] = Condition::dirichlet(0.0);
+        else if (cloud.kinds()[k] == PointKind::wall)
+            conditions_[k] = Condition::neumann(rho * g.dot(stencils.normal(k))); // dp/dn = rho g.n (static wall)
+        else
+            conditions_[k] = Condition::pde();
+    }
+    matrix_ = CsrMatrix(static_cast<GlobalIndex>(n));
+    rhs_.resize(n);
+    assembleScalarSystem(stencils, 0.0, -1.0, f_, conditions_, matrix_, rhs_);
+    pressureSolver.setMatrix(matrix_);
+    const SolveResult r = pressureSolver.trySolve(rhs_, pHyd);
+    pressureGradient = stencils.gradient(pHyd);
+    return r;
+}
+
+template <int D>
+SolveResult ActiveSystem<D>::solveViscous(const std::vector<Vec<D>>& fullVelocity, double dt, double rho, double nu,
+                                          const Vec<D>& g, std::vector<Vec<D>>& predicted) {
+    const std::size_t n = cloud.size();
+    predicted.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+        predicted[k] = fullVelocity[toFull[k]] + dt * (g - pressureGradient[k] / rho);
+    imposeWalls(predicted);
+    SolveResult result;
+    result.converged = true;
+    if (nu > 0 && n > 0) {
+        // (I - dt nu Δ) v* = f per component; wall rows hold the wall values; one matrix for all components.
+        conditions_.resize(n);
+        f_.resize(n);
+        rhs_.resize(n);
+        for (int c = 0; c < D; ++c) {
+            for (std::size_t k = 0; k < n; ++k) {
+                f_[k] = predicted[k][c];
+                conditions_[k] = velocityRows[k] == VelocityRow::pde ? Condition::pde() : Condition::dirichlet(f_[k]);
+            }
+            if (c == 0) {
+                CsrMatrix a(static_cast<GlobalIndex>(n));
+                assembleScalarSystem(stencils, 1.0, -dt * nu, f_, conditions_, a, rhs_);
+                velocitySolver.setMatrix(a);
+            } else {
+                rhs_ = f_; // every row's right-hand side is its f (PDE) or its value (Dirichlet)
+            }
+            x_ = f_;
+            const SolveResult r = velocitySolver.trySolve(rhs_, x_);
+            result.iterations = std::max(result.iterations, r.iterations);
+            result.finalRelativeResidual = std::max(result.finalRelativeResidual, r.finalRelativeResidual);
+            result.converged = result.converged && r.converged;
+            for (std::size_t k = 0; k < n; ++k) predicted[k][c] = x_[k];
+        }
+        imposeWalls(predicted);
+    }
+    return result;
+}
+
+template <int D>
+SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicted, double dt, double rho, double beta,
+                                             const std::vector<double>& fullOldDivergence) {
+    // Δp_dyn = rho/dt (div v* + beta div v^n); rows as in the hydrostatic system (same matrix), Neumann data 0.
+    const std::size_t n = cloud.size();
+    const std::vector<double> div = stencils.divergence(predicted);
+    rhs_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        const double source = rho / dt * (div[k] + beta * fullOldDivergence[toFull[k]]);
+        rhs_[k] = dirichlet[k] ? 0.0 : -source;
+    }
+    return pressureSolver.trySolve(rhs_, pDyn);
+}
+
+template <int D>
+std::vector<Vec<D>> ActiveSystem<D>::correct(const std::vector<Vec<D>>& predicted, double dt, double rho) const {
+    const std::vector<Vec<D>> gradient = stencils.gradient(pDyn);
+    std::vector<Vec<D>> v(predicted.size());
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = predicted[k] - dt / rho * gradient[k];
+    filterSurface(v);
+    imposeWalls(v);
+    return v;
+}
+
+// Wall points are static, so their velocity is not carried from step to step: it is the wall condition.
+// noSlip: v = 0. slip: the tangential part of the Gaussian-weighted mean of the fluid neighbours' velocity
+// (dv_t/dn = 0 to lowest order), so that n.v = 0 holds at the wall and the fluid slides along it.
+template <int D>
+void ActiveSystem<D>::imposeWalls(std::vector<Vec<D>>& v) const {
+    const double c = stencils.settings().weightCoeff;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+        if (cloud.kinds()[k] != PointKind::wall) continue;
+        if (velocityRows[k] == VelocityRow::noSlip) {
+            v[k].setZero();
+            continue;
+        }
+        Vec<D> sum = Vec<D>::Zero();
+        double weights = 0;
+        const double h2 = cloud.h()[k] * cloud.h()[k];
+        for (std::uint32_t j : stencils.columns(k)) {
+            if (cloud.kinds()[j] == PointKind::wall) continue;
+            const double w = std::exp(-c * (cloud.positions()[j] - cloud.positions()[k]).squaredNorm() / h2);
+            sum += w * v[j];
+            weights += w;
+        }
+        v[k] = weights > 0 ? Vec<D>(sum / weights) : Vec<D>::Zero();
+        const Vec<D> n = cloud.normals()[k];
+        v[k] -= v[k].dot(n) * n;
+    }
+}
+
+// The velocity of a free-surface point, whose pressure is fixed (p = 0) and whose stencil is one-sided,
+// is the least-squares quadratic fit of the velocities around it (the GFDM interpolation at the point
+// itself). The fit reproduces quadratic fields exactly, so resolved flow is untouched, while the grid-
+// scale mode of a lone surface point (which the one-sided pressure gradient can amplify next to a wall)
+// is filtered out.
+template <int D>
+void ActiveSystem<D>::filterSurface(std::vector<Vec<D>>& v) const {
+    if (!surfaceFilter) return;
+    const Interpolation<D> fit(search, stencils.settings());
+    std::vector<std::uint32_t> columns;
+    std::vector<double> coefficients;
+    std::vector<std::pair<std::size_t, Vec<D>>> filtered;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+        if (cloud.kinds()[k] != PointKind::freeSurface) continue;
+        if (fit.stencil(cloud.positions()[k], cloud.h()[k], columns, coefficients) != StencilStatus::quadratic &&
+            columns.empty())
+            continue;
+        Vec<D> value = Vec<D>::Zero();
+        for (std::size_t j = 0; j < columns.size(); ++j) value += coefficients[j] * v[columns[j]];
+        filtered.emplace_back(k, value);
+    }
+    for (const auto& [k, value] : filtered) v[k] = value;
+}
+
+template struct ActiveSystem<2>;
+template struct ActiveSystem<3>;
+
+} // namespace conflux

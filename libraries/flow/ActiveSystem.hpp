@@ -1,0 +1,78 @@
+// ActiveSystem: the points that take part in this step's linear systems (the fluid points that are not
+// isolated and the wetted wall points below the contact line), their GFDM stencils, and the three solves of the flow step
+// (METHOD.md §4.3): hydrostatic pressure, implicit viscous predictor, projection; then the correction.
+//
+// Usage (inside FlowSolver; indices k are "active" indices, toFull[k] the cloud index):
+//     ActiveSystem<2> s(stencilSettings, pressureSettings, velocitySettings);
+//     s.gather(cloud, complex);                      // after the complex is built on the moved cloud
+//     s.computeStencils(wallVelocity);               // per wall patch: slip | noSlip
+//     s.solveHydrostatic(rho, g);                    // pHyd, pressureGradient
+//     s.solveViscous(velocity, dt, rho, nu, g, vStar);
+//     s.solveProjection(vStar, dt, rho, beta, oldDivergence);   // pDyn
+//     std::vector<Vec<2>> v = s.correct(vStar, dt, rho);
+//
+// Conditions: pressure p = 0 at free-surface points and fluid points whose stencil has no Laplacian; at wall points dp_hyd/dn = rho g.n and dp_dyn/dn = 0 (embedded Neumann). Velocity:
+// noSlip v = 0; slip dv/dn = 0 for each component, then the normal component removed (METHOD §4.3
+// Step B, the simpler variant); points without a Laplacian get the explicit update. The two pressure
+// systems share one matrix (one AMG set-up). The systems are solved as -Δp = -f (positive diagonals).
+#pragma once
+
+#include "cloud/FluidComplex.hpp"
+#include "flow/FlowSettings.hpp"
+#include "gfdm/Interpolation.hpp"
+#include "gfdm/Stencils.hpp"
+#include "linearSolvers/CsrMatrix.hpp"
+#include "linearSolvers/LinearSolver.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace conflux {
+
+template <int D>
+struct ActiveSystem {
+    enum class VelocityRow : std::uint8_t { pde, slip, noSlip, explicitUpdate };
+
+    ActiveSystem(StencilSettings stencilSettings, const LinearSolverSettings& pressure, const LinearSolverSettings& velocity);
+
+    /// Collect the active points of `full` (positions, kinds, normals, h, patch; the pressures as initial
+    /// guesses), leaving out the cloud points with excluded[i] != 0 (empty: none), and rebuild the search.
+    void gather(const Cloud<D>& full, const FluidComplex<D>& complex, const std::vector<char>& excluded);
+    /// Stencils on the active points, and the row types of both systems. Returns the cloud indices of wall
+    /// points that got no Laplacian (the last wetted points on a wall above the water, with too few
+    /// neighbours): the caller gathers again without them, since no wall condition can be imposed there.
+    std::vector<std::uint32_t> computeStencils(const std::vector<WallVelocity>& wallVelocity);
+    SolveResult solveHydrostatic(double rho, const Vec<D>& g);
+    /// fullVelocity is indexed by cloud index; predicted (active indices) is replaced.
+    SolveResult solveViscous(const std::vector<Vec<D>>& fullVelocity, double dt, double rho, double nu, const Vec<D>& g,
+                             std::vector<Vec<D>>& predicted);
+    SolveResult solveProjection(const std::vector<Vec<D>>& predicted, double dt, double rho, double beta,
+                                const std::vector<double>& fullOldDivergence);
+    /// v = v* - dt/rho grad p_dyn, with the wall conditions re-imposed.
+    std::vector<Vec<D>> correct(const std::vector<Vec<D>>& predicted, double dt, double rho) const;
+
+    Cloud<D> cloud; ///< the active points (core columns only)
+    std::vector<std::uint32_t> toFull;
+    std::vector<char> dirichlet; ///< pressure rows with p = 0
+    std::vector<VelocityRow> velocityRows;
+    std::vector<double> pHyd, pDyn;
+    std::vector<Vec<D>> pressureGradient; ///< grad p_hyd of the last hydrostatic solve
+    NeighbourSearch<D> search;
+    Stencils<D> stencils;
+    LinearSolver pressureSolver, velocitySolver;
+
+private:
+    void imposeWalls(std::vector<Vec<D>>& v) const;
+    void filterSurface(std::vector<Vec<D>>& v) const;
+public:
+    bool surfaceFilter = true;
+private:
+    CsrMatrix matrix_;
+    std::vector<Condition> conditions_;
+    std::vector<double> f_, rhs_, x_;
+};
+
+extern template struct ActiveSystem<2>;
+extern template struct ActiveSystem<3>;
+
+} // namespace conflux

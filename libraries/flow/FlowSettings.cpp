@@ -1,0 +1,148 @@
+#include "flow/FlowSettings.hpp"
+
+#include "core/Error.hpp"
+
+#include <algorithm>
+
+namespace conflux {
+
+const char* toString(Movement movement) {
+    switch (movement) {
+    case Movement::secondOrder:
+        return "secondOrder";
+    case Movement::firstOrder:
+        return "firstOrder";
+    case Movement::frozen:
+        return "frozen";
+    }
+    return "?";
+}
+
+const char* toString(WallVelocity condition) { return condition == WallVelocity::slip ? "slip" : "noSlip"; }
+
+namespace {
+
+const Keys& wallKeys() {
+    static const Keys keys = [] {
+        Keys k("wall", "The velocity condition of one wall patch");
+        k.word("type", "slip: n.v = v_wall.n and no tangential stress; noSlip: v = v_wall")
+            .required()
+            .oneOf({"slip", "noSlip"});
+        return k;
+    }();
+    return keys;
+}
+
+const Keys& managementKeys() {
+    static const Keys keys = [] {
+        Keys k = pointManagementKeys();
+        k.boolean("enabled", "merge close points and fill holes every step (METHOD §7)").defaultValue("yes");
+        return k;
+    }();
+    return keys;
+}
+
+} // namespace
+
+const Keys& gfdmSolutionKeys() {
+    static const Keys keys = [] {
+        Keys surface("freeSurface", "Free-surface detection on the Delaunay complex (METHOD §6.2)");
+        // It must exceed rMax (holes are filled before they look like void) and the largest empty ball of a
+        // healthy cloud (0.39 h at spacing 0.37 h).
+        surface.scalar("alpha", "admissible simplex circumradius / h").defaultValue("0.75").min(0.3).max(2);
+
+        Keys k("gfdmSolution", "Solution settings of meshfreeFoam (system/gfdmSolution)");
+        k.word("movement", "point movement: secondOrder (M2, METHOD §5), firstOrder (M1) or frozen (Eulerian points)")
+            .defaultValue("secondOrder")
+            .oneOf({"secondOrder", "firstOrder", "frozen"});
+        k.scalar("divergenceFeedback", "beta: the last step's GFDM divergence added to the projection (METHOD §4.4)")
+            .defaultValue("0")
+            .min(0)
+            .max(1);
+        k.dict("freeSurface", "free-surface detection", surface).defaultValue("{}");
+        k.dict("pointManagement", "merging and hole filling", managementKeys()).defaultValue("{}");
+        k.anyDict("volume", "the point volume definition { type ...; } (libraries/volumes)")
+            .defaultValue("{ type delaunayDual; }");
+        k.anyDict("walls", "one entry per wall patch of the cloud: NAME { type slip|noSlip; }").required();
+        k.dict("pressure", "linear solver of the hydrostatic and dynamic pressure", linearSolverKeys()).required();
+        k.dict("velocity", "linear solver of the implicit viscous predictor", linearSolverKeys())
+            .defaultValue("{ solver bicgstab; preconditioner jacobi; tolerance 1e-10; }");
+        return k;
+    }();
+    return keys;
+}
+
+const Keys& transportPropertiesKeys() {
+    static const Keys keys = [] {
+        Keys k("transportProperties", "Fluid properties (constant/transportProperties)");
+        k.scalar("rho", "density [kg/m^3]").required().positive();
+        k.scalar("nu", "kinematic viscosity [m^2/s]").required().min(0);
+        return k;
+    }();
+    return keys;
+}
+
+const Keys& gravityKeys() {
+    static const Keys keys = [] {
+        Keys k("g", "Gravitational acceleration (constant/g)");
+        k.vector("value", "g [m/s^2], as many components as the case has dimensions").required().dimensioned();
+        return k;
+    }();
+    return keys;
+}
+
+template <int D>
+FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::string>& wallPatches) {
+    FlowSettings<D> s;
+    const CheckContext context{D};
+
+    const Dictionary solution = gfdmSolutionKeys().check(theCase.readSystem("gfdmSolution"), context);
+    const std::string movement = solution.get<std::string>("movement");
+    s.movement = movement == "secondOrder" ? Movement::secondOrder
+                 : movement == "firstOrder" ? Movement::firstOrder
+                                            : Movement::frozen;
+    s.divergenceFeedback = solution.get<double>("divergenceFeedback");
+    s.alphaFS = solution.subDict("freeSurface").get<double>("alpha");
+    const Dictionary& management = solution.subDict("pointManagement");
+    s.managePoints = management.get<bool>("enabled");
+    Dictionary managementOnly = management;
+    managementOnly.remove("enabled");
+    s.management = readPointManagementSettings(managementOnly);
+    if (s.management.rMax >= s.alphaFS)
+        throw InputError(management.whereOf("rMax"), "rMax", "a value below freeSurface/alpha (" +
+                                                                 std::to_string(s.alphaFS) + "): holes are filled before they look like void",
+                         std::to_string(s.management.rMax));
+    s.volume = solution.subDict("volume");
+    s.pressure = readLinearSolverSettings(solution.subDict("pressure"));
+    s.velocity = readLinearSolverSettings(solution.subDict("velocity"));
+
+    const Dictionary& walls = solution.subDict("walls");
+    for (const std::string& name : walls.keys())
+        if (std::find(wallPatches.begin(), wallPatches.end(), name) == wallPatches.end())
+            throw InputError(walls.whereOf(name), name,
+                             "a wall patch of the cloud (" + (wallPatches.empty() ? std::string("none") : joinWords(wallPatches)) + ")",
+                             "'" + name + "'");
+    for (const std::string& patch : wallPatches) {
+        if (!walls.has(patch))
+            throw InputError(walls.where(), patch, "an entry '" + patch + " { type slip; }' for this wall patch of the cloud",
+                             "nothing");
+        if (!walls.isDict(patch))
+            throw InputError(walls.whereOf(patch), patch, "a sub-dictionary { type slip|noSlip; }", "a value");
+        const Dictionary wall = wallKeys().check(walls.subDict(patch), context);
+        s.wallVelocity.push_back(wall.get<std::string>("type") == "slip" ? WallVelocity::slip : WallVelocity::noSlip);
+    }
+
+    const Dictionary transport = transportPropertiesKeys().check(theCase.readConstant("transportProperties"), context);
+    s.rho = transport.get<double>("rho");
+    s.nu = transport.get<double>("nu");
+
+    const Dictionary gravity = gravityKeys().check(theCase.readConstant("g"), context);
+    const Eigen::VectorXd g = gravity.getVector("value", D);
+    for (int k = 0; k < D; ++k) s.g[k] = g[k];
+    return s;
+}
+
+template FlowSettings<2> readFlowSettings<2>(const Case&, const std::vector<std::string>&);
+template FlowSettings<3> readFlowSettings<3>(const Case&, const std::vector<std::string>&);
+
+} // namespace conflux

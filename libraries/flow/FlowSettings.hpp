@@ -1,0 +1,69 @@
+// FlowSettings: what the meshfreeFoam solver reads besides controlDict — system/gfdmSolution (the
+// solution settings), constant/transportProperties and constant/g.
+//
+// Usage (system/gfdmSolution; -printDict gfdmSolution shows every key with its default):
+//     movement            secondOrder;   // secondOrder (M2, METHOD §5) | firstOrder (M1) | frozen (points fixed)
+//     divergenceFeedback  0;             // β of METHOD §4.4: the last step's divergence fed back, in [0, 1]
+//     freeSurface         { alpha 0.75; }                 // admissible circumradius / h (METHOD §6.2)
+//     pointManagement     { enabled yes; rMin 0.2; rMax 0.45; }   // METHOD §7
+//     volume              { type delaunayDual; }          // the point volume (libraries/volumes)
+//     walls               { tank { type slip; } }         // one entry per wall patch: slip | noSlip
+//     pressure            { solver gmres; preconditioner boomerAMG; tolerance 1e-8; }
+//     velocity            { solver bicgstab; preconditioner jacobi; tolerance 1e-10; }
+//
+//   constant/transportProperties:   rho 1000;  nu 1e-6;      // kg/m^3, m^2/s (nu >= 0)
+//   constant/g:                     value (0 -9.81);         // m/s^2, as many components as the case
+//
+//     FlowSettings<2> s = readFlowSettings<2>(theCase, cloud.wallPatches());
+//
+// Notes: every wall patch of the cloud needs an entry in `walls` and every entry must name a patch
+// of the cloud (InputError with file:line otherwise). The pressure systems (hydrostatic and dynamic
+// share one matrix) use `pressure`; the implicit viscous predictor uses `velocity` (with ν = 0 it is
+// skipped: the predictor is explicit).
+#pragma once
+
+#include "cloud/PointManagement.hpp"
+#include "core/Case.hpp"
+#include "core/Keys.hpp"
+#include "geometry/Shape.hpp"
+#include "linearSolvers/LinearSolver.hpp"
+
+#include <string>
+#include <vector>
+
+namespace conflux {
+
+enum class Movement { secondOrder, firstOrder, frozen };
+enum class WallVelocity { slip, noSlip };
+const char* toString(Movement movement);
+const char* toString(WallVelocity condition);
+
+template <int D>
+struct FlowSettings {
+    Movement movement = Movement::secondOrder;
+    double divergenceFeedback = 0;
+    double alphaFS = 0.75;
+    bool managePoints = true;
+    PointManagementSettings management;
+    Dictionary volume;                      ///< the checked `volume { type ...; }` sub-dictionary
+    std::vector<WallVelocity> wallVelocity; ///< per wall patch of the cloud, in its order
+    LinearSolverSettings pressure;
+    LinearSolverSettings velocity;
+    double rho = 1000; ///< kg/m^3
+    double nu = 1e-6;  ///< m^2/s
+    Vec<D> g = Vec<D>::Zero();
+};
+
+/// The declared keys of system/gfdmSolution, constant/transportProperties and constant/g.
+const Keys& gfdmSolutionKeys();
+const Keys& transportPropertiesKeys();
+const Keys& gravityKeys();
+
+/// Read and check the three files of `theCase` for a cloud with these wall patches.
+template <int D>
+FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::string>& wallPatches);
+
+extern template FlowSettings<2> readFlowSettings<2>(const Case&, const std::vector<std::string>&);
+extern template FlowSettings<3> readFlowSettings<3>(const Case&, const std::vector<std::string>&);
+
+} // namespace conflux

@@ -1,0 +1,429 @@
+#include "flow/FlowSolver.hpp"
+
+#include "cloud/CloudIO.hpp"
+#include "core/AtomicFile.hpp"
+#include "core/Error.hpp"
+#include "core/Log.hpp"
+#include "flow/ActiveSystem.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+namespace conflux {
+
+namespace {
+
+// Named fields of the cloud (cloud.vtp arrays).
+constexpr const char* velocityName = "velocity";
+constexpr const char* accelerationName = "acceleration"; // a^n of the second-order movement
+constexpr const char* pressureName = "pressure";
+constexpr const char* dynamicPressureName = "dynamicPressure";
+constexpr const char* volumeName = "volume";
+constexpr const char* divergenceName = "divergence"; // GFDM div v after the projection
+
+bool isFluidKind(PointKind kind) { return kind != PointKind::wall; }
+
+StencilSettings readSchemes(const Case& theCase) {
+    if (std::filesystem::exists(theCase.system("gfdmSchemes"))) return readStencilSettings(theCase.readSystem("gfdmSchemes"));
+    Log::info("No " + theCase.system("gfdmSchemes").string() + ": default GFDM stencils");
+    return readStencilSettings(Dictionary("gfdmSchemes"));
+}
+
+Dictionary readUniformTime(const std::filesystem::path& file) { return Dictionary::readFile(file); }
+
+} // namespace
+
+template <int D>
+struct FlowSolver<D>::Snapshot {
+    Cloud<D> cloud;
+    double time = 0;
+    std::int64_t timeIndex = 0;
+    double deltaT = 0, deltaT0 = 0;
+    bool valid = false;
+};
+
+template <int D>
+struct FlowSolver<D>::Active : ActiveSystem<D> {
+    using ActiveSystem<D>::ActiveSystem;
+};
+
+template <int D>
+FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCase), time_(time) {
+    const Dictionary pointCloudDict = case_.readSystem("pointCloudDict");
+    geometry_ = readPointCloudSpec<D>(pointCloudDict);
+    readState(time_.startTime());
+    settings_ = readFlowSettings<D>(case_, cloud_.wallPatches());
+    volumes_ = makeVolumeDefinition<D>(settings_.volume);
+    active_ = std::make_unique<Active>(readSchemes(case_), settings_.pressure, settings_.velocity);
+    lastGood_ = std::make_unique<Snapshot>();
+    checkInsideWalls();
+
+    // The state at the start time: the fluid, its volumes and the hydrostatic pressure.
+    updateSmoothingLengths();
+    updateFluid();
+    updateVolumes();
+    buildActive();
+    hydrostaticPressure();
+    auto& p = cloud_.scalarField(pressureName);
+    auto& a = cloud_.vectorField(accelerationName);
+    const bool restarted = std::filesystem::exists(case_.timeDir(time_.startTime()) / "uniform" / "time");
+    const auto& gradient = active_->pressureGradient;
+    for (std::size_t k = 0; k < active_->toFull.size(); ++k) {
+        const std::size_t i = active_->toFull[k];
+        if (!restarted) {
+            p[i] = active_->pHyd[k];
+            // The first second-order move starts from the acceleration of the fluid at rest.
+            if (isFluidKind(cloud_.kinds()[i])) a[i] = settings_.g - gradient[k] / settings_.rho;
+        }
+    }
+    if (!restarted) initialVolume_ = complex_.volume();
+    report_.points = active_->toFull.size();
+}
+
+template <int D>
+FlowSolver<D>::~FlowSolver() = default;
+
+template <int D>
+void FlowSolver<D>::readState(double startTime) {
+    const auto file = case_.timeDir(startTime) / "cloud.vtp";
+    cloud_ = readCloud<D>(file);
+    for (const char* name : {velocityName, accelerationName})
+        if (!cloud_.hasVectorField(name)) cloud_.vectorField(name);
+    for (const char* name : {pressureName, dynamicPressureName, volumeName, divergenceName})
+        if (!cloud_.hasScalarField(name)) cloud_.scalarField(name);
+    const auto uniform = case_.timeDir(startTime) / "uniform" / "time";
+    if (std::filesystem::exists(uniform)) {
+        const Dictionary d = readUniformTime(uniform);
+        time_.restore(d.get<double>("time"), d.get<long>("timeIndex"), d.get<double>("deltaT"), d.get<double>("deltaT0"));
+        initialVolume_ = d.get<double>("volumeExpected");
+        Log::info("Restart from " + file.string() + " (time index " + std::to_string(d.get<long>("timeIndex")) + ")");
+    }
+}
+
+template <int D>
+void FlowSolver<D>::checkInsideWalls() const {
+    const auto file = case_.timeDir(time_.startTime()) / "cloud.vtp";
+    for (std::size_t i = 0; i < cloud_.size(); ++i) {
+        if (!isFluidKind(cloud_.kinds()[i])) continue;
+        for (const WallSurface<D>& wall : geometry_.walls) {
+            const double d = wall.shape->signedDistance(cloud_.positions()[i]) * (wall.fluidInside ? 1 : -1);
+            if (d > 1e-6 * cloud_.h()[i]) {
+                std::ostringstream os;
+                os << "every fluid point on the fluid side of wall '" << wall.name << "' (" << wall.where.str()
+                   << "); point " << i << " (id " << cloud_.ids()[i] << ") at (" << cloud_.positions()[i].transpose()
+                   << ") is " << d << " m outside: regenerate the cloud (pointCloudGenerate) or fix the walls";
+                throw InputError(SourceLocation{file.string(), 0}, "positions", os.str());
+            }
+        }
+    }
+}
+
+template <int D>
+void FlowSolver<D>::updateSmoothingLengths() {
+    for (std::size_t i = 0; i < cloud_.size(); ++i)
+        if (isFluidKind(cloud_.kinds()[i])) cloud_.h()[i] = geometry_.spacing(cloud_.positions()[i]);
+}
+
+// 1. Move (METHOD §5): x^{n+1} = x^n + dt v^n (+ dt^2/2 a^n for M2). Walls are static.
+template <int D>
+void FlowSolver<D>::movePoints() {
+    ScopedPhase phase(timers_, "move");
+    // Kept (reusing its storage) so that a failed step can write the state it started from.
+    lastGood_->cloud = cloud_;
+    lastGood_->time = time_.time() - time_.deltaT();
+    lastGood_->timeIndex = time_.timeIndex() - 1;
+    lastGood_->deltaT = time_.deltaT0();
+    lastGood_->deltaT0 = time_.deltaT0();
+    lastGood_->valid = true;
+    if (settings_.movement == Movement::frozen) return;
+    const double dt = time_.deltaT();
+    const double a2 = settings_.movement == Movement::secondOrder ? 0.5 * dt * dt : 0.0;
+    auto& x = cloud_.positions();
+    const auto& v = cloud_.vectorField(velocityName);
+    const auto& a = cloud_.vectorField(accelerationName);
+    for (std::size_t i = 0; i < cloud_.size(); ++i)
+        if (isFluidKind(cloud_.kinds()[i])) x[i] += dt * v[i] + a2 * a[i];
+    report_.added = report_.removed = report_.stencilPasses = 0;
+}
+
+// 2-4. Walls, Delaunay complex, free surface (METHOD §6, §7.6).
+template <int D>
+void FlowSolver<D>::updateFluid() {
+    {
+        ScopedPhase phase(timers_, "management");
+        if (settings_.movement != Movement::frozen) keepInsideWalls(cloud_, geometry_.walls, settings_.management.rMin);
+        updateSmoothingLengths();
+    }
+    ScopedPhase phase(timers_, "triangulation");
+    complex_.build(cloud_, settings_.alphaFS);
+    classifyFreeSurface(cloud_, complex_);
+}
+
+// 5. Point management (METHOD §7): new points get interpolated fields, then flagged points go.
+template <int D>
+void FlowSolver<D>::managePoints() {
+    if (!settings_.managePoints || settings_.movement == Movement::frozen) return;
+    PointChanges<D> changes;
+    {
+        ScopedPhase phase(timers_, "management");
+        changes = conflux::managePoints(cloud_, complex_, geometry_.walls, geometry_.spacing, settings_.management);
+        std::size_t removed = 0;
+        for (bool r : changes.remove) removed += r;
+        report_.added += cloud_.size() - changes.firstAdded;
+        report_.removed += removed;
+        if (cloud_.size() == changes.firstAdded && removed == 0) return;
+        interpolateToNewPoints(changes.firstAdded, changes.remove);
+        cloud_.remove(changes.remove);
+    }
+    ScopedPhase phase(timers_, "triangulation");
+    complex_.build(cloud_, settings_.alphaFS);
+    classifyFreeSurface(cloud_, complex_);
+}
+
+template <int D>
+void FlowSolver<D>::interpolateToNewPoints(std::size_t firstAdded, const std::vector<bool>& remove) {
+    if (firstAdded == cloud_.size()) return;
+    // Donors: the points of the fluid before the additions (not flagged, not isolated).
+    std::vector<std::uint32_t> donors;
+    std::vector<Vec<D>> positions;
+    for (std::size_t i = 0; i < firstAdded; ++i) {
+        const bool inFluid = (complex_.isFluid(i) && !complex_.isIsolated(i)) || complex_.isActiveWall(i);
+        if (inFluid && !remove[i]) {
+            donors.push_back(static_cast<std::uint32_t>(i));
+            positions.push_back(cloud_.positions()[i]);
+        }
+    }
+    if (donors.empty()) return;
+    NeighbourSearch<D> search(positions);
+    Interpolation<D> interpolation(search, active_->stencils.settings());
+    std::vector<std::uint32_t> columns, nearest;
+    std::vector<double> coefficients;
+    auto& v = cloud_.vectorField(velocityName);
+    auto& a = cloud_.vectorField(accelerationName);
+    auto& p = cloud_.scalarField(pressureName);
+    auto& pd = cloud_.scalarField(dynamicPressureName);
+    for (std::size_t i = firstAdded; i < cloud_.size(); ++i) {
+        const Vec<D>& x = cloud_.positions()[i];
+        const double h = cloud_.h()[i];
+        interpolation.stencil(x, h, columns, coefficients);
+        if (columns.empty()) { // no fit: the nearest donor's values (Shepard fallback, METHOD §7.4)
+            search.within(x, 2 * h, nearest);
+            if (nearest.empty()) continue;
+            std::uint32_t best = nearest[0];
+            for (std::uint32_t k : nearest)
+                if ((positions[k] - x).squaredNorm() < (positions[best] - x).squaredNorm()) best = k;
+            columns = {best};
+            coefficients = {1.0};
+        }
+        Vec<D> vi = Vec<D>::Zero(), ai = Vec<D>::Zero();
+        double pi = 0, pdi = 0;
+        for (std::size_t k = 0; k < columns.size(); ++k) {
+            const std::size_t j = donors[columns[k]];
+            vi += coefficients[k] * v[j];
+            ai += coefficients[k] * a[j];
+            pi += coefficients[k] * p[j];
+            pdi += coefficients[k] * pd[j];
+        }
+        v[i] = vi;
+        a[i] = ai;
+        p[i] = pi;
+        pd[i] = pdi;
+    }
+}
+
+// 6. Volumes (METHOD §9).
+template <int D>
+void FlowSolver<D>::updateVolumes() {
+    ScopedPhase phase(timers_, "volumes");
+    volumes_->compute(cloud_, complex_, cloud_.scalarField(volumeName));
+    inFluid_.assign(cloud_.size(), 0);
+    for (std::size_t i = 0; i < cloud_.size(); ++i)
+        inFluid_[i] = complex_.isFluid(i) || complex_.isActiveWall(i);
+}
+
+template <int D>
+void FlowSolver<D>::buildActive() {
+    // Leaving a wall point out can take the quadratic stencil from its neighbour on the wall, so repeat
+    // until every wall point left has one (the set only shrinks, so this ends).
+    std::vector<char> excluded;
+    for (;;) {
+        {
+            ScopedPhase phase(timers_, "neighbours");
+            active_->gather(cloud_, complex_, excluded);
+        }
+        ScopedPhase phase(timers_, "stencils");
+        const std::vector<std::uint32_t> unusable = active_->computeStencils(settings_.wallVelocity);
+        if (unusable.empty()) return;
+        excluded.resize(cloud_.size(), 0);
+        for (std::uint32_t i : unusable) excluded[i] = 1;
+        ++report_.stencilPasses;
+    }
+}
+
+template <int D>
+void FlowSolver<D>::hydrostaticPressure() {
+    ScopedPhase phase(timers_, "pressure solve");
+    report_.hydrostatic = active_->solveHydrostatic(settings_.rho, settings_.g);
+    if (!report_.hydrostatic.converged) fail("the hydrostatic pressure solve did not converge");
+}
+
+// 11. The flow step on the moved cloud (METHOD §4.3).
+template <int D>
+void FlowSolver<D>::solveFlow() {
+    buildActive();
+    const double dt = time_.deltaT();
+    hydrostaticPressure();
+
+    auto& v = cloud_.vectorField(velocityName);
+    std::vector<Vec<D>> predicted;
+    {
+        ScopedPhase phase(timers_, "viscous solve");
+        report_.velocity = active_->solveViscous(v, dt, settings_.rho, settings_.nu, settings_.g, predicted);
+        if (!report_.velocity.converged) fail("the viscous predictor solve did not converge");
+    }
+    {
+        ScopedPhase phase(timers_, "pressure solve");
+        const auto& oldDivergence = cloud_.scalarField(divergenceName);
+        report_.pressure = active_->solveProjection(predicted, dt, settings_.rho, settings_.divergenceFeedback, oldDivergence);
+        if (!report_.pressure.converged) fail("the pressure (projection) solve did not converge");
+    }
+
+    ScopedPhase phase(timers_, "correction");
+    auto& a = cloud_.vectorField(accelerationName);
+    auto& p = cloud_.scalarField(pressureName);
+    auto& pd = cloud_.scalarField(dynamicPressureName);
+    auto& divergence = cloud_.scalarField(divergenceName);
+    const std::vector<Vec<D>> corrected = active_->correct(predicted, dt, settings_.rho);
+    const std::vector<double> div = active_->stencils.divergence(corrected);
+    std::vector<char> updated(cloud_.size(), 0);
+    double maxV = 0, maxDiv = 0;
+    for (std::size_t k = 0; k < active_->toFull.size(); ++k) {
+        const std::size_t i = active_->toFull[k];
+        updated[i] = 1;
+        if (isFluidKind(cloud_.kinds()[i])) a[i] = (corrected[k] - v[i]) / dt;
+        v[i] = corrected[k];
+        p[i] = active_->pHyd[k] + active_->pDyn[k];
+        pd[i] = active_->pDyn[k];
+        divergence[i] = div[k];
+        if (v[i].norm() > maxV) maxV = v[i].norm(), report_.fastest = i;
+        // The projection enforces div v = 0 where the pressure row is the PDE, not at free-surface points.
+        if (!active_->dirichlet[k]) maxDiv = std::max(maxDiv, std::abs(div[k]) * cloud_.h()[i]);
+    }
+    report_.isolated = 0;
+    for (std::size_t i = 0; i < cloud_.size(); ++i) {
+        if (updated[i]) continue;
+        if (isFluidKind(cloud_.kinds()[i])) { // isolated: ballistic (METHOD §6.5)
+            v[i] += dt * settings_.g;
+            a[i] = settings_.g;
+            ++report_.isolated;
+        } else { // a dry wall point
+            v[i] = Vec<D>::Zero();
+            a[i] = Vec<D>::Zero();
+        }
+        p[i] = pd[i] = divergence[i] = 0;
+        if (v[i].norm() > maxV) maxV = v[i].norm(), report_.fastest = i;
+    }
+    report_.maxVelocity = maxV;
+    // A step far below the run's scale means the velocities exploded: stop with the last good state.
+    const double scale = time_.endTime() - time_.startTime();
+    if (stableDeltaT() < 1e-9 * scale) {
+        std::ostringstream os;
+        os << "the time step collapsed (|v|max " << maxV << " m/s at point " << report_.fastest << ", ("
+           << cloud_.positions()[report_.fastest].transpose() << "))";
+        fail(os.str());
+    }
+    report_.divergenceError = maxV > 0 ? maxDiv / maxV : 0;
+    report_.points = active_->toFull.size();
+    report_.freeSurface = 0;
+    for (std::size_t k = 0; k < active_->toFull.size(); ++k) report_.freeSurface += active_->dirichlet[k] != 0;
+    for (std::size_t i = 0; i < cloud_.size(); ++i) {
+        if (!std::isfinite(p[i]) || !v[i].allFinite() || !cloud_.positions()[i].allFinite()) {
+            std::ostringstream os;
+            os << "not a number at point " << i << " (id " << cloud_.ids()[i] << ")";
+            fail(os.str());
+        }
+    }
+    timers_.addPointSteps(report_.points);
+}
+
+template <int D>
+double FlowSolver<D>::stableDeltaT() const {
+    const auto& v = cloud_.vectorField(velocityName);
+    const double g = settings_.g.norm();
+    double dt = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < cloud_.size(); ++i) {
+        if (!isFluidKind(cloud_.kinds()[i])) continue;
+        const double h = cloud_.h()[i];
+        const double speed = v[i].norm();
+        if (speed > 0) dt = std::min(dt, h / speed);
+        if (g > 0) dt = std::min(dt, std::sqrt(h / g));
+    }
+    return time_.maxCo() * dt;
+}
+
+template <int D>
+void FlowSolver<D>::write() {
+    ScopedPhase phase(timers_, "I/O");
+    const auto dir = case_.timeDir(time_.time());
+    std::filesystem::create_directories(dir / "uniform");
+    writeCloud(cloud_, dir / "cloud.vtp", time_.time());
+    writeAtomically(dir / "uniform" / "time", [&](std::ostream& os) {
+        char line[256];
+        os << "FoamFile { version 2.0; format ascii; class dictionary; object time; }\n";
+        std::snprintf(line, sizeof line, "time          %.17g;\ntimeIndex     %lld;\ndeltaT        %.17g;\ndeltaT0       %.17g;\n",
+                      time_.time(), static_cast<long long>(time_.timeIndex()), time_.deltaT(), time_.deltaT0());
+        os << line;
+        std::snprintf(line, sizeof line, "volumeExpected %.17g;\n", initialVolume_);
+        os << line;
+    });
+    writePvd(case_.root());
+}
+
+template <int D>
+void FlowSolver<D>::fail(const std::string& what) {
+    std::string message = what + " at time " + Case::timeName(time_.time());
+    if (lastGood_ && lastGood_->valid) {
+        const auto dir = case_.timeDir(lastGood_->time);
+        std::filesystem::create_directories(dir / "uniform");
+        writeCloud(lastGood_->cloud, dir / "cloud.vtp", lastGood_->time);
+        writeAtomically(dir / "uniform" / "time", [&](std::ostream& os) {
+            char line[256];
+            std::snprintf(line, sizeof line,
+                          "time %.17g;\ntimeIndex %lld;\ndeltaT %.17g;\ndeltaT0 %.17g;\nvolumeExpected %.17g;\n",
+                          lastGood_->time, static_cast<long long>(lastGood_->timeIndex), lastGood_->deltaT,
+                          lastGood_->deltaT0, initialVolume_);
+            os << line;
+        });
+        writePvd(case_.root());
+        message += "; the last good state was written to " + dir.string();
+    }
+    throw RuntimeError(message);
+}
+
+template <int D>
+FlowFields<D> FlowSolver<D>::fields() const {
+    return FlowFields<D>{cloud_, inFluid_, time_.time(), time_.deltaT(), time_.timeIndex(), settings_.rho};
+}
+
+template <int D>
+std::string FlowSolver<D>::logLine() const {
+    char line[400];
+    const std::size_t f = std::min(report_.fastest, cloud_.size() - 1);
+    std::ostringstream where;
+    where << "(" << cloud_.positions()[f].transpose() << ") " << toString(cloud_.kinds()[f]);
+    std::snprintf(line, sizeof line,
+                  "Time = %-10.6g deltaT = %.3e  points %zu (surface %zu, isolated %zu, +%zu -%zu)  "
+                  "p %d it %.1e  U %d it  |v|max %.3g at %s  div %.2e  walls left out %d",
+                  time_.time(), time_.deltaT(), report_.points, report_.freeSurface, report_.isolated, report_.added,
+                  report_.removed, report_.pressure.iterations, report_.pressure.finalRelativeResidual,
+                  report_.velocity.iterations, report_.maxVelocity, where.str().c_str(), report_.divergenceError, report_.stencilPasses);
+    return line;
+}
+
+template class FlowSolver<2>;
+template class FlowSolver<3>;
+
+} // namespace conflux

@@ -1,0 +1,124 @@
+// FlowSolver: the Lagrangian incompressible free-surface solver of meshfreeFoam (METHOD.md §1, §4–§7,
+// §9.2), one named phase per step of the paper's Algorithm 2.
+//
+// Usage (applications/solvers/meshfreeFoam/main.cpp):
+//     FlowSolver<2> solver(theCase, time);          // reads the cloud at time.startTime(), the settings
+//     while (time.running()) {
+//         time.advance(time.nextDeltaT(solver.stableDeltaT()));
+//         solver.movePoints();                       // x += dt v + dt^2/2 a         (METHOD §5)
+//         solver.updateFluid();                      // walls, Delaunay complex, free surface (§6, §7.6)
+//         solver.managePoints();                     // merge, fill, surface points (§7)
+//         solver.updateVolumes();                    // V_i (§9)
+//         solver.solveFlow();                        // hydrostatic, viscous, projection (§4.3)
+//         functions.execute(solver.fields());
+//         if (time.writeTime()) solver.write();
+//     }
+//
+// Case files: <startTime>/cloud.vtp (positions, kinds, normals, h, patch; fields velocity and, after
+// a write, velocityOld, pressure, dynamicPressure, volume), system/pointCloudDict (the walls'
+// geometry and the spacing field h(x), shared with pointCloudGenerate), system/gfdmSolution,
+// system/gfdmSchemes (optional), constant/transportProperties, constant/g (FlowSettings.hpp).
+// A write produces <t>/cloud.vtp and <t>/uniform/time (time index, the last two steps, the expected
+// volume), so a restart from latestTime continues exactly where the run stopped.
+//
+// Walls are static: wall points never move. Wall points near the fluid take part when the Delaunay
+// complex wets them (FluidComplex.hpp); the others are left out of every system. Isolated fluid
+// points (spray, §6.5) move ballistically and keep their volume.
+//
+// Failures: a NaN or a linear solve that does not converge throws RuntimeError after the last good
+// state (the start of the failed step) has been written, so the case can be inspected and restarted.
+#pragma once
+
+#include "cloud/Cloud.hpp"
+#include "cloud/FluidComplex.hpp"
+#include "cloud/PointGenerator.hpp"
+#include "core/Case.hpp"
+#include "core/PhaseTimers.hpp"
+#include "core/TimeControl.hpp"
+#include "flow/FlowSettings.hpp"
+#include "flow/FunctionObjects.hpp"
+#include "geometry/SpacingField.hpp"
+#include "gfdm/Stencils.hpp"
+#include "volumes/VolumeDefinition.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace conflux {
+
+/// What the last flow step did (for the log line and tests).
+struct StepReport {
+    std::size_t points = 0;       ///< points in the fluid this step (fluid + wetted wall points)
+    std::size_t freeSurface = 0;  ///< free-surface points (including contact-line wall points)
+    std::size_t isolated = 0;     ///< ballistic points
+    std::size_t added = 0;        ///< points added by point management
+    std::size_t removed = 0;      ///< points merged or deleted
+    int stencilPasses = 0;        ///< extra stencil computations after leaving out wall points without one
+    SolveResult hydrostatic, velocity, pressure;
+    double maxVelocity = 0;       ///< m/s
+    std::size_t fastest = 0;      ///< the cloud index of the fastest point
+    double divergenceError = 0;   ///< max |div v| h / max |v| after the projection
+};
+
+template <int D>
+class FlowSolver {
+public:
+    FlowSolver(const Case& theCase, TimeControl& time);
+    ~FlowSolver();
+
+    // The phases of one time step, in the order of Algorithm 2.
+    void movePoints();
+    void updateFluid();
+    void managePoints();
+    void updateVolumes();
+    void solveFlow();
+
+    /// The largest stable step for the next move: maxCo min(h/|v|, sqrt(h/|g|)) (METHOD §4.6).
+    double stableDeltaT() const;
+    /// Write <time>/cloud.vtp, <time>/uniform/time and cloud.pvd (atomically).
+    void write();
+
+    FlowFields<D> fields() const;
+    const Cloud<D>& cloud() const { return cloud_; }
+    const FluidComplex<D>& complex() const { return complex_; }
+    const StepReport& report() const { return report_; }
+    const PhaseTimers& timers() const { return timers_; }
+    const FlowSettings<D>& settings() const { return settings_; }
+    /// The fluid volume the run started with (the stored one after a restart).
+    double initialVolume() const { return initialVolume_; }
+    /// The log line of the last step.
+    std::string logLine() const;
+
+private:
+    struct Snapshot;
+    struct Active;
+    void readState(double startTime);
+    void checkInsideWalls() const;
+    void interpolateToNewPoints(std::size_t firstAdded, const std::vector<bool>& remove);
+    void buildActive();
+    void hydrostaticPressure();
+    void viscousPredictor(std::vector<Vec<D>>& predicted);
+    void projection(const std::vector<Vec<D>>& predicted);
+    void fail(const std::string& what);
+    void updateSmoothingLengths();
+
+    const Case& case_;
+    TimeControl& time_;
+    FlowSettings<D> settings_;
+    PointCloudSpec<D> geometry_; ///< walls and spacing field from system/pointCloudDict
+    Cloud<D> cloud_;
+    FluidComplex<D> complex_;
+    std::unique_ptr<VolumeDefinition<D>> volumes_;
+    std::unique_ptr<Active> active_;       ///< the points and stencils of this step's systems
+    std::unique_ptr<Snapshot> lastGood_;   ///< the state at the start of the step, written on failure
+    std::vector<char> inFluid_;
+    double initialVolume_ = 0;
+    StepReport report_;
+    PhaseTimers timers_;
+};
+
+extern template class FlowSolver<2>;
+extern template class FlowSolver<3>;
+
+} // namespace conflux

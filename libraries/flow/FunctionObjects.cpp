@@ -1,0 +1,406 @@
+// FunctionObjects: the selection table, the .dat files, and the conservation, extent and probes types.
+#include "flow/FunctionObjects.hpp"
+
+#include "core/Error.hpp"
+#include "core/Log.hpp"
+#include "gfdm/Interpolation.hpp"
+#include "gfdm/NeighbourSearch.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+namespace conflux {
+
+namespace {
+
+const char* const axisNames[] = {"x", "y", "z"};
+
+template <int D> std::vector<std::string> axisWords() {
+    return std::vector<std::string>(axisNames, axisNames + D);
+}
+
+std::string formatted(double x) {
+    if (std::isnan(x)) return "nan"; // never "-nan"
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", x);
+    return text;
+}
+
+std::string written(const Dictionary& d, const std::string& key) {
+    std::string text;
+    for (const Token& t : d.entry(key).tokens) {
+        if (!text.empty()) text += ' ';
+        text += t.str();
+    }
+    return "'" + text + "'";
+}
+
+template <int D> Keys conservationKeys() {
+    Keys k("conservation", "volume and mass balance of the fluid (seed Eq. 28, METHOD §10.4); always on");
+    k.scalar("volumeExpected", "the exact fluid volume [m³]; absent: the volume at the start of the run")
+        .optional()
+        .positive();
+    return k;
+}
+
+template <int D> Keys extentKeys() {
+    Keys k("extent", "the largest or smallest coordinate of the fluid points inside a region (a front position)");
+    k.selected("region", "where to look (a shape: box, sphere, ...)", shapeSelector<D>()).required();
+    k.word("axis", "the coordinate").required().oneOf(axisWords<D>());
+    k.word("direction", "the largest (max) or smallest (min) coordinate").defaultValue("max").oneOf({"max", "min"});
+    return k;
+}
+
+template <int D> Keys probesKeys() {
+    Keys k("probes", "field values at fixed locations, by GFDM interpolation over the fluid points");
+    k.vectorList("locations", "where to sample [m]").required().dimensioned();
+    k.wordList("fields", "pressure, velocity, or any scalar or vector field of the cloud").required();
+    return k;
+}
+
+template <int D>
+std::unique_ptr<FunctionObject<D>> makeConservation(const Dictionary& d, const CheckContext&,
+                                                    const FunctionObjectSetup& setup) {
+    std::optional<double> expected;
+    if (d.has("volumeExpected")) expected = d.get<double>("volumeExpected");
+    return std::make_unique<Conservation<D>>(setup, expected);
+}
+
+template <int D>
+std::unique_ptr<FunctionObject<D>> makeExtent(const Dictionary& d, const CheckContext&,
+                                              const FunctionObjectSetup& setup) {
+    const std::string axis = d.get<std::string>("axis");
+    const int index = static_cast<int>(std::find(axisNames, axisNames + D, axis) - axisNames);
+    return std::make_unique<Extent<D>>(setup, makeShape<D>(d.subDict("region")), index,
+                                       d.get<std::string>("direction") == "max");
+}
+
+template <int D>
+std::unique_ptr<FunctionObject<D>> makeProbes(const Dictionary& d, const CheckContext&,
+                                              const FunctionObjectSetup& setup) {
+    std::vector<Vec<D>> locations;
+    for (const Eigen::VectorXd& x : d.getVectorList("locations", D))
+        locations.push_back(x);
+    if (locations.empty())
+        throw InputError(d.whereOf("locations"), "locations", "a list of at least one location", "()");
+    const auto fields = d.get<std::vector<std::string>>("fields");
+    if (fields.empty()) throw InputError(d.whereOf("fields"), "fields", "a list of at least one field", "()");
+    StencilSettings settings;
+    const Case& c = *setup.theCase;
+    if (std::filesystem::exists(c.system("gfdmSchemes"))) settings = readStencilSettings(c.readSystem("gfdmSchemes"));
+    return std::make_unique<Probes<D>>(setup, std::move(locations), fields, d.whereOf("fields"), settings);
+}
+
+} // namespace
+
+template <int D> const Selector<FunctionObject<D>, const FunctionObjectSetup&>& functionObjectSelector() {
+    static const Selector<FunctionObject<D>, const FunctionObjectSetup&> table = [] {
+        Selector<FunctionObject<D>, const FunctionObjectSetup&> t(
+            "functionObject", "per-time-step observables written to postProcessing/<name>/<startTime>/<name>.dat "
+                              "(entries of controlDict/functions)");
+        t.add("conservation", conservationKeys<D>(), makeConservation<D>);
+        t.add("extent", extentKeys<D>(), makeExtent<D>);
+        t.add("probes", probesKeys<D>(), makeProbes<D>);
+        return t;
+    }();
+    return table;
+}
+
+// ---------------------------------------------------------------------------------------------
+// FunctionObject: the .dat file
+
+template <int D>
+FunctionObject<D>::FunctionObject(const FunctionObjectSetup& setup)
+    : name_(setup.name), file_(setup.theCase->root() / "postProcessing" / setup.name / Case::timeName(setup.startTime) /
+                               (setup.name + ".dat")) {}
+
+template <int D> FunctionObject<D>::~FunctionObject() = default;
+
+template <int D>
+void FunctionObject<D>::setHeader(std::vector<std::string> columns, std::vector<std::string> comments) {
+    columns_ = std::move(columns);
+    comments_ = std::move(comments);
+}
+
+template <int D> void FunctionObject<D>::writeRow(double time, const std::vector<double>& values) {
+    CONFLUX_ASSERT(values.size() == columns_.size());
+    if (!out_.is_open()) {
+        std::error_code ec;
+        std::filesystem::create_directories(file_.parent_path(), ec);
+        out_.open(file_, std::ios::out | std::ios::trunc);
+        if (!out_) throw RuntimeError("function object " + name_ + ": cannot write " + file_.string());
+        out_ << "# time";
+        for (const std::string& c : columns_)
+            out_ << ' ' << c;
+        out_ << '\n';
+        for (const std::string& c : comments_)
+            out_ << "# " << c << '\n';
+    }
+    std::string row = formatted(time);
+    for (double v : values)
+        row += ' ' + formatted(v);
+    out_ << row << '\n' << std::flush;
+    if (!out_) throw RuntimeError("function object " + name_ + ": writing " + file_.string() + " failed");
+}
+
+// ---------------------------------------------------------------------------------------------
+// conservation
+
+template <int D>
+Conservation<D>::Conservation(const FunctionObjectSetup& setup, std::optional<double> volumeExpected)
+    : FunctionObject<D>(setup), volumeExpected_(volumeExpected.value_or(setup.initialVolume)) {
+    if (!(volumeExpected_ > 0) || !std::isfinite(volumeExpected_))
+        throw RuntimeError("function object " + setup.name + ": the expected volume " + formatted(volumeExpected_) +
+                           " m³ is not positive (no fluid at the start? give volumeExpected)");
+    this->setHeader({"nPoints", "volume", "volumeExpected", "volumeError", "mass", "massExpected", "massError"},
+                    {"mass = rho*volume (representative masses not enabled)"});
+}
+
+template <int D> void Conservation<D>::execute(const FlowFields<D>& f) {
+    if (!f.cloud.hasScalarField("volume"))
+        throw RuntimeError("function object " + this->name() + ": the cloud has no field 'volume'");
+    const std::vector<double>& volume = f.cloud.scalarField("volume");
+    std::size_t n = 0;
+    double sum = 0;
+    for (std::size_t i = 0; i < f.cloud.size(); ++i)
+        if (f.inFluid[i]) {
+            ++n;
+            sum += volume[i];
+        }
+    points_ = n;
+    volume_ = sum;
+    volumeError_ = std::abs(volumeExpected_ - volume_) / volumeExpected_;
+    mass_ = f.rho * volume_;
+    massExpected_ = f.rho * volumeExpected_;
+    massError_ = std::abs(massExpected_ - mass_) / massExpected_;
+    this->writeRow(f.time,
+                   {static_cast<double>(n), volume_, volumeExpected_, volumeError_, mass_, massExpected_, massError_});
+}
+
+// ---------------------------------------------------------------------------------------------
+// extent
+
+template <int D>
+Extent<D>::Extent(const FunctionObjectSetup& setup, std::unique_ptr<Shape<D>> region, int axis, bool largest)
+    : FunctionObject<D>(setup), region_(std::move(region)), axis_(axis), largest_(largest) {
+    this->setHeader({"value", "count"}, {std::string(largest ? "largest " : "smallest ") + axisNames[axis] +
+                                         " of the fluid points in the region (count 0: none inside, value = the "
+                                         "region's bound)"});
+}
+
+template <int D> Extent<D>::~Extent() = default;
+
+template <int D> void Extent<D>::execute(const FlowFields<D>& f) {
+    const auto& x = f.cloud.positions();
+    const auto& kinds = f.cloud.kinds();
+    std::size_t count = 0;
+    double best = largest_ ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+        if (!f.inFluid[i] || (kinds[i] != PointKind::interior && kinds[i] != PointKind::freeSurface)) continue;
+        if (!region_->inside(x[i])) continue;
+        ++count;
+        best = largest_ ? std::max(best, x[i][axis_]) : std::min(best, x[i][axis_]);
+    }
+    if (count == 0) {
+        // The region's bound on the side the front comes from; for an unbounded region, the cloud's.
+        const AxisBox<D> bounds = region_->bounds();
+        best = largest_ ? bounds.min[axis_] : bounds.max[axis_];
+        if (!std::isfinite(best)) {
+            best = largest_ ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+            for (const Vec<D>& p : x)
+                best = largest_ ? std::min(best, p[axis_]) : std::max(best, p[axis_]);
+            if (!std::isfinite(best)) best = 0; // an empty cloud
+        }
+    }
+    value_ = best;
+    count_ = count;
+    this->writeRow(f.time, {value_, static_cast<double>(count_)});
+}
+
+// ---------------------------------------------------------------------------------------------
+// probes
+
+template <int D>
+Probes<D>::Probes(const FunctionObjectSetup& setup, std::vector<Vec<D>> locations, std::vector<std::string> fields,
+                  SourceLocation fieldsWhere, StencilSettings settings)
+    : FunctionObject<D>(setup), locations_(std::move(locations)), fields_(std::move(fields)),
+      fieldsWhere_(std::move(fieldsWhere)), settings_(settings) {}
+
+template <int D> Probes<D>::~Probes() = default;
+
+template <int D> void Probes<D>::resolveFields(const Cloud<D>& cloud) {
+    std::vector<std::string> available;
+    for (const auto& [name, values] : cloud.scalarFields())
+        available.push_back(name);
+    for (const auto& [name, values] : cloud.vectorFields())
+        available.push_back(name);
+    for (const std::string& field : fields_) {
+        if (cloud.hasScalarField(field)) {
+            isVector_.push_back(false);
+        } else if (cloud.hasVectorField(field)) {
+            isVector_.push_back(true);
+        } else if (field == "pressure" || field == "velocity") {
+            throw RuntimeError("function object " + this->name() + ": the cloud has no field '" + field + "'");
+        } else {
+            const std::string suggestion = nearest(field, available);
+            throw InputError(fieldsWhere_, "fields",
+                             "pressure, velocity or a field of the cloud: " + joinWords(available),
+                             "'" + field + "'" + (suggestion.empty() ? "" : "; did you mean '" + suggestion + "'?"));
+        }
+    }
+    for (std::size_t f = 0; f < fields_.size(); ++f) {
+        const std::string base = fields_[f] == "pressure" ? "p" : fields_[f] == "velocity" ? "U" : fields_[f];
+        for (std::size_t k = 0; k < locations_.size(); ++k) {
+            if (!isVector_[f]) {
+                columnNames_.push_back(base + "_" + std::to_string(k));
+                continue;
+            }
+            for (int c = 0; c < D; ++c)
+                columnNames_.push_back(base + axisNames[c] + "_" + std::to_string(k));
+        }
+    }
+    std::vector<std::string> comments;
+    for (std::size_t k = 0; k < locations_.size(); ++k) {
+        std::ostringstream s;
+        s << "location " << k << ": (";
+        for (int c = 0; c < D; ++c)
+            s << (c ? " " : "") << formatted(locations_[k][c]);
+        s << ')';
+        comments.push_back(s.str());
+    }
+    comments.push_back("nan: no stencil at the location (outside the fluid)");
+    this->setHeader(columnNames_, comments);
+}
+
+template <int D> void Probes<D>::execute(const FlowFields<D>& f) {
+    if (!this->hasHeader()) resolveFields(f.cloud);
+
+    fluidPositions_.clear();
+    fluidIndex_.clear();
+    double hSum = 0;
+    for (std::size_t i = 0; i < f.cloud.size(); ++i)
+        if (f.inFluid[i]) {
+            fluidPositions_.push_back(f.cloud.positions()[i]);
+            fluidIndex_.push_back(i);
+            hSum += f.cloud.h()[i];
+        }
+    if (!search_)
+        search_ = std::make_unique<NeighbourSearch<D>>(fluidPositions_);
+    else
+        search_->rebuild();
+    const double meanH = fluidIndex_.empty() ? 0 : hSum / static_cast<double>(fluidIndex_.size());
+    const Interpolation<D> interpolation(*search_, settings_);
+
+    // One stencil per location, applied to every field: value = Σ_k c_k φ[fluidIndex[columns[k]]].
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    std::vector<std::vector<std::uint32_t>> columns(locations_.size());
+    std::vector<std::vector<double>> coefficients(locations_.size());
+    std::vector<bool> found(locations_.size(), false);
+    std::vector<std::uint32_t> near;
+    for (std::size_t k = 0; k < locations_.size(); ++k) {
+        if (fluidIndex_.empty()) continue;
+        // h of the nearest fluid point within the mean h, else the mean h.
+        double h = meanH;
+        search_->within(locations_[k], meanH, near);
+        double closest = std::numeric_limits<double>::infinity();
+        for (std::uint32_t j : near) {
+            const double r = (fluidPositions_[j] - locations_[k]).norm();
+            if (r < closest) {
+                closest = r;
+                h = f.cloud.h()[fluidIndex_[j]];
+            }
+        }
+        found[k] = interpolation.stencil(locations_[k], h, columns[k], coefficients[k]) != StencilStatus::isolated;
+    }
+
+    values_.clear();
+    for (std::size_t field = 0; field < fields_.size(); ++field) {
+        for (std::size_t k = 0; k < locations_.size(); ++k) {
+            if (!isVector_[field]) {
+                const std::vector<double>& phi = f.cloud.scalarField(fields_[field]);
+                double sum = 0;
+                for (std::size_t m = 0; m < columns[k].size(); ++m)
+                    sum += coefficients[k][m] * phi[fluidIndex_[columns[k][m]]];
+                values_.push_back(found[k] ? sum : nan);
+                continue;
+            }
+            const std::vector<Vec<D>>& phi = f.cloud.vectorField(fields_[field]);
+            Vec<D> sum = Vec<D>::Zero();
+            for (std::size_t m = 0; m < columns[k].size(); ++m)
+                sum += coefficients[k][m] * phi[fluidIndex_[columns[k][m]]];
+            for (int c = 0; c < D; ++c)
+                values_.push_back(found[k] ? sum[c] : nan);
+        }
+    }
+    this->writeRow(f.time, values_);
+}
+
+// ---------------------------------------------------------------------------------------------
+// FunctionObjects
+
+template <int D>
+FunctionObjects<D>::FunctionObjects(const Case& theCase, const Dictionary* functions, double startTime,
+                                    double initialVolume) {
+    const auto& table = functionObjectSelector<D>();
+    const CheckContext context{.dimension = D};
+    auto setup = [&](const std::string& name) { return FunctionObjectSetup{name, &theCase, startTime, initialVolume}; };
+
+    if (functions) {
+        for (const std::string& name : functions->keys()) {
+            if (!functions->isDict(name))
+                throw InputError(functions->whereOf(name), name, "a function object sub-dictionary { type ...; ... }",
+                                 written(*functions, name));
+            const Dictionary& d = functions->subDict(name);
+            objects_.push_back(table.create(d, context, setup(name))); // an unknown type lists the valid ones
+            const auto* balance = dynamic_cast<const Conservation<D>*>(objects_.back().get());
+            if (name == "conservation" && !balance)
+                throw InputError(d.whereOf("type"), "type",
+                                 "conservation (the name 'conservation' is kept for the always-on balance)",
+                                 written(d, "type"));
+            if (balance && !conservation_) conservation_ = balance;
+        }
+    }
+    if (!conservation_) {
+        const Dictionary d = Dictionary::readString("type conservation;", "functions/conservation (always on)");
+        objects_.insert(objects_.begin(), table.create(d, context, setup("conservation")));
+        conservation_ = static_cast<const Conservation<D>*>(objects_.front().get());
+    }
+    std::string names;
+    for (const auto& object : objects_)
+        names += (names.empty() ? "" : " ") + object->name();
+    Log::info("functions: " + names + " (postProcessing/<name>/" + Case::timeName(startTime) + ")");
+}
+
+template <int D> FunctionObjects<D>::~FunctionObjects() = default;
+
+template <int D> void FunctionObjects<D>::execute(const FlowFields<D>& fields) {
+    if (fields.inFluid.size() != fields.cloud.size())
+        throw RuntimeError("function objects: inFluid has " + std::to_string(fields.inFluid.size()) + " entries for " +
+                           std::to_string(fields.cloud.size()) + " points");
+    for (const auto& object : objects_)
+        object->execute(fields);
+}
+
+template <int D> const FunctionObject<D>* FunctionObjects<D>::find(const std::string& name) const {
+    for (const auto& object : objects_)
+        if (object->name() == name) return object.get();
+    return nullptr;
+}
+
+template class FunctionObject<2>;
+template class FunctionObject<3>;
+template class Conservation<2>;
+template class Conservation<3>;
+template class Extent<2>;
+template class Extent<3>;
+template class Probes<2>;
+template class Probes<3>;
+template class FunctionObjects<2>;
+template class FunctionObjects<3>;
+template const Selector<FunctionObject<2>, const FunctionObjectSetup&>& functionObjectSelector<2>();
+template const Selector<FunctionObject<3>, const FunctionObjectSetup&>& functionObjectSelector<3>();
+
+} // namespace conflux

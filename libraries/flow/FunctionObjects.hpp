@@ -1,0 +1,214 @@
+// FunctionObjects: per-time-step observables of a run (the `functions` of system/controlDict), each
+// written to postProcessing/<name>/<startTime>/<name>.dat, plus the volume and mass balance
+// (`conservation`), which is always on.
+//
+// Usage (system/controlDict; -printDict functionObject lists the types and their keys):
+//     functions
+//     {
+//         conservation { type conservation; volumeExpected 0.08; }   // optional: always on anyway
+//         front  { type extent; region { type box; min (0 0); max (1 0.02); } axis x; direction max; }
+//         probes { type probes; locations ((0.1 0.01) (0.2 0.01)); fields (pressure velocity); }
+//     }
+//
+//     FunctionObjects<2> functions(theCase, time.functions(), time.startTime(), solver.initialVolume());
+//     ... after each completed time step:  functions.execute(solver.fields());
+//     const Conservation<2>& c = functions.conservation();   // c.volumeError() for the log line
+//
+// Files: postProcessing/<name>/<t0>/<name>.dat with t0 = Case::timeName(startTime), so a restart
+// writes a new folder (as OpenFOAM does; a rerun from the same time replaces the file). The first line
+// is `# time <columns...>`, further `#` lines describe the data, then one row per execute (every time
+// step), whitespace separated, %.9g, flushed at once. A file is created at the first execute.
+//
+// Types:
+//  * conservation: `time nPoints volume volumeExpected volumeError mass massExpected massError`. nPoints
+//    counts the points in the fluid (inFluid), volume = Σ V_i over them, volumeError =
+//    |volumeExpected - volume| / volumeExpected (seed Eq. 28, METHOD §10.4). volumeExpected is the
+//    option, else the initial volume the solver passes. mass = rho·volume and massExpected =
+//    rho·volumeExpected for now (the file says so in its second line): representative masses m̂_i are
+//    not enabled yet. An entry of type conservation in the list replaces the default one (named
+//    `conservation`), whose name other types may not take.
+//  * extent: `time value count`: the largest (direction max) or smallest (min) coordinate along axis
+//    (x, y, or z in 3D) of the fluid points (interior or freeSurface, and inFluid) inside region (any
+//    shape of geometry/Shape.hpp), and how many there are. With no point inside, value is the region's
+//    lower bound along axis for direction max (upper bound for min) — for a region unbounded that way,
+//    the lowest (highest) coordinate of any cloud point — and count is 0: the file never holds NaN.
+//  * probes: `time p_0 p_1 ... Ux_0 Uy_0 Ux_1 ...`: fields at the locations by the GFDM interpolation
+//    (gfdm/Interpolation.hpp, the `stencil` settings of system/gfdmSchemes when the case has one) over
+//    the points in the fluid, with h of the fluid point nearest the location (the mean fluid h when
+//    none is that near). pressure is written `p`, velocity `U`, any other field under its own name; a
+//    field is pressure, velocity or any scalar or vector field of the cloud. A location where no
+//    stencil can be built (no fluid points within widenFactor·h: outside the fluid) writes nan; one
+//    just outside the free surface (within h of fluid points) gets the extrapolated fit.
+//
+// Notes: units SI (m, m³, kg, s). Bad input throws InputError with file:line (unknown type listing the
+// valid ones, an axis not of the dimension, a location with the wrong number of components, a field
+// the cloud does not have — the last at the first execute, when the cloud is known).
+#pragma once
+
+#include "cloud/Cloud.hpp"
+#include "core/Case.hpp"
+#include "core/Selector.hpp"
+#include "gfdm/StencilSettings.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace conflux {
+
+template <int D> class NeighbourSearch;
+
+/// What a function object sees after a completed time step.
+template <int D> struct FlowFields {
+    const Cloud<D>& cloud;            ///< all points; named fields "velocity" (vector), "pressure", "volume"
+    const std::vector<char>& inFluid; ///< 1: in the fluid this step (fluid and wetted wall points); 0: dry walls
+    double time;
+    double deltaT;
+    std::int64_t timeIndex;
+    double rho; ///< constant/transportProperties [kg/m³]
+};
+
+/// What every function object is built with besides its dictionary.
+struct FunctionObjectSetup {
+    std::string name;     ///< the entry's name in `functions` (names the output folder and file)
+    const Case* theCase;  ///< the case (postProcessing/ and system/gfdmSchemes)
+    double startTime;     ///< names the output folder
+    double initialVolume; ///< the fluid volume at the start of the run [m³]
+};
+
+template <int D> class FunctionObject {
+public:
+    virtual ~FunctionObject();
+    FunctionObject(const FunctionObject&) = delete;
+    FunctionObject& operator=(const FunctionObject&) = delete;
+
+    const std::string& name() const { return name_; }
+    /// postProcessing/<name>/<t0>/<name>.dat
+    const std::filesystem::path& file() const { return file_; }
+    virtual void execute(const FlowFields<D>& fields) = 0;
+
+protected:
+    explicit FunctionObject(const FunctionObjectSetup& setup);
+    /// The columns (after `time`) and extra comment lines; set before the first writeRow.
+    void setHeader(std::vector<std::string> columns, std::vector<std::string> comments = {});
+    bool hasHeader() const { return !columns_.empty(); }
+    /// One row: time, then the values; creates the file (and its header) on the first call.
+    void writeRow(double time, const std::vector<double>& values);
+
+private:
+    std::string name_;
+    std::filesystem::path file_;
+    std::vector<std::string> columns_, comments_;
+    std::ofstream out_;
+};
+
+/// The run-time selection table of function objects (family `functionObject`).
+template <int D> const Selector<FunctionObject<D>, const FunctionObjectSetup&>& functionObjectSelector();
+
+template <int D> class Conservation : public FunctionObject<D> {
+public:
+    /// volumeExpected: the option, or nullopt for setup.initialVolume (RuntimeError when not positive).
+    Conservation(const FunctionObjectSetup& setup, std::optional<double> volumeExpected);
+    void execute(const FlowFields<D>& fields) override;
+
+    // The values of the last execute (0 before the first).
+    std::size_t points() const { return points_; }
+    double volume() const { return volume_; }
+    double volumeExpected() const { return volumeExpected_; }
+    double volumeError() const { return volumeError_; }
+    double mass() const { return mass_; }
+    double massExpected() const { return massExpected_; }
+    double massError() const { return massError_; }
+
+private:
+    double volumeExpected_;
+    std::size_t points_ = 0;
+    double volume_ = 0, volumeError_ = 0, mass_ = 0, massExpected_ = 0, massError_ = 0;
+};
+
+template <int D> class Extent : public FunctionObject<D> {
+public:
+    /// axis 0, 1 (2) = x, y (z); largest: direction max.
+    Extent(const FunctionObjectSetup& setup, std::unique_ptr<Shape<D>> region, int axis, bool largest);
+    ~Extent() override;
+    void execute(const FlowFields<D>& fields) override;
+
+    double value() const { return value_; }
+    std::size_t count() const { return count_; }
+
+private:
+    std::unique_ptr<Shape<D>> region_;
+    int axis_;
+    bool largest_;
+    double value_ = 0;
+    std::size_t count_ = 0;
+};
+
+template <int D> class Probes : public FunctionObject<D> {
+public:
+    /// fieldsWhere: the `fields` entry, for the InputError about a field the cloud does not have.
+    Probes(const FunctionObjectSetup& setup, std::vector<Vec<D>> locations, std::vector<std::string> fields,
+           SourceLocation fieldsWhere, StencilSettings settings);
+    ~Probes() override;
+    void execute(const FlowFields<D>& fields) override;
+
+    const std::vector<Vec<D>>& locations() const { return locations_; }
+    /// The values of the last execute in the order of the columns (without time).
+    const std::vector<double>& values() const { return values_; }
+    /// The columns (without time): p_0 p_1 ... Ux_0 Uy_0 ...; empty before the first execute.
+    const std::vector<std::string>& columns() const { return columnNames_; }
+
+private:
+    void resolveFields(const Cloud<D>& cloud); // the header, at the first execute
+
+    std::vector<Vec<D>> locations_;
+    std::vector<std::string> fields_;
+    std::vector<bool> isVector_;
+    SourceLocation fieldsWhere_;
+    StencilSettings settings_;
+    std::vector<Vec<D>> fluidPositions_;  // the points in the fluid, indexed by search_
+    std::vector<std::size_t> fluidIndex_; // their indices in the cloud
+    std::unique_ptr<NeighbourSearch<D>> search_;
+    std::vector<std::string> columnNames_;
+    std::vector<double> values_;
+};
+
+/// The controlDict `functions`, plus `conservation`, always on.
+template <int D> class FunctionObjects {
+public:
+    /// functions may be null (no `functions` in controlDict). initialVolume: the fluid volume at the
+    /// first time of the run, or the stored expected volume on a restart [m³].
+    FunctionObjects(const Case& theCase, const Dictionary* functions, double startTime, double initialVolume);
+    ~FunctionObjects();
+
+    /// Execute all, in order (conservation first unless listed).
+    void execute(const FlowFields<D>& fields);
+    std::size_t size() const { return objects_.size(); }
+    /// The function object of that name, or nullptr.
+    const FunctionObject<D>* find(const std::string& name) const;
+    /// The volume and mass balance (the default one, or the first listed of type conservation).
+    const Conservation<D>& conservation() const { return *conservation_; }
+
+private:
+    std::vector<std::unique_ptr<FunctionObject<D>>> objects_;
+    const Conservation<D>* conservation_ = nullptr;
+};
+
+extern template class FunctionObject<2>;
+extern template class FunctionObject<3>;
+extern template class Conservation<2>;
+extern template class Conservation<3>;
+extern template class Extent<2>;
+extern template class Extent<3>;
+extern template class Probes<2>;
+extern template class Probes<3>;
+extern template class FunctionObjects<2>;
+extern template class FunctionObjects<3>;
+extern template const Selector<FunctionObject<2>, const FunctionObjectSetup&>& functionObjectSelector<2>();
+extern template const Selector<FunctionObject<3>, const FunctionObjectSetup&>& functionObjectSelector<3>();
+
+} // namespace conflux

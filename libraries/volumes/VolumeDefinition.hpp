@@ -1,0 +1,59 @@
+// VolumeDefinition: the local volumes V_i of the points (METHOD.md §9), selected at run time from
+// the `volume` family, so other definitions (the clipped local Voronoi cell of §9.3, ...) can be
+// added beside the Delaunay-dual one without touching their callers.
+//
+// Usage (the `volume` sub-dictionary; -printDict volume lists the types and their keys):
+//     volume { type delaunayDual; }
+//
+//     std::unique_ptr<VolumeDefinition<2>> def = makeVolumeDefinition<2>(dict.subDict("volume"));
+//     FluidComplex<2> complex;  complex.build(cloud, 0.75);
+//     std::vector<double>& V = cloud.scalarField("volume");   // previous volumes, 0 for new points
+//     def->compute(cloud, complex, V);                         // now the new ones
+//
+// Notes: volumes are areas (2D) / volumes (3D) in the units of the positions. compute() takes the
+// previous volumes and overwrites them: isolated points (complex.isIsolated) and fluid points in no
+// simplex keep their previous value (METHOD §6.5, the volume frozen at its last well-defined
+// value); inactive wall points get 0. The complex must have been built on this cloud
+// (RuntimeError otherwise, and when volumes.size() != cloud.size()).
+#pragma once
+
+#include "cloud/FluidComplex.hpp"
+#include "core/Selector.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace conflux {
+
+template <int D> class VolumeDefinition {
+public:
+    virtual ~VolumeDefinition();
+
+    /// The type name in the dictionaries ("delaunayDual").
+    virtual const char* name() const = 0;
+
+    /// volumes.size() == cloud.size() on input: the previous volumes (0 for new points); on output
+    /// the new ones. Isolated points (complex.isIsolated) and points in no simplex keep their
+    /// previous value (METHOD §6.5); inactive wall points get 0.
+    virtual void compute(const Cloud<D>& cloud, const FluidComplex<D>& complex, std::vector<double>& volumes) const = 0;
+
+protected:
+    /// The checks every definition makes first (sizes of cloud, complex and volumes agree).
+    static void checkSizes(const Cloud<D>& cloud, const FluidComplex<D>& complex, const std::vector<double>& volumes);
+};
+
+/// The `volume` family: every volume definition with its declared keys and factory.
+template <int D> const Selector<VolumeDefinition<D>>& volumeSelector();
+
+/// The definition a `volume` sub-dictionary selects (InputError listing the valid types when `type`
+/// is missing or unknown, or a key is wrong).
+template <int D> std::unique_ptr<VolumeDefinition<D>> makeVolumeDefinition(const Dictionary& dict);
+
+extern template class VolumeDefinition<2>;
+extern template class VolumeDefinition<3>;
+extern template const Selector<VolumeDefinition<2>>& volumeSelector<2>();
+extern template const Selector<VolumeDefinition<3>>& volumeSelector<3>();
+extern template std::unique_ptr<VolumeDefinition<2>> makeVolumeDefinition<2>(const Dictionary&);
+extern template std::unique_ptr<VolumeDefinition<3>> makeVolumeDefinition<3>(const Dictionary&);
+
+} // namespace conflux

@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# meshfreeFoam as a user runs it: a good case runs to endTime and writes its times; bad input stops with
+# exit code 1 and one "--> FATAL ERROR:" line naming the file, the line and what was expected; a solve
+# that does not converge writes the last good time and exits 1. Never a crash.
+# Usage: meshfreeFoam.sh SOURCE_DIR BIN_DIR
+set -u
+src="$1"; bin="$2"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+passed=0
+
+check() { # check NAME CONDITION...
+    local name="$1"; shift
+    if "$@"; then passed=$((passed + 1)); else echo "FAILED: $name"; failures=$((failures + 1)); fi
+}
+
+# newCase NAME: a copy of the still-water tutorial, coarse and short, with its cloud.
+newCase() {
+    cp -r "$src/tutorials/hydrostatic" "$work/$1"
+    sed -i 's/h 0.02;/h 0.04;/' "$work/$1/system/pointCloudDict"
+    sed -i 's/^endTime .*/endTime 0.02;/; s/^writeInterval .*/writeInterval 0.01;/' "$work/$1/system/controlDict"
+    "$bin/pointCloudGenerate" -case "$work/$1" -noReport > "$work/$1.generate" 2>&1
+}
+
+# expectFailure NAME PATTERN...: the run exits 1 (not a signal) and its output has every pattern.
+expectFailure() {
+    local name="$1"; shift
+    "$bin/meshfreeFoam" -case "$work/$name" > "$work/$name.out" 2>&1
+    local rc=$?
+    check "$name exits 1 (got $rc)" test "$rc" -eq 1
+    check "$name prints FATAL ERROR" grep -q -- "--> FATAL ERROR" "$work/$name.out"
+    local p
+    for p in "$@"; do check "$name mentions '$p'" grep -q -- "$p" "$work/$name.out"; done
+}
+
+newCase good
+"$bin/meshfreeFoam" -case "$work/good" > "$work/good.out" 2>&1
+check "good case exits 0" test $? -eq 0
+check "good case writes 0.01/cloud.vtp" test -s "$work/good/0.01/cloud.vtp"
+check "good case writes 0.02/uniform/time" test -s "$work/good/0.02/uniform/time"
+check "good case writes the conservation monitor" test -s "$work/good/postProcessing/conservation/0/conservation.dat"
+check "good case logs the cost table" grep -q "µs/point-step" "$work/good.out"
+check "conservation.dat names its columns" grep -q "^# time nPoints volume volumeExpected volumeError mass massExpected massError" \
+    "$work/good/postProcessing/conservation/0/conservation.dat"
+
+# A second run continues from the latest time (nothing to do at endTime: it says so and exits 0).
+"$bin/meshfreeFoam" -case "$work/good" > "$work/good2.out" 2>&1
+check "rerun at endTime exits 0" test $? -eq 0
+check "rerun restarts from the latest time" grep -q "Restart from" "$work/good2.out"
+
+"$bin/meshfreeFoam" -help > "$work/help.out" 2>&1
+check "-help exits 0" test $? -eq 0
+"$bin/meshfreeFoam" -printDict gfdmSolution > "$work/print.out" 2>&1
+check "-printDict gfdmSolution lists movement" grep -q "movement" "$work/print.out"
+
+newCase noTransport
+rm "$work/noTransport/constant/transportProperties"
+expectFailure noTransport "transportProperties"
+
+newCase negativeViscosity
+sed -i 's/^nu .*/nu -1e-6;/' "$work/negativeViscosity/constant/transportProperties"
+expectFailure negativeViscosity "transportProperties:" "nu"
+
+newCase unknownWallType
+sed -i 's/{ type slip; }/{ type sticky; }/' "$work/unknownWallType/system/gfdmSolution"
+expectFailure unknownWallType "gfdmSolution:" "sticky" "slip"
+
+newCase missingWall
+sed -i 's/tank        { type slip; }/wrongName { type slip; }/' "$work/missingWall/system/gfdmSolution"
+expectFailure missingWall "gfdmSolution:" "wrongName"
+
+newCase outsideWalls
+# Walls smaller than the cloud: the cloud's fluid lies outside them.
+sed -i 's/max (0.5 0.4); }/max (0.3 0.4); }/' "$work/outsideWalls/system/pointCloudDict"
+expectFailure outsideWalls "cloud.vtp" "outside"
+
+newCase diverging
+sed -i 's/tolerance       1e-10;/tolerance 1e-15; maxIter 1;/' "$work/diverging/system/gfdmSolution"
+expectFailure diverging "hydrostatic pressure solve did not converge at time 0"
+
+# A solve that fails after the first step: the state the step started from is written, then exit 1.
+newCase divergingLater
+sed -i 's/^nu .*/nu 1e-3;/' "$work/divergingLater/constant/transportProperties"
+echo 'velocity { solver bicgstab; preconditioner jacobi; tolerance 1e-15; maxIter 1; }' >> "$work/divergingLater/system/gfdmSolution"
+expectFailure divergingLater "viscous predictor solve did not converge" "last good state"
+check "divergingLater wrote the last good state" test -s "$work/divergingLater/0/uniform/time"
+
+newCase badMovement
+sed -i 's/^movement .*/movement thirdOrder;/' "$work/badMovement/system/gfdmSolution"
+expectFailure badMovement "gfdmSolution:" "movement" "secondOrder"
+
+echo "$passed passed, $failures failed"
+[ "$failures" -eq 0 ]

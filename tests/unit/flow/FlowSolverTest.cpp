@@ -1,0 +1,127 @@
+// The solver on small cases built in a temporary directory, stepped as meshfreeFoam's main does:
+// still water (validation-data.md §E) with frozen and with moving points, a short dam break, restart.
+#include "FlowTestSupport.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace conflux::test {
+namespace {
+
+constexpr double depth = 0.3; // still water: tank 0.5 x 0.4, water to y = 0.3
+constexpr double gravity = 9.81;
+
+inline std::string stillWaterCloud(double h) {
+    return "dimension 2; spacing { h " + std::to_string(h) +
+           "; } spacingRatio 0.37; fluid { type box; min (0 0); max (0.5 0.3); }\n"
+           "walls ( { name tank; shape { type box; min (0 0); max (0.5 0.4); } fluidSide inside; } );\n";
+}
+
+inline std::string solution(const std::string& movement) {
+    return "movement " + movement + "; walls { tank { type slip; } }\n"
+           "pressure { solver gmres; preconditioner boomerAMG; tolerance 1e-12; }\n";
+}
+
+double maxFluidSpeed(const Cloud<2>& cloud) {
+    double m = 0;
+    const auto& v = cloud.vectorField("velocity");
+    for (std::size_t i = 0; i < cloud.size(); ++i) m = std::max(m, v[i].norm());
+    return m;
+}
+
+TEST(StillWater, FrozenPointsStayAtRestUnderTheExactHydrostaticPressure) {
+    TestCase c(stillWaterCloud(0.03), control(0.05, 0.05), solution("frozen"));
+    SolverRun<2> run(c);
+    run.steps(5);
+    const Cloud<2>& cloud = run.solver().cloud();
+    EXPECT_LE(maxFluidSpeed(cloud), 1e-8 * std::sqrt(gravity * depth));
+    const double rho = 1000;
+    double worst = 0;
+    std::size_t where = 0;
+    const auto& p = cloud.scalarField("pressure");
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        // The fluid and the wetted walls under the water line (wetted wall points above it may be left out of
+        // the systems when their stencils fail; they carry no pressure then).
+        const bool fluid = run.solver().complex().isFluid(i);
+        const bool wetWall = run.solver().complex().isActiveWall(i) && cloud.positions()[i].y() <= depth;
+        if (!fluid && !wetWall) continue;
+        const double exact = rho * gravity * (depth - cloud.positions()[i].y());
+        const double e = std::abs(p[i] - exact) / (rho * gravity * depth);
+        if (e > worst) worst = e, where = i;
+    }
+    EXPECT_LE(worst, 1e-6) << "at point " << where << " (" << cloud.positions()[where].transpose() << "), kind "
+                           << toString(cloud.kinds()[where]);
+}
+
+TEST(StillWater, MovingPointsStayAtRestAndKeepSurfaceAndVolume) {
+    const double h = 0.04;
+    TestCase c(stillWaterCloud(h), control(1.0, 0.25), solution("secondOrder"));
+    SolverRun<2> run(c);
+    const double v0 = run.solver().complex().volume();
+    double top0 = run.highestFluidPoint();
+    run.toEnd();
+    const Cloud<2>& cloud = run.solver().cloud();
+    EXPECT_NEAR(run.solver().fields().time, 1.0, 1e-12);
+    EXPECT_LE(maxFluidSpeed(cloud), 1e-3 * std::sqrt(gravity * depth));
+    EXPECT_LE(std::abs(run.highestFluidPoint() - top0), 0.1 * 0.37 * h);
+    EXPECT_LE(std::abs(run.solver().complex().volume() / v0 - 1), 1e-3);
+}
+
+TEST(Restart, FromTheLatestTimeGivesTheUninterruptedResult) {
+    const std::string cloudDict = stillWaterCloud(0.04);
+    TestCase whole(cloudDict, control(0.06, 0.03), solution("secondOrder"));
+    {
+        SolverRun<2> run(whole);
+        run.toEnd();
+    }
+    TestCase split(cloudDict, control(0.03, 0.03), solution("secondOrder"));
+    {
+        SolverRun<2> run(split);
+        run.toEnd();
+    }
+    split.setControl(control(0.06, 0.03));
+    {
+        SolverRun<2> run(split);
+        EXPECT_NEAR(run.time().time(), 0.03, 1e-12);
+        run.toEnd();
+    }
+    const Cloud<2> a = readCloud<2>(whole.path() / "0.06" / "cloud.vtp");
+    const Cloud<2> b = readCloud<2>(split.path() / "0.06" / "cloud.vtp");
+    ASSERT_EQ(a.size(), b.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a.positions()[i] - b.positions()[i]).norm());
+    EXPECT_LE(worst, 1e-9); // solver tolerance only (the points of still water barely move: a weak check)
+    const auto& va = a.vectorField("velocity");
+    const auto& vb = b.vectorField("velocity");
+    double worstV = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) worstV = std::max(worstV, (va[i] - vb[i]).norm());
+    EXPECT_LE(worstV, 1e-9);
+    EXPECT_EQ(a.ids(), b.ids());
+}
+
+// A free-surface point raised above still water must be pulled back down (gravity waves, not growth),
+// at the corner with a wall as well as in the middle of the surface.
+TEST(StillWater, RaisedSurfacePointIsPulledBack) {
+    TestCase c(stillWaterCloud(0.02), control(0.05, 0.05), solution("frozen"));
+    Cloud<2> cloud = readCloud<2>(c.path() / "0" / "cloud.vtp");
+    auto nearest = [&](double x, double y) {
+        std::size_t best = 0;
+        for (std::size_t i = 0; i < cloud.size(); ++i)
+            if ((cloud.positions()[i] - Vec<2>(x, y)).norm() < (cloud.positions()[best] - Vec<2>(x, y)).norm()) best = i;
+        return best;
+    };
+    const std::size_t corner = nearest(0.4925, 0.3), middle = nearest(0.25, 0.3);
+    const double delta = 1e-4;
+    cloud.positions()[corner].y() += delta;
+    cloud.positions()[middle].y() += delta;
+    writeCloud(cloud, c.path() / "0" / "cloud.vtp", 0.0);
+    SolverRun<2> run(c);
+    run.steps(1);
+    const auto& v = run.solver().cloud().vectorField("velocity");
+    EXPECT_LT(v[corner].y(), 0.0);
+    EXPECT_LT(v[middle].y(), 0.0);
+}
+
+} // namespace
+} // namespace conflux::test

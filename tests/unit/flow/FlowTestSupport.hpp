@@ -1,0 +1,116 @@
+// Small solver cases for the flow tests: a case directory in a temporary folder (dictionaries from
+// strings, the cloud from the real generator) and a runner stepping the solver as meshfreeFoam does.
+//
+// Usage:
+//     TestCase c(pointCloudDictText, control(1.0, 0.25), gfdmSolutionText);
+//     SolverRun<2> run(c);  run.steps(5);  run.toEnd();  run.solver().cloud() ...
+#pragma once
+
+#include "cloud/CloudIO.hpp"
+#include "cloud/PointGenerator.hpp"
+#include "core/TimeControl.hpp"
+#include "flow/FlowSolver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <unistd.h>
+
+namespace conflux::test {
+
+inline std::string control(double endTime, double writeInterval) {
+    return "startFrom latestTime; endTime " + std::to_string(endTime) +
+           "; deltaT 1e-4; maxCo 0.2; writeControl adjustableRunTime; writeInterval " + std::to_string(writeInterval) +
+           ";\n";
+}
+
+class TestCase {
+public:
+    TestCase(const std::string& pointCloudDict, const std::string& controlDict, const std::string& gfdmSolution,
+             const std::string& transport = "rho 1000; nu 1e-6;", const std::string& g = "value (0 -9.81);") {
+        static std::atomic<int> counter{0};
+        const testing::TestInfo* info = testing::UnitTest::GetInstance()->current_test_info();
+        std::string name = "conflux-flow-";
+        if (info) name += std::string(info->test_suite_name()) + "." + info->name() + "-";
+        name += std::to_string(::getpid()) + "-" + std::to_string(counter++);
+        path_ = std::filesystem::temp_directory_path() / name;
+        std::filesystem::remove_all(path_);
+        std::filesystem::create_directories(path_ / "system");
+        std::filesystem::create_directories(path_ / "constant");
+        write("system/pointCloudDict", pointCloudDict);
+        write("system/controlDict", controlDict);
+        write("system/gfdmSolution", gfdmSolution);
+        write("constant/transportProperties", transport);
+        write("constant/g", g);
+        write("system/gfdmSchemes", "stencil { weightCoeff 4; }"); // as the solver tutorials (see their gfdmSchemes)
+        const Dictionary d = Dictionary::readFile(path_ / "system/pointCloudDict");
+        const int dimension = d.get<int>("dimension");
+        if (dimension == 2) writeCloud(generatePointCloud(readPointCloudSpec<2>(d)), path_ / "0" / "cloud.vtp", 0.0);
+        else writeCloud(generatePointCloud(readPointCloudSpec<3>(d)), path_ / "0" / "cloud.vtp", 0.0);
+    }
+    ~TestCase() {
+        std::error_code ignored;
+        std::filesystem::remove_all(path_, ignored);
+    }
+    TestCase(const TestCase&) = delete;
+    TestCase& operator=(const TestCase&) = delete;
+
+    const std::filesystem::path& path() const { return path_; }
+    void setControl(const std::string& text) { write("system/controlDict", text); }
+    void write(const std::string& file, const std::string& text) { std::ofstream(path_ / file) << text << "\n"; }
+
+private:
+    std::filesystem::path path_;
+};
+
+template <int D>
+class SolverRun {
+public:
+    explicit SolverRun(const TestCase& c)
+        : case_(c.path()), time_(case_, case_.readSystem("controlDict")), solver_(case_, time_),
+          functions_(case_, time_.functions(), time_.startTime(), solver_.initialVolume()) {}
+
+    /// One time step of meshfreeFoam's loop.
+    void step() {
+        time_.advance(time_.nextDeltaT(solver_.stableDeltaT()));
+        solver_.movePoints();
+        solver_.updateFluid();
+        solver_.managePoints();
+        solver_.updateVolumes();
+        solver_.solveFlow();
+        functions_.execute(solver_.fields());
+        if (time_.writeTime()) solver_.write();
+    }
+    void steps(int n) {
+        for (int k = 0; k < n && time_.running(); ++k) step();
+    }
+    void toEnd() {
+        while (time_.running()) step();
+    }
+
+    FlowSolver<D>& solver() { return solver_; }
+    TimeControl& time() { return time_; }
+    FunctionObjects<D>& functions() { return functions_; }
+
+    double highestFluidPoint() const { return extreme(D - 1); }
+    double largestFluidX() const { return extreme(0); }
+
+private:
+    double extreme(int axis) const {
+        const Cloud<D>& c = solver_.cloud();
+        double m = -1e300;
+        for (std::size_t i = 0; i < c.size(); ++i)
+            if (c.kinds()[i] != PointKind::wall) m = std::max(m, c.positions()[i][axis]);
+        return m;
+    }
+    Case case_;
+    TimeControl time_;
+    FlowSolver<D> solver_;
+    FunctionObjects<D> functions_;
+};
+
+} // namespace conflux::test
