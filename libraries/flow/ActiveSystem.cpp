@@ -4,7 +4,9 @@
 #include "linearSolvers/StencilAssembly.hpp"
 
 #include <algorithm>
+#include <Eigen/LU>
 #include <cmath>
+#include <cstdlib>
 
 namespace conflux {
 
@@ -17,6 +19,15 @@ ActiveSystem<D>::ActiveSystem(StencilSettings stencilSettings, const LinearSolve
 template <int D>
 void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& complex, const std::vector<char>& excluded) {
     toFull.clear();
+    // The water line on a wall: wetted wall points that share no simplex with an interior fluid point (their
+    // fluid neighbours are all free-surface points). With the contact-line points they get p_dyn = 0 below.
+    std::vector<char> touchesInterior(full.size(), 0);
+    for (const Simplex<D>& t : complex.simplices()) {
+        bool interior = false;
+        for (std::uint32_t v : t.vertices) interior = interior || full.kinds()[v] == PointKind::interior;
+        if (interior)
+            for (std::uint32_t v : t.vertices) touchesInterior[v] = 1;
+    }
     // Every wetted wall point takes part, those on the contact line (just above the water line, ahead of a
     // front) included: without them a free-surface point next to the wall has a one-sided stencil that
     // pushes it further up when it rises (StillWater.RaisedSurfacePointIsPulledBack).
@@ -33,12 +44,14 @@ void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& comple
     pHyd.resize(toFull.size());
     pDyn.resize(toFull.size());
     dirichlet.assign(toFull.size(), 0);
+    contactLine.assign(toFull.size(), 0);
     for (std::size_t k = 0; k < toFull.size(); ++k) {
         const std::size_t i = toFull[k];
         cloud.add(full.positions()[i], full.kinds()[i], full.normals()[i], full.h()[i], full.ids()[i], full.patch()[i]);
         pHyd[k] = p[i] - pd[i]; // the last step's values start the iterations
         pDyn[k] = pd[i];
         dirichlet[k] = full.kinds()[i] == PointKind::freeSurface;
+        contactLine[k] = complex.isContactLine(i) || (full.kinds()[i] == PointKind::wall && !touchesInterior[i]);
     }
     search.rebuild();
 }
@@ -90,6 +103,7 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     pressureSolver.setMatrix(matrix_);
     const SolveResult r = pressureSolver.trySolve(rhs_, pHyd);
     pressureGradient = stencils.gradient(pHyd);
+    surfaceGradients(pHyd, pressureGradient);
     return r;
 }
 
@@ -135,22 +149,46 @@ SolveResult ActiveSystem<D>::solveViscous(const std::vector<Vec<D>>& fullVelocit
 template <int D>
 SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicted, double dt, double rho, double beta,
                                              const std::vector<double>& fullOldDivergence) {
-    // Δp_dyn = rho/dt (div v* + beta div v^n); rows as in the hydrostatic system (same matrix), Neumann data 0.
+    // Δp_dyn = rho/dt (div v* + beta div v^n); rows as in the hydrostatic system, Neumann data 0, except at
+    // the water line (contactLine): p_dyn = 0 there (METHOD §6.2 item 4). A Neumann row there leaves the
+    // wall value an unconstrained one-sided extrapolation (it reached 25 kPa next to a surface point 0.45 h
+    // away in the dam break), whose gradient throws the neighbouring surface point off: the dam break blew
+    // up within 0.02-0.03 s. The hydrostatic system keeps its Neumann rows (p = 0 at a wall point above the
+    // surface would be wrong for still water), so the projection then needs its own matrix.
     const std::size_t n = cloud.size();
     const std::vector<double> div = stencils.divergence(predicted);
+    if (std::find(contactLine.begin(), contactLine.end(), 1) != contactLine.end()) {
+        conditions_.resize(n);
+        f_.assign(n, 0.0);
+        for (std::size_t k = 0; k < n; ++k) {
+            if (dirichlet[k] || contactLine[k])
+                conditions_[k] = Condition::dirichlet(0.0);
+            else if (cloud.kinds()[k] == PointKind::wall)
+                conditions_[k] = Condition::neumann(0.0);
+            else
+                conditions_[k] = Condition::pde();
+        }
+        rhs_.resize(n);
+        assembleScalarSystem(stencils, 0.0, -1.0, f_, conditions_, matrix_, rhs_);
+        pressureSolver.setMatrix(matrix_);
+    }
     rhs_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
         const double source = rho / dt * (div[k] + beta * fullOldDivergence[toFull[k]]);
-        rhs_[k] = dirichlet[k] ? 0.0 : -source;
+        rhs_[k] = dirichlet[k] || contactLine[k] ? 0.0 : -source;
     }
     return pressureSolver.trySolve(rhs_, pDyn);
 }
 
 template <int D>
 std::vector<Vec<D>> ActiveSystem<D>::correct(const std::vector<Vec<D>>& predicted, double dt, double rho) const {
-    const std::vector<Vec<D>> gradient = stencils.gradient(pDyn);
+    std::vector<Vec<D>> gradient = stencils.gradient(pDyn);
+    surfaceGradients(pDyn, gradient);
     std::vector<Vec<D>> v(predicted.size());
     for (std::size_t k = 0; k < v.size(); ++k) v[k] = predicted[k] - dt / rho * gradient[k];
+    // The fit of a surface point next to a wall uses the wall values: impose them first (the raw corrected
+    // value of a wall point carries the gradient of p_dyn there, metres per second at a contact line).
+    imposeWalls(v);
     filterSurface(v);
     imposeWalls(v);
     return v;
@@ -191,12 +229,15 @@ void ActiveSystem<D>::imposeWalls(std::vector<Vec<D>>& v) const {
 template <int D>
 void ActiveSystem<D>::filterSurface(std::vector<Vec<D>>& v) const {
     if (!surfaceFilter) return;
+    static const int mode = std::getenv("CONFLUX_FILTER") ? std::atoi(std::getenv("CONFLUX_FILTER")) : 1;
+    if (mode == 0) return;
     const Interpolation<D> fit(search, stencils.settings());
     std::vector<std::uint32_t> columns;
     std::vector<double> coefficients;
     std::vector<std::pair<std::size_t, Vec<D>>> filtered;
     for (std::size_t k = 0; k < v.size(); ++k) {
-        if (cloud.kinds()[k] != PointKind::freeSurface) continue;
+        if (mode == 1 && cloud.kinds()[k] != PointKind::freeSurface) continue;
+        if (mode == 2 && cloud.kinds()[k] == PointKind::wall) continue;
         if (fit.stencil(cloud.positions()[k], cloud.h()[k], columns, coefficients) != StencilStatus::quadratic &&
             columns.empty())
             continue;
@@ -205,6 +246,31 @@ void ActiveSystem<D>::filterSurface(std::vector<Vec<D>>& v) const {
         filtered.emplace_back(k, value);
     }
     for (const auto& [k, value] : filtered) v[k] = value;
+}
+
+// At free-surface points the quadratic stencil is one-sided and extrapolates: in thin sheets and at a
+// front tip its pressure gradient reaches 1e5-1e6 Pa/m from noise. There the gradient is the weighted
+// linear least-squares fit instead (exact for linear fields, so still water stays exactly at rest).
+template <int D>
+void ActiveSystem<D>::surfaceGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const {
+    static const bool enabled = std::getenv("CONFLUX_QUADGRAD") == nullptr;
+    if (!enabled) return;
+    const double c = stencils.settings().weightCoeff;
+    for (std::size_t k = 0; k < cloud.size(); ++k) {
+        if (cloud.kinds()[k] != PointKind::freeSurface) continue;
+        Eigen::Matrix<double, D, D> m = Eigen::Matrix<double, D, D>::Zero();
+        Vec<D> b = Vec<D>::Zero();
+        const double h2 = cloud.h()[k] * cloud.h()[k];
+        for (std::uint32_t j : stencils.columns(k)) {
+            if (j == k) continue;
+            const Vec<D> d = cloud.positions()[j] - cloud.positions()[k];
+            const double w = std::exp(-c * d.squaredNorm() / h2);
+            m += w * d * d.transpose();
+            b += w * (p[j] - p[k]) * d;
+        }
+        const Eigen::FullPivLU<Eigen::Matrix<double, D, D>> lu(m);
+        if (lu.rank() == D) gradient[k] = lu.solve(b);
+    }
 }
 
 template struct ActiveSystem<2>;

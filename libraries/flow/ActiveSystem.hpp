@@ -11,10 +11,12 @@
 //     s.solveProjection(vStar, dt, rho, beta, oldDivergence);   // pDyn
 //     std::vector<Vec<2>> v = s.correct(vStar, dt, rho);
 //
-// Conditions: pressure p = 0 at free-surface points and fluid points whose stencil has no Laplacian; at wall points dp_hyd/dn = rho g.n and dp_dyn/dn = 0 (embedded Neumann). Velocity:
+// Conditions: pressure p = 0 at free-surface points and fluid points whose stencil has no Laplacian; at wall points dp_hyd/dn = rho g.n and dp_dyn/dn = 0 (embedded Neumann),
+// except p_dyn = 0 at the wall points on the water line (contactLine, METHOD §6.2 item 4). Velocity:
 // noSlip v = 0; slip dv/dn = 0 for each component, then the normal component removed (METHOD §4.3
 // Step B, the simpler variant); points without a Laplacian get the explicit update. The two pressure
-// systems share one matrix (one AMG set-up). The systems are solved as -Δp = -f (positive diagonals).
+// systems share one matrix (one AMG set-up) unless a wall point is on the water line. The systems are
+// solved as -Δp = -f (positive diagonals).
 #pragma once
 
 #include "cloud/FluidComplex.hpp"
@@ -54,6 +56,8 @@ struct ActiveSystem {
     Cloud<D> cloud; ///< the active points (core columns only)
     std::vector<std::uint32_t> toFull;
     std::vector<char> dirichlet; ///< pressure rows with p = 0
+    /// wall points at the water line (contact line, or no interior fluid point in their simplices): p_dyn = 0
+    std::vector<char> contactLine;
     std::vector<VelocityRow> velocityRows;
     std::vector<double> pHyd, pDyn;
     std::vector<Vec<D>> pressureGradient; ///< grad p_hyd of the last hydrostatic solve
@@ -64,6 +68,7 @@ struct ActiveSystem {
 private:
     void imposeWalls(std::vector<Vec<D>>& v) const;
     void filterSurface(std::vector<Vec<D>>& v) const;
+    void surfaceGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const;
 public:
     bool surfaceFilter = true;
 private:

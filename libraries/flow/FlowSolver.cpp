@@ -34,6 +34,12 @@ StencilSettings readSchemes(const Case& theCase) {
 
 Dictionary readUniformTime(const std::filesystem::path& file) { return Dictionary::readFile(file); }
 
+std::string residualText(const SolveResult& r) {
+    char text[96];
+    std::snprintf(text, sizeof text, " (relative residual %.2e after %d iterations)", r.finalRelativeResidual, r.iterations);
+    return text;
+}
+
 } // namespace
 
 template <int D>
@@ -267,7 +273,7 @@ template <int D>
 void FlowSolver<D>::hydrostaticPressure() {
     ScopedPhase phase(timers_, "pressure solve");
     report_.hydrostatic = active_->solveHydrostatic(settings_.rho, settings_.g);
-    if (!report_.hydrostatic.converged) fail("the hydrostatic pressure solve did not converge");
+    if (!report_.hydrostatic.converged) fail("the hydrostatic pressure solve did not converge" + residualText(report_.hydrostatic));
 }
 
 // 11. The flow step on the moved cloud (METHOD §4.3).
@@ -282,13 +288,13 @@ void FlowSolver<D>::solveFlow() {
     {
         ScopedPhase phase(timers_, "viscous solve");
         report_.velocity = active_->solveViscous(v, dt, settings_.rho, settings_.nu, settings_.g, predicted);
-        if (!report_.velocity.converged) fail("the viscous predictor solve did not converge");
+        if (!report_.velocity.converged) fail("the viscous predictor solve did not converge" + residualText(report_.velocity));
     }
     {
         ScopedPhase phase(timers_, "pressure solve");
         const auto& oldDivergence = cloud_.scalarField(divergenceName);
         report_.pressure = active_->solveProjection(predicted, dt, settings_.rho, settings_.divergenceFeedback, oldDivergence);
-        if (!report_.pressure.converged) fail("the pressure (projection) solve did not converge");
+        if (!report_.pressure.converged) fail("the pressure (projection) solve did not converge" + residualText(report_.pressure));
     }
 
     ScopedPhase phase(timers_, "correction");
