@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <Eigen/LU>
 #include <cmath>
-#include <cstdlib>
 
 namespace conflux {
 
@@ -14,7 +13,9 @@ namespace conflux {
 template <int D>
 ActiveSystem<D>::ActiveSystem(StencilSettings stencilSettings, const LinearSolverSettings& pressure,
                               const LinearSolverSettings& velocity)
-    : search(cloud.positions()), stencils(stencilSettings), pressureSolver(pressure), velocitySolver(velocity) {}
+    : search(cloud.positions()), stencils(stencilSettings), pressureSolver(pressure), velocitySolver(velocity) {
+    stencils.setFallbackWarnings(false); // counted in the solver's log line instead, every step
+}
 
 template <int D>
 void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& complex, const std::vector<char>& excluded) {
@@ -228,16 +229,12 @@ void ActiveSystem<D>::imposeWalls(std::vector<Vec<D>>& v) const {
 // is filtered out.
 template <int D>
 void ActiveSystem<D>::filterSurface(std::vector<Vec<D>>& v) const {
-    if (!surfaceFilter) return;
-    static const int mode = std::getenv("CONFLUX_FILTER") ? std::atoi(std::getenv("CONFLUX_FILTER")) : 1;
-    if (mode == 0) return;
     const Interpolation<D> fit(search, stencils.settings());
     std::vector<std::uint32_t> columns;
     std::vector<double> coefficients;
     std::vector<std::pair<std::size_t, Vec<D>>> filtered;
     for (std::size_t k = 0; k < v.size(); ++k) {
-        if (mode == 1 && cloud.kinds()[k] != PointKind::freeSurface) continue;
-        if (mode == 2 && cloud.kinds()[k] == PointKind::wall) continue;
+        if (cloud.kinds()[k] != PointKind::freeSurface) continue;
         if (fit.stencil(cloud.positions()[k], cloud.h()[k], columns, coefficients) != StencilStatus::quadratic &&
             columns.empty())
             continue;
@@ -253,8 +250,6 @@ void ActiveSystem<D>::filterSurface(std::vector<Vec<D>>& v) const {
 // linear least-squares fit instead (exact for linear fields, so still water stays exactly at rest).
 template <int D>
 void ActiveSystem<D>::surfaceGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const {
-    static const bool enabled = std::getenv("CONFLUX_QUADGRAD") == nullptr;
-    if (!enabled) return;
     const double c = stencils.settings().weightCoeff;
     for (std::size_t k = 0; k < cloud.size(); ++k) {
         if (cloud.kinds()[k] != PointKind::freeSurface) continue;

@@ -69,9 +69,7 @@ private:
     void imposeWalls(std::vector<Vec<D>>& v) const;
     void filterSurface(std::vector<Vec<D>>& v) const;
     void surfaceGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const;
-public:
-    bool surfaceFilter = true;
-private:
+
     CsrMatrix matrix_;
     std::vector<Condition> conditions_;
     std::vector<double> f_, rhs_, x_;

@@ -422,10 +422,11 @@ std::string FlowSolver<D>::logLine() const {
     where << "(" << cloud_.positions()[f].transpose() << ") " << toString(cloud_.kinds()[f]);
     std::snprintf(line, sizeof line,
                   "Time = %-10.6g deltaT = %.3e  points %zu (surface %zu, isolated %zu, +%zu -%zu)  "
-                  "p %d it %.1e  U %d it  |v|max %.3g at %s  div %.2e  walls left out %d",
+                  "p %d it %.1e  U %d it  |v|max %.3g at %s  div %.2e  linear stencils %zu  walls left out %d",
                   time_.time(), time_.deltaT(), report_.points, report_.freeSurface, report_.isolated, report_.added,
                   report_.removed, report_.pressure.iterations, report_.pressure.finalRelativeResidual,
-                  report_.velocity.iterations, report_.maxVelocity, where.str().c_str(), report_.divergenceError, report_.stencilPasses);
+                  report_.velocity.iterations, report_.maxVelocity, where.str().c_str(), report_.divergenceError,
+                  active_->stencils.report().linear + active_->stencils.report().isolated, report_.stencilPasses);
     return line;
 }
 

@@ -294,7 +294,7 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
                            std::to_string(settings_.widenFactor) +
                            " h: h is too small for the point spacing (pointCloudDict spacingRatio is spacing / h, "
                            "about 0.37)");
-    if (report_.linear + report_.isolated > 0) {
+    if (fallbackWarnings_ && report_.linear + report_.isolated > 0) {
         std::ostringstream message;
         message << "gfdm: of " << n << " points, " << report_.linear << " have linear (gradient-only) stencils and "
                 << report_.isolated << " are isolated (no stencil): no quadratic stencil within "

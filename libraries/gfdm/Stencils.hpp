@@ -97,6 +97,9 @@ public:
 
     std::size_t size() const { return status_.size(); }
     const StencilSettings& settings() const { return settings_; }
+    /// Whether compute() logs a warning when points fall back to linear or isolated stencils (default yes;
+    /// a time loop that reports report() itself turns it off).
+    void setFallbackWarnings(bool on) { fallbackWarnings_ = on; }
     const StencilReport& report() const { return report_; }
 
     /// The support of point i: i itself first, then its neighbours (unsorted).
@@ -157,6 +160,7 @@ private:
 
     StencilSettings settings_;
     StencilReport report_;
+    bool fallbackWarnings_ = true;
     Rows rows_;
     Rows spare_;              // storage reused when fallback rows are spliced in (no fresh page faults)
     NeighbourLists supports_; // scratch of compute(cloud, search)

@@ -77,7 +77,7 @@ expectFailure outsideWalls "cloud.vtp" "outside"
 
 newCase diverging
 sed -i 's/tolerance       1e-10;/tolerance 1e-15; maxIter 1;/' "$work/diverging/system/gfdmSolution"
-expectFailure diverging "hydrostatic pressure solve did not converge at time 0"
+expectFailure diverging "hydrostatic pressure solve did not converge (relative residual" "at time 0"
 
 # A solve that fails after the first step: the state the step started from is written, then exit 1.
 newCase divergingLater

@@ -10,12 +10,12 @@ set output 'front.png'
 set multiplot layout 1,2 title 'Dam break, n^2 = 2: meshfreeFoam against Martin & Moyce (1952)'
 set xlabel 'T = t sqrt(2g/a)'
 set ylabel 'Z = x_front / a'
-set xrange [0:4]
+set xrange [0:4.6]
 plot 'postProcessing/front/0/front.dat' using ($1*sqrt(2*g/a)):($2/a) with lines lw 2 title 'meshfreeFoam', \
      'validation/martinMoyceFront.dat' using 1:2 with points pt 7 ps 1.2 title 'experiment'
 set xlabel 'tau = t sqrt(g/a)'
 set ylabel 'H = eta / (2a)'
-set xrange [0:4]
+set xrange [0:4.6]
 set key top right
 plot 'postProcessing/column/0/column.dat' using ($1*sqrt(g/a)):($2/(2*a)) with lines lw 2 title 'meshfreeFoam', \
      'validation/martinMoyceColumn.dat' using 1:2 with points pt 7 ps 1.2 title 'experiment'
