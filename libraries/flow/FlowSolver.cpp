@@ -246,8 +246,11 @@ void FlowSolver<D>::updateVolumes() {
     ScopedPhase phase(timers_, "volumes");
     volumes_->compute(cloud_, complex_, cloud_.scalarField(volumeName));
     inFluid_.assign(cloud_.size(), 0);
-    for (std::size_t i = 0; i < cloud_.size(); ++i)
+    isolated_.assign(cloud_.size(), 0);
+    for (std::size_t i = 0; i < cloud_.size(); ++i) {
         inFluid_[i] = complex_.isFluid(i) || complex_.isActiveWall(i);
+        isolated_[i] = complex_.isIsolated(i);
+    }
 }
 
 template <int D>
@@ -411,7 +414,7 @@ void FlowSolver<D>::fail(const std::string& what) {
 
 template <int D>
 FlowFields<D> FlowSolver<D>::fields() const {
-    return FlowFields<D>{cloud_, inFluid_, time_.time(), time_.deltaT(), time_.timeIndex(), settings_.rho};
+    return FlowFields<D>{cloud_, inFluid_, time_.time(), time_.deltaT(), time_.timeIndex(), settings_.rho, &isolated_};
 }
 
 template <int D>

@@ -112,7 +112,7 @@ private:
     std::unique_ptr<VolumeDefinition<D>> volumes_;
     std::unique_ptr<Active> active_;       ///< the points and stencils of this step's systems
     std::unique_ptr<Snapshot> lastGood_;   ///< the state at the start of the step, written on failure
-    std::vector<char> inFluid_;
+    std::vector<char> inFluid_, isolated_;
     double initialVolume_ = 0;
     StepReport report_;
     PhaseTimers timers_;

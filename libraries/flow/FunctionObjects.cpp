@@ -200,6 +200,7 @@ template <int D> void Extent<D>::execute(const FlowFields<D>& f) {
     double best = largest_ ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < f.cloud.size(); ++i) {
         if (!f.inFluid[i] || (kinds[i] != PointKind::interior && kinds[i] != PointKind::freeSurface)) continue;
+        if (f.isolated && (*f.isolated)[i]) continue; // spray ahead of a front is not the front
         if (!region_->inside(x[i])) continue;
         ++count;
         best = largest_ ? std::max(best, x[i][axis_]) : std::min(best, x[i][axis_]);

@@ -28,7 +28,7 @@
 //    not enabled yet. An entry of type conservation in the list replaces the default one (named
 //    `conservation`), whose name other types may not take.
 //  * extent: `time value count`: the largest (direction max) or smallest (min) coordinate along axis
-//    (x, y, or z in 3D) of the fluid points (interior or freeSurface, and inFluid) inside region (any
+//    (x, y, or z in 3D) of the fluid points (interior or freeSurface, and inFluid, not isolated spray) inside region (any
 //    shape of geometry/Shape.hpp), and how many there are. With no point inside, value is the region's
 //    lower bound along axis for direction max (upper bound for min) — for a region unbounded that way,
 //    the lowest (highest) coordinate of any cloud point — and count is 0: the file never holds NaN.
@@ -70,6 +70,8 @@ template <int D> struct FlowFields {
     double deltaT;
     std::int64_t timeIndex;
     double rho; ///< constant/transportProperties [kg/m³]
+    /// 1 for isolated points (spray, METHOD §6.5), which `extent` leaves out; null: none are isolated
+    const std::vector<char>* isolated = nullptr;
 };
 
 /// What every function object is built with besides its dictionary.

@@ -66,7 +66,7 @@ struct Rectangle {
         }
     }
     FlowFields<2> fields(double time, std::int64_t index = 1) const {
-        return FlowFields<2>{cloud, inFluid, time, 1e-3, index, 1000.0};
+        return FlowFields<2>{cloud, inFluid, time, 1e-3, index, 1000.0, nullptr};
     }
 };
 
@@ -363,7 +363,7 @@ TEST(FunctionObjects, WorksInThreeDimensions) {
         p   { type probes; locations ((0.25 0.25 0.25)); fields (pressure); }
     })");
     FunctionObjects<3> functions(Case(dir.path()), &d.subDict("f"), 0, 0.216);
-    functions.execute(FlowFields<3>{cloud, inFluid, 0.1, 1e-3, 1, 1000.0});
+    functions.execute(FlowFields<3>{cloud, inFluid, 0.1, 1e-3, 1, 1000.0, nullptr});
     EXPECT_NEAR(functions.conservation().volumeError(), 0, 1e-12);
     EXPECT_DOUBLE_EQ(dynamic_cast<const Extent<3>*>(functions.find("top"))->value(), 0.5);
     EXPECT_NEAR(dynamic_cast<const Probes<3>*>(functions.find("p"))->values()[0], 1 + 0.5 - 0.25 + 1.0, 1e-11);
