@@ -187,6 +187,7 @@ std::vector<Vec<D>> ActiveSystem<D>::correct(const std::vector<Vec<D>>& predicte
     surfaceGradients(pDyn, gradient);
     std::vector<Vec<D>> v(predicted.size());
     for (std::size_t k = 0; k < v.size(); ++k) v[k] = predicted[k] - dt / rho * gradient[k];
+    limitCorrection(predicted, v);
     // The fit of a surface point next to a wall uses the wall values: impose them first (the raw corrected
     // value of a wall point carries the gradient of p_dyn there, metres per second at a contact line).
     imposeWalls(v);
@@ -265,6 +266,27 @@ void ActiveSystem<D>::surfaceGradients(const std::vector<double>& p, std::vector
         }
         const Eigen::FullPivLU<Eigen::Matrix<double, D, D>> lu(m);
         if (lu.rank() == D) gradient[k] = lu.solve(b);
+    }
+}
+
+// The projection removes the divergent part of v*; in the continuum it cannot make any point faster
+// than the flow around it. A one-sided pressure gradient at a wall or a front tip can (a single point
+// kicked from 0.2 to 9 m/s in one step, followed by a blow-up). So the corrected speed of a point is
+// capped at limitFactor times the largest predicted speed in its support, plus sqrt(|g| h) / 10 so that
+// a fluid at rest is not constrained; the number of points capped is reported.
+template <int D>
+void ActiveSystem<D>::limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const {
+    limited = 0;
+    if (!(limitFactor > 0)) return;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+        double local = 0;
+        for (std::uint32_t j : stencils.columns(k)) local = std::max(local, predicted[j].norm());
+        const double bound = limitFactor * local + 0.1 * std::sqrt(gravity * cloud.h()[k]);
+        const double speed = v[k].norm();
+        if (speed > bound) {
+            v[k] *= bound / speed;
+            ++limited;
+        }
     }
 }
 

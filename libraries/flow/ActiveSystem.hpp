@@ -69,6 +69,14 @@ private:
     void imposeWalls(std::vector<Vec<D>>& v) const;
     void filterSurface(std::vector<Vec<D>>& v) const;
     void surfaceGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const;
+    void limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const;
+
+public:
+    double limitFactor = 2;   ///< corrected speed <= limitFactor x the largest predicted speed around (0: off)
+    double gravity = 9.81;    ///< |g|, for the rest-state allowance of the limiter
+    mutable std::size_t limited = 0; ///< points capped by the last correct()
+
+private:
 
     CsrMatrix matrix_;
     std::vector<Condition> conditions_;

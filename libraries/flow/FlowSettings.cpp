@@ -59,6 +59,11 @@ const Keys& gfdmSolutionKeys() {
             .defaultValue("0")
             .min(0)
             .max(1);
+        k.scalar("correctionLimit",
+                 "cap on a point's corrected speed: this many times the largest predicted speed in its support "
+                 "(0: off; a safeguard against one-sided pressure gradients at walls and front tips)")
+            .defaultValue("2")
+            .min(0);
         k.dict("freeSurface", "free-surface detection", surface).defaultValue("{}");
         k.dict("pointManagement", "merging and hole filling", managementKeys()).defaultValue("{}");
         k.anyDict("volume", "the point volume definition { type ...; } (libraries/volumes)")
@@ -102,6 +107,7 @@ FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::str
                  : movement == "firstOrder" ? Movement::firstOrder
                                             : Movement::frozen;
     s.divergenceFeedback = solution.get<double>("divergenceFeedback");
+    s.correctionLimit = solution.get<double>("correctionLimit");
     s.alphaFS = solution.subDict("freeSurface").get<double>("alpha");
     const Dictionary& management = solution.subDict("pointManagement");
     s.managePoints = management.get<bool>("enabled");

@@ -4,6 +4,7 @@
 // Usage (system/gfdmSolution; -printDict gfdmSolution shows every key with its default):
 //     movement            secondOrder;   // secondOrder (M2, METHOD §5) | firstOrder (M1) | frozen (points fixed)
 //     divergenceFeedback  0;             // β of METHOD §4.4: the last step's divergence fed back, in [0, 1]
+//     correctionLimit     2;             // corrected speed <= 2 x the largest predicted speed around (0: off)
 //     freeSurface         { alpha 0.75; }                 // admissible circumradius / h (METHOD §6.2)
 //     pointManagement     { enabled yes; rMin 0.2; rMax 0.45; }   // METHOD §7
 //     volume              { type delaunayDual; }          // the point volume (libraries/volumes)
@@ -42,6 +43,7 @@ template <int D>
 struct FlowSettings {
     Movement movement = Movement::secondOrder;
     double divergenceFeedback = 0;
+    double correctionLimit = 2; ///< corrected speed <= this x the largest predicted speed around (0: off)
     double alphaFS = 0.75;
     bool managePoints = true;
     PointManagementSettings management;

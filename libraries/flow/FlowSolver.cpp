@@ -64,6 +64,8 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
     settings_ = readFlowSettings<D>(case_, cloud_.wallPatches());
     volumes_ = makeVolumeDefinition<D>(settings_.volume);
     active_ = std::make_unique<Active>(readSchemes(case_), settings_.pressure, settings_.velocity);
+    active_->gravity = settings_.g.norm();
+    active_->limitFactor = settings_.correctionLimit;
     lastGood_ = std::make_unique<Snapshot>();
     checkInsideWalls();
 
@@ -425,11 +427,12 @@ std::string FlowSolver<D>::logLine() const {
     where << "(" << cloud_.positions()[f].transpose() << ") " << toString(cloud_.kinds()[f]);
     std::snprintf(line, sizeof line,
                   "Time = %-10.6g deltaT = %.3e  points %zu (surface %zu, isolated %zu, +%zu -%zu)  "
-                  "p %d it %.1e  U %d it  |v|max %.3g at %s  div %.2e  linear stencils %zu  walls left out %d",
+                  "p %d it %.1e  U %d it  |v|max %.3g at %s  div %.2e  linear stencils %zu  walls left out %d  capped %zu",
                   time_.time(), time_.deltaT(), report_.points, report_.freeSurface, report_.isolated, report_.added,
                   report_.removed, report_.pressure.iterations, report_.pressure.finalRelativeResidual,
                   report_.velocity.iterations, report_.maxVelocity, where.str().c_str(), report_.divergenceError,
-                  active_->stencils.report().linear + active_->stencils.report().isolated, report_.stencilPasses);
+                  active_->stencils.report().linear + active_->stencils.report().isolated, report_.stencilPasses,
+                  active_->limited);
     return line;
 }
 
