@@ -13,7 +13,8 @@ namespace conflux {
 template <int D>
 ActiveSystem<D>::ActiveSystem(StencilSettings stencilSettings, const LinearSolverSettings& pressure,
                               const LinearSolverSettings& velocity)
-    : search(cloud.positions()), stencils(stencilSettings), pressureSolver(pressure), velocitySolver(velocity) {
+    : search(cloud.positions()), stencils(stencilSettings), pressureSolver(pressure), dynamicSolver(pressure),
+      velocitySolver(velocity), separateDynamic_(pressure.reuseSetup > 1) {
     stencils.setFallbackWarnings(false); // counted in the solver's log line instead, every step
 }
 
@@ -171,14 +172,16 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
         }
         rhs_.resize(n);
         assembleScalarSystem(stencils, 0.0, -1.0, f_, conditions_, matrix_, rhs_);
-        pressureSolver.setMatrix(matrix_);
+        (separateDynamic_ ? dynamicSolver : pressureSolver).setMatrix(matrix_);
+    } else if (separateDynamic_) {
+        dynamicSolver.setMatrix(matrix_); // the hydrostatic matrix, for this solver's own (re-used) hierarchy
     }
     rhs_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
         const double source = rho / dt * (div[k] + beta * fullOldDivergence[toFull[k]]);
         rhs_[k] = dirichlet[k] || contactLine[k] ? 0.0 : -source;
     }
-    return pressureSolver.trySolve(rhs_, pDyn);
+    return (separateDynamic_ ? dynamicSolver : pressureSolver).trySolve(rhs_, pDyn);
 }
 
 template <int D>

@@ -63,7 +63,9 @@ struct ActiveSystem {
     std::vector<Vec<D>> pressureGradient; ///< grad p_hyd of the last hydrostatic solve
     NeighbourSearch<D> search;
     Stencils<D> stencils;
-    LinearSolver pressureSolver, velocitySolver;
+    /// The hydrostatic solve, and the projection's when AMG hierarchies are re-used (reuseSetup > 1): then
+    /// each of the two pressure systems keeps its own hierarchy; otherwise they share pressureSolver.
+    LinearSolver pressureSolver, dynamicSolver, velocitySolver;
 
 private:
     void imposeWalls(std::vector<Vec<D>>& v) const;
@@ -78,6 +80,7 @@ public:
 
 private:
 
+    bool separateDynamic_ = false;
     CsrMatrix matrix_;
     std::vector<Condition> conditions_;
     std::vector<double> f_, rhs_, x_;
