@@ -103,7 +103,7 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     rhs_.resize(n);
     assembleScalarSystem(stencils, 0.0, -1.0, f_, conditions_, matrix_, rhs_);
     pressureSolver.setMatrix(matrix_);
-    const SolveResult r = pressureSolver.trySolve(rhs_, pHyd);
+    const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, pHyd);
     pressureGradient = stencils.gradient(pHyd);
     surfaceGradients(pHyd, pressureGradient);
     return r;
@@ -181,7 +181,21 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
         const double source = rho / dt * (div[k] + beta * fullOldDivergence[toFull[k]]);
         rhs_[k] = dirichlet[k] || contactLine[k] ? 0.0 : -source;
     }
-    return (separateDynamic_ ? dynamicSolver : pressureSolver).trySolve(rhs_, pDyn);
+    return solveWithFreshSetupOnFailure(separateDynamic_ ? dynamicSolver : pressureSolver, pDyn);
+}
+
+// A hierarchy re-used from earlier steps (reuseSetup > 1) can fail when the free surface or the wetted
+// walls changed a lot: then solve once more with a fresh one (matrix_ still holds this system).
+template <int D>
+SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x) {
+    const std::vector<double> start = x;
+    SolveResult r = solver.trySolve(rhs_, x);
+    if (r.converged || solver.settings().reuseSetup <= 1) return r;
+    x = start;
+    solver.requestSetup();
+    solver.setMatrix(matrix_);
+    ++freshSetups;
+    return solver.trySolve(rhs_, x);
 }
 
 template <int D>

@@ -72,11 +72,13 @@ private:
     void filterSurface(std::vector<Vec<D>>& v) const;
     void surfaceGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const;
     void limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const;
+    SolveResult solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x);
 
 public:
     double limitFactor = 2;   ///< corrected speed <= limitFactor x the largest predicted speed around (0: off)
     double gravity = 9.81;    ///< |g|, for the rest-state allowance of the limiter
     mutable std::size_t limited = 0; ///< points capped by the last correct()
+    std::size_t freshSetups = 0;     ///< solves repeated with a fresh AMG hierarchy after a re-used one failed
 
 private:
 

@@ -40,6 +40,7 @@
 #include "linearSolvers/Communicator.hpp"
 #include "linearSolvers/SparseSolver.hpp"
 
+#include <algorithm>
 #include <memory>
 
 namespace conflux {
@@ -105,6 +106,9 @@ public:
     std::string description() const override;
 
     const LinearSolverSettings& settings() const { return settings_; }
+    /// Make the next setMatrix build a fresh AMG hierarchy whatever reuseSetup says (e.g. after a solve
+    /// preconditioned by a re-used one failed to converge).
+    void requestSetup() { matricesSinceSetup_ = std::max(matricesSinceSetup_, settings_.reuseSetup); }
     /// AMG hierarchies built so far (BoomerAMG setups).
     int setupsDone() const { return setupsDone_; }
     /// Fresh hypre assemblies (new pattern) and in-place value updates (same pattern) so far.
