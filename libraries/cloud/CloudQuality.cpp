@@ -117,6 +117,12 @@ CloudQuality assessCloud(const Cloud<D>& cloud, const Shape<D>& fluid, double sp
         const double ratio = std::sqrt(d2[other]) / (spacingRatio * std::min(h[i], h[j]));
         q.minSpacingRatio = std::min(q.minSpacingRatio, ratio);
         sumRatio += ratio;
+        // Neighbours and packing describe the fluid: dry wall points (on a wall, outside the fluid) only
+        // keep their distance to the rest.
+        if (fluid.signedDistance(x) > 1e-9 * h[i]) {
+            ++q.dry;
+            continue;
+        }
         found.clear();
         const double n = static_cast<double>(tree.radiusSearch(x.data(), h[i] * h[i], found, nanoflann::SearchParams(32, 0, false)));
         q.minNeighbours = std::min(q.minNeighbours, n);
@@ -125,7 +131,9 @@ CloudQuality assessCloud(const Cloud<D>& cloud, const Shape<D>& fluid, double sp
         sumCellVolume += std::pow(spacingRatio * h[i], D);
     }
     q.meanSpacingRatio = sumRatio / static_cast<double>(cloud.size());
-    q.meanNeighbours = sumNeighbours / static_cast<double>(cloud.size());
+    const std::size_t wet = cloud.size() - q.dry;
+    q.meanNeighbours = wet > 0 ? sumNeighbours / static_cast<double>(wet) : 0;
+    if (wet == 0) q.minNeighbours = 0;
 
     const Simplices s = delaunayMeasures(cloud, fluid);
     q.volume = s.volume;
@@ -145,16 +153,20 @@ std::string CloudQuality::table() const {
         std::snprintf(line, sizeof line, "      %-30s%zu\n", names[k], counts[k]);
         out += line;
     }
+    if (dry > 0) {
+        std::snprintf(line, sizeof line, "      %-30s%zu\n", "(of which dry wall)", dry);
+        out += line;
+    }
     std::snprintf(line, sizeof line, "    nearest neighbour / spacing     min %.4f  mean %.4f\n", minSpacingRatio, meanSpacingRatio);
     out += line;
     std::snprintf(line, sizeof line, "    largest empty ball / h          %.4f\n", maxEmptyBall);
     out += line;
-    std::snprintf(line, sizeof line, "    neighbours within h (with self) min %.0f  mean %.2f  max %.0f\n", minNeighbours,
+    std::snprintf(line, sizeof line, "    neighbours within h (with self) min %.0f  mean %.2f  max %.0f (fluid and wetted points)\n", minNeighbours,
                   meanNeighbours, maxNeighbours);
     out += line;
     std::snprintf(line, sizeof line, "    Delaunay volume                 %.8g\n", volume);
     out += line;
-    std::snprintf(line, sizeof line, "    packing (sum spacing^d/volume)  %.4f\n", packing);
+    std::snprintf(line, sizeof line, "    packing (sum spacing^d/volume)  %.4f (fluid and wetted points)\n", packing);
     out += line;
     return out;
 }

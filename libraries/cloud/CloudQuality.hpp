@@ -24,6 +24,7 @@ namespace conflux {
 struct CloudQuality {
     std::array<std::size_t, 5> counts{}; ///< by PointKind
     std::size_t points = 0;
+    std::size_t dry = 0; ///< wall points outside the fluid (whole-wall discretisation); not in neighbours or packing
     double minSpacingRatio = 0, meanSpacingRatio = 0;
     double maxEmptyBall = 0;
     double minNeighbours = 0, meanNeighbours = 0, maxNeighbours = 0;

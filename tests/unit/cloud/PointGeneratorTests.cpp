@@ -425,6 +425,20 @@ TEST_F(PointGeneration, WettedWallPointsReproduceTheFormerCloudAndWholeWallsLeav
     EXPECT_GT(whole.count(PointKind::wall), 5 * wetted.count(PointKind::wall));
 }
 
+TEST_F(PointGeneration, QualityReportDescribesTheFluidNotTheDryWalls) {
+    // The neighbour and packing figures of a whole-wall cloud are those of its fluid and wetted points:
+    // the dry walls are counted apart (287 of them for the dam break) and change neither.
+    const PointCloudSpec<2> wettedSpec = damBreakSpec(WallPoints::wetted), wholeSpec = damBreakSpec(WallPoints::whole);
+    const CloudQuality wetted = assessCloud(generatePointCloud(wettedSpec), *wettedSpec.fluid, wettedSpec.spacingRatio);
+    const CloudQuality whole = assessCloud(generatePointCloud(wholeSpec), *wholeSpec.fluid, wholeSpec.spacingRatio);
+    EXPECT_EQ(wetted.dry, 0u);
+    EXPECT_EQ(whole.dry, whole.points - wetted.points);
+    EXPECT_NEAR(whole.packing, wetted.packing, 1e-12);
+    EXPECT_NEAR(whole.volume, wetted.volume, 1e-12);
+    EXPECT_GE(whole.minNeighbours, wetted.minNeighbours); // dry points only add neighbours to wetted ones
+    EXPECT_GE(whole.minSpacingRatio, 1 - 1e-9);
+}
+
 TEST_F(PointGeneration, DrySurfaceOfASolidBodyPointsIntoTheBody) {
     // A cylinder (2D disk) half out of the water: fluid = the pool minus the disk, wall fluidSide outside.
     const double h = 0.04;

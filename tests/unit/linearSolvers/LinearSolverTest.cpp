@@ -236,6 +236,23 @@ TEST(LinearSolver, StaleHierarchyKeepsItsOwnMatrixAndStillPreconditionsAScaledOn
     EXPECT_EQ(solver.valueUpdates(), 1);
 }
 
+TEST(LinearSolver, RequestedSetupRebuildsTheHierarchyBeforeItIsDue) {
+    // reuseSetup 10 would keep the first hierarchy for ten matrices; requestSetup() makes the next
+    // setMatrix build a fresh one, and the count restarts from there.
+    LinearSolver solver(pressureDict("solver gmres; reuseSetup 10;"));
+    const CsrMatrix A = gridOperator(2, 12);
+    solver.setMatrix(A);
+    solver.setMatrix(A);
+    EXPECT_EQ(solver.setupsDone(), 1);
+    solver.requestSetup();
+    solver.setMatrix(A);
+    EXPECT_EQ(solver.setupsDone(), 2);
+    solver.setMatrix(A);
+    EXPECT_EQ(solver.setupsDone(), 2);
+    std::vector<double> b(static_cast<std::size_t>(A.rows()), 1.0), x(b.size(), 0.0);
+    EXPECT_TRUE(solver.solve(b, x).converged);
+}
+
 TEST(LinearSolver, ReassemblesWhenThePatternOrTheSizeChanges) {
     LinearSolver solver(pressureDict("solver gmres; reuseSetup 10;"));
     CsrMatrix A = gridOperator(2, 12);
