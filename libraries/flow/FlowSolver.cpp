@@ -375,41 +375,37 @@ double FlowSolver<D>::stableDeltaT() const {
     return time_.maxCo() * dt;
 }
 
+// <time>/cloud.vtp, <time>/uniform/time (what a restart needs besides the cloud) and cloud.pvd.
 template <int D>
-void FlowSolver<D>::write() {
-    ScopedPhase phase(timers_, "I/O");
-    const auto dir = case_.timeDir(time_.time());
+void FlowSolver<D>::writeState(const Cloud<D>& cloud, double time, std::int64_t timeIndex, double deltaT,
+                               double deltaT0) const {
+    const auto dir = case_.timeDir(time);
     std::filesystem::create_directories(dir / "uniform");
-    writeCloud(cloud_, dir / "cloud.vtp", time_.time());
+    writeCloud(cloud, dir / "cloud.vtp", time);
     writeAtomically(dir / "uniform" / "time", [&](std::ostream& os) {
-        char line[256];
-        os << "FoamFile { version 2.0; format ascii; class dictionary; object time; }\n";
-        std::snprintf(line, sizeof line, "time          %.17g;\ntimeIndex     %lld;\ndeltaT        %.17g;\ndeltaT0       %.17g;\n",
-                      time_.time(), static_cast<long long>(time_.timeIndex()), time_.deltaT(), time_.deltaT0());
-        os << line;
-        std::snprintf(line, sizeof line, "volumeExpected %.17g;\n", initialVolume_);
+        char line[320];
+        std::snprintf(line, sizeof line,
+                      "FoamFile { version 2.0; format ascii; class dictionary; object time; }\n"
+                      "time           %.17g;\ntimeIndex      %lld;\ndeltaT         %.17g;\ndeltaT0        %.17g;\n"
+                      "volumeExpected %.17g;\n",
+                      time, static_cast<long long>(timeIndex), deltaT, deltaT0, initialVolume_);
         os << line;
     });
     writePvd(case_.root());
 }
 
 template <int D>
+void FlowSolver<D>::write() {
+    ScopedPhase phase(timers_, "I/O");
+    writeState(cloud_, time_.time(), time_.timeIndex(), time_.deltaT(), time_.deltaT0());
+}
+
+template <int D>
 void FlowSolver<D>::fail(const std::string& what) {
     std::string message = what + " at time " + Case::timeName(time_.time());
     if (lastGood_ && lastGood_->valid) {
-        const auto dir = case_.timeDir(lastGood_->time);
-        std::filesystem::create_directories(dir / "uniform");
-        writeCloud(lastGood_->cloud, dir / "cloud.vtp", lastGood_->time);
-        writeAtomically(dir / "uniform" / "time", [&](std::ostream& os) {
-            char line[256];
-            std::snprintf(line, sizeof line,
-                          "time %.17g;\ntimeIndex %lld;\ndeltaT %.17g;\ndeltaT0 %.17g;\nvolumeExpected %.17g;\n",
-                          lastGood_->time, static_cast<long long>(lastGood_->timeIndex), lastGood_->deltaT,
-                          lastGood_->deltaT0, initialVolume_);
-            os << line;
-        });
-        writePvd(case_.root());
-        message += "; the last good state was written to " + dir.string();
+        writeState(lastGood_->cloud, lastGood_->time, lastGood_->timeIndex, lastGood_->deltaT, lastGood_->deltaT0);
+        message += "; the last good state was written to " + case_.timeDir(lastGood_->time).string();
     }
     throw RuntimeError(message);
 }

@@ -101,6 +101,7 @@ private:
     void viscousPredictor(std::vector<Vec<D>>& predicted);
     void projection(const std::vector<Vec<D>>& predicted);
     void fail(const std::string& what);
+    void writeState(const Cloud<D>& cloud, double time, std::int64_t timeIndex, double deltaT, double deltaT0) const;
     void updateSmoothingLengths();
 
     const Case& case_;

@@ -1,5 +1,5 @@
-// Small solver cases for the flow tests: a case directory in a temporary folder (dictionaries from
-// strings, the cloud from the real generator) and a runner stepping the solver as meshfreeFoam does.
+// Small solver cases for the flow tests: a case directory in a temporary folder (core's TempDir;
+// dictionaries from strings, the cloud from the real generator) and a runner stepping the solver as meshfreeFoam does.
 //
 // Usage:
 //     TestCase c(pointCloudDictText, control(1.0, 0.25), gfdmSolutionText);
@@ -11,14 +11,13 @@
 #include "core/TimeControl.hpp"
 #include "flow/FlowSolver.hpp"
 
+#include "../core/TestSupport.hpp"
+
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
-#include <unistd.h>
 
 namespace conflux::test {
 
@@ -28,43 +27,23 @@ inline std::string control(double endTime, double writeInterval) {
            ";\n";
 }
 
-class TestCase {
+class TestCase : public TempDir {
 public:
     TestCase(const std::string& pointCloudDict, const std::string& controlDict, const std::string& gfdmSolution,
              const std::string& transport = "rho 1000; nu 1e-6;", const std::string& g = "value (0 -9.81);") {
-        static std::atomic<int> counter{0};
-        const testing::TestInfo* info = testing::UnitTest::GetInstance()->current_test_info();
-        std::string name = "conflux-flow-";
-        if (info) name += std::string(info->test_suite_name()) + "." + info->name() + "-";
-        name += std::to_string(::getpid()) + "-" + std::to_string(counter++);
-        path_ = std::filesystem::temp_directory_path() / name;
-        std::filesystem::remove_all(path_);
-        std::filesystem::create_directories(path_ / "system");
-        std::filesystem::create_directories(path_ / "constant");
         write("system/pointCloudDict", pointCloudDict);
         write("system/controlDict", controlDict);
         write("system/gfdmSolution", gfdmSolution);
+        write("system/gfdmSchemes", "stencil { weightCoeff 4; }"); // as the solver tutorials (see their gfdmSchemes)
         write("constant/transportProperties", transport);
         write("constant/g", g);
-        write("system/gfdmSchemes", "stencil { weightCoeff 4; }"); // as the solver tutorials (see their gfdmSchemes)
-        const Dictionary d = Dictionary::readFile(path_ / "system/pointCloudDict");
+        const Dictionary d = Dictionary::readFile(path() / "system/pointCloudDict");
         const int dimension = d.get<int>("dimension");
-        if (dimension == 2) writeCloud(generatePointCloud(readPointCloudSpec<2>(d)), path_ / "0" / "cloud.vtp", 0.0);
-        else writeCloud(generatePointCloud(readPointCloudSpec<3>(d)), path_ / "0" / "cloud.vtp", 0.0);
+        if (dimension == 2) writeCloud(generatePointCloud(readPointCloudSpec<2>(d)), path() / "0" / "cloud.vtp", 0.0);
+        else writeCloud(generatePointCloud(readPointCloudSpec<3>(d)), path() / "0" / "cloud.vtp", 0.0);
     }
-    ~TestCase() {
-        std::error_code ignored;
-        std::filesystem::remove_all(path_, ignored);
-    }
-    TestCase(const TestCase&) = delete;
-    TestCase& operator=(const TestCase&) = delete;
 
-    const std::filesystem::path& path() const { return path_; }
     void setControl(const std::string& text) { write("system/controlDict", text); }
-    void write(const std::string& file, const std::string& text) { std::ofstream(path_ / file) << text << "\n"; }
-
-private:
-    std::filesystem::path path_;
 };
 
 template <int D>

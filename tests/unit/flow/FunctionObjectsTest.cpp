@@ -1,39 +1,22 @@
 // FunctionObjects: conservation, extent and probes on a hand-made cloud; files, headers, bad input.
 #include "flow/FunctionObjects.hpp"
 
+#include "../core/TestSupport.hpp"
+
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
-#include <unistd.h>
 
 using namespace conflux;
 
 namespace {
 
-/// A fresh case directory per test, removed afterwards.
-class CaseDir {
-public:
-    CaseDir() {
-        static std::atomic<int> counter{0};
-        const testing::TestInfo* info = testing::UnitTest::GetInstance()->current_test_info();
-        path_ = std::filesystem::temp_directory_path() /
-                ("conflux-" + std::string(info->test_suite_name()) + "." + info->name() + "-" +
-                 std::to_string(::getpid()) + "-" + std::to_string(counter++));
-        std::filesystem::remove_all(path_);
-        std::filesystem::create_directories(path_ / "system");
-    }
-    ~CaseDir() {
-        std::error_code ignored;
-        std::filesystem::remove_all(path_, ignored);
-    }
-    const std::filesystem::path& path() const { return path_; }
-
-private:
-    std::filesystem::path path_;
+/// A fresh case directory per test (core's TempDir), with its system/ folder.
+struct CaseDir : test::TempDir {
+    CaseDir() { std::filesystem::create_directories(path() / "system"); }
 };
 
 /// A 0.2 × 0.1 rectangle of 20 × 10 interior points at the centres of 0.01 cells (volume 1e-4 each,
@@ -94,19 +77,8 @@ std::filesystem::path datFile(const CaseDir& dir, const std::string& name, const
     return dir.path() / "postProcessing" / name / t0 / (name + ".dat");
 }
 
-template <class F> std::string inputError(F&& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "expected an InputError";
-    return "";
-}
-
-bool contains(const std::string& text, const std::string& part) {
-    return text.find(part) != std::string::npos;
-}
+using test::contains;
+using test::inputError;
 
 } // namespace
 
