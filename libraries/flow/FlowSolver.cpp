@@ -52,18 +52,13 @@ struct FlowSolver<D>::Snapshot {
 };
 
 template <int D>
-struct FlowSolver<D>::Active : ActiveSystem<D> {
-    using ActiveSystem<D>::ActiveSystem;
-};
-
-template <int D>
 FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCase), time_(time) {
     const Dictionary pointCloudDict = case_.readSystem("pointCloudDict");
     geometry_ = readPointCloudSpec<D>(pointCloudDict);
     readState(time_.startTime());
     settings_ = readFlowSettings<D>(case_, cloud_.wallPatches());
     volumes_ = makeVolumeDefinition<D>(settings_.volume);
-    active_ = std::make_unique<Active>(readSchemes(case_), settings_.pressure, settings_.velocity);
+    active_ = std::make_unique<ActiveSystem<D>>(readSchemes(case_), settings_.pressure, settings_.velocity);
     active_->gravity = settings_.g.norm();
     active_->limitFactor = settings_.correctionLimit;
     lastGood_ = std::make_unique<Snapshot>();

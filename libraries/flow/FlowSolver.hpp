@@ -47,6 +47,9 @@
 
 namespace conflux {
 
+template <int D>
+struct ActiveSystem;
+
 /// What the last flow step did (for the log line and tests).
 struct StepReport {
     std::size_t points = 0;       ///< points in the fluid this step (fluid + wetted wall points)
@@ -92,7 +95,6 @@ public:
 
 private:
     struct Snapshot;
-    struct Active;
     void readState(double startTime);
     void checkInsideWalls() const;
     void interpolateToNewPoints(std::size_t firstAdded, const std::vector<bool>& remove);
@@ -111,7 +113,7 @@ private:
     Cloud<D> cloud_;
     FluidComplex<D> complex_;
     std::unique_ptr<VolumeDefinition<D>> volumes_;
-    std::unique_ptr<Active> active_;       ///< the points and stencils of this step's systems
+    std::unique_ptr<ActiveSystem<D>> active_; ///< the points and stencils of this step's systems
     std::unique_ptr<Snapshot> lastGood_;   ///< the state at the start of the step, written on failure
     std::vector<char> inFluid_, isolated_;
     double initialVolume_ = 0;
