@@ -476,6 +476,14 @@ private:
         }
     }
 
+    /// Closer than d to the fluid's boundary. Interior points keep half a spacing from it: in 3D the gaps
+    /// between boundary points let candidates in at 0.17 Δx from a wall, where the solver's point
+    /// management deletes them and their stencils are near-singular. (In 2D no candidate comes that close.)
+    bool nearFluidBoundary(const Vec<D>& x, double d) const {
+        if (std::abs(spec_.fluid->signedDistance(x)) >= d) return false; // a lower bound for CSG shapes
+        return (x - spec_.fluid->closestPoint(x)).norm() < d;
+    }
+
     /// The advancing front into the fluid, seeded by every point on the fluid boundary (METHOD.md §8.1);
     /// dry wall points only keep candidates at a distance.
     void fillInterior() {
@@ -487,7 +495,7 @@ private:
             candidateDirections<D>(rng_, spec_.candidates, directions);
             for (const Vec<D>& u : directions) {
                 const Vec<D> c = p + r * u;
-                if (!spec_.fluid->inside(c) || tooClose(c, zeta * r)) continue;
+                if (!spec_.fluid->inside(c) || tooClose(c, zeta * r) || nearFluidBoundary(c, 0.5 * r)) continue;
                 addPoint(c, PointKind::interior, Vec<D>::Zero(), -1);
             }
         }

@@ -263,8 +263,9 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
     });
     std::vector<bool> merged(n, false); // took part in a merge (kept or flagged)
     std::vector<std::string> scalarNames, vectorNames;
+    // Extensive fields are not averaged: a mean of two masses would create or destroy mass.
     for (const auto& [name, field] : cloud.scalarFields())
-        scalarNames.push_back(name);
+        if (name != "mass" && name != "volume") scalarNames.push_back(name);
     for (const auto& [name, field] : cloud.vectorFields())
         vectorNames.push_back(name);
     for (const Pair& p : pairs) {
@@ -308,6 +309,21 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
                     ++out.report.nearWall;
                     break;
                 }
+            }
+        }
+    }
+    //    And fluid points closer than rMin h to a wall surface itself: between two wall points (0.37 h
+    //    apart) a point can sit 0.1 h off the wall and still be 0.2 h from both, and such a point was
+    //    kicked to several m/s by its near-singular stencil (dam break).
+    for (const std::uint32_t i : fluid) {
+        if (out.remove[i]) continue;
+        const Vec<D>& xi = cloud.positions()[i];
+        for (const WallSurface<D>& w : walls) {
+            if (std::abs(w.shape->signedDistance(xi)) >= rMin * cloud.h()[i]) continue; // a lower bound (CSG)
+            if ((xi - w.shape->closestPoint(xi)).norm() < rMin * cloud.h()[i]) {
+                out.remove[i] = true;
+                ++out.report.nearWall;
+                break;
             }
         }
     }

@@ -26,10 +26,12 @@
 // - managePoints, in this order (a point flagged in a is not looked at in b):
 //   a. merge: fluid pairs with |x_i - x_j| < rMin h_ij, greedy by increasing distance, each point in
 //      at most one merge: the lower index i is kept and moved to the midpoint, its named scalar and
-//      vector fields become the means of the two, its h becomes spacing(midpoint), its kind
+//      vector fields become the means of the two (except the extensive "mass" and "volume": j's mass
+//      is handed over by the caller, METHOD §10.2), its h becomes spacing(midpoint), its kind
 //      freeSurface if either was (normal: normalised sum of the free-surface normals), j is flagged;
 //   b. near walls: a fluid point (the kept point of a at its new position) closer than rMin h_ij to
-//      an active wall point (complex.isActiveWall) is flagged. Wall points never move, merge or vanish;
+//      an active wall point (complex.isActiveWall), or closer than rMin h to a wall surface, is
+//      flagged. Wall points never move, merge or vanish;
 //   c. holes: a simplex T of complex.simplices() with circumradius > rMax T.h is a hole when it has
 //      no open face that is not onWall (the free surface is not filled, or a front would creep
 //      forward), at least as many fluid as wall corners, and not both a wall corner and a

@@ -150,7 +150,8 @@ SolveResult ActiveSystem<D>::solveViscous(const std::vector<Vec<D>>& fullVelocit
 
 template <int D>
 SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicted, double dt, double rho, double beta,
-                                             const std::vector<double>& fullOldDivergence) {
+                                             const std::vector<double>& fullOldDivergence,
+                                             const std::vector<double>& artificialDivergence) {
     // Δp_dyn = rho/dt (div v* + beta div v^n); rows as in the hydrostatic system, Neumann data 0, except at
     // the water line (contactLine): p_dyn = 0 there (METHOD §6.2 item 4). A Neumann row there leaves the
     // wall value an unconstrained one-sided extrapolation (it reached 25 kPa next to a surface point 0.45 h
@@ -178,10 +179,30 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
     }
     rhs_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
-        const double source = rho / dt * (div[k] + beta * fullOldDivergence[toFull[k]]);
-        rhs_[k] = dirichlet[k] || contactLine[k] ? 0.0 : -source;
+        const double target = artificialDivergence.empty() ? 0.0 : artificialDivergence[k];
+        const double divergenceSource = rho / dt * (div[k] + beta * fullOldDivergence[toFull[k]] - target);
+        // No source at wall points: their velocity is imposed (imposeWalls), not solved for, so its one-sided
+        // divergence there is no measure of the flow's (it reached |div v| dt = 0.9 at a slip wall in the dam
+        // break, p_dyn 18 kPa, and kicked the fluid points next to it to several m/s). The interior rows next
+        // to the wall carry the divergence constraint; the wall row keeps Δp and the Neumann condition.
+        const bool sourceRow = !(dirichlet[k] || contactLine[k] || cloud.kinds()[k] == PointKind::wall);
+        rhs_[k] = sourceRow ? -divergenceSource : 0.0;
     }
     return solveWithFreshSetupOnFailure(separateDynamic_ ? dynamicSolver : pressureSolver, pDyn);
+}
+
+template <int D>
+SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<double>& e, std::vector<Vec<D>>& displacement) {
+    const std::size_t n = cloud.size();
+    rhs_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) rhs_[k] = dirichlet[k] || contactLine[k] ? 0.0 : e[k]; // rows are -Δq
+    std::vector<double> q(n, 0.0);
+    const SolveResult r = solveWithFreshSetupOnFailure(separateDynamic_ ? dynamicSolver : pressureSolver, q);
+    std::vector<Vec<D>> gradient = stencils.gradient(q);
+    surfaceGradients(q, gradient);
+    displacement.resize(n);
+    for (std::size_t k = 0; k < n; ++k) displacement[k] = -gradient[k];
+    return r;
 }
 
 // A hierarchy re-used from earlier steps (reuseSetup > 1) can fail when the free surface or the wetted

@@ -48,8 +48,16 @@ struct ActiveSystem {
     /// fullVelocity is indexed by cloud index; predicted (active indices) is replaced.
     SolveResult solveViscous(const std::vector<Vec<D>>& fullVelocity, double dt, double rho, double nu, const Vec<D>& g,
                              std::vector<Vec<D>>& predicted);
+    /// artificialDivergence (active indices, empty: none) is the volume correction's target divergence when it
+    /// acts through the projection (method pressure): div v^{n+1} = it instead of 0.
     SolveResult solveProjection(const std::vector<Vec<D>>& predicted, double dt, double rho, double beta,
-                                const std::vector<double>& fullOldDivergence);
+                                const std::vector<double>& fullOldDivergence,
+                                const std::vector<double>& artificialDivergence = {});
+    /// The volume correction's displacement (the paper's Eq. 26-27 with the sign of METHOD §10.3): with the
+    /// projection's matrix (0 at the free surface, zero normal derivative at walls) solve Δq = -e, where e is
+    /// the relative volume change asked of each active point (its clamped (ρ̂ - ρ)/ρ) and q = Δt² p_art / ρ;
+    /// then Δx = -∇q, so that div Δx = e. Call after solveProjection (it re-uses the projection's set-up).
+    SolveResult solveArtificialDisplacement(const std::vector<double>& e, std::vector<Vec<D>>& displacement);
     /// v = v* - dt/rho grad p_dyn, with the wall conditions re-imposed.
     std::vector<Vec<D>> correct(const std::vector<Vec<D>>& predicted, double dt, double rho) const;
 

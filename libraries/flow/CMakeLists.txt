@@ -1,2 +1,2 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-conflux_library(flow SOURCES ${sources} PUBLIC volumes gfdm linearSolvers PRIVATE OpenMP::OpenMP_CXX)
+conflux_library(flow SOURCES ${sources} PUBLIC volumes masses gfdm linearSolvers PRIVATE OpenMP::OpenMP_CXX)

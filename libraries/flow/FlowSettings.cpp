@@ -49,7 +49,9 @@ const Keys& gfdmSolutionKeys() {
         Keys surface("freeSurface", "Free-surface detection on the Delaunay complex (METHOD §6.2)");
         // It must exceed rMax (holes are filled before they look like void) and the largest empty ball of a
         // healthy cloud (0.39 h at spacing 0.37 h).
-        surface.scalar("alpha", "admissible simplex circumradius / h").defaultValue("0.75").min(0.3).max(2);
+        // 0.6 rather than 0.75: with 0.75 the complex bridges gaps of the splash and of thin sheets, and
+        // the 2D dam break failed with one seed in two (tests/benchmark/damBreakStudy).
+        surface.scalar("alpha", "admissible simplex circumradius / h").defaultValue("0.6").min(0.3).max(2);
 
         Keys k("gfdmSolution", "Solution settings of meshfreeFoam (system/gfdmSolution)");
         k.word("movement", "point movement: secondOrder (M2, METHOD §5), firstOrder (M1) or frozen (Eulerian points)")
@@ -68,6 +70,20 @@ const Keys& gfdmSolutionKeys() {
         k.dict("pointManagement", "merging and hole filling", managementKeys()).defaultValue("{}");
         k.anyDict("volume", "the point volume definition { type ...; } (libraries/volumes)")
             .defaultValue("{ type delaunayDual; }");
+        Keys correction("volumeCorrection", "The volume correction of the paper's §6 (METHOD §10.3)");
+        correction.boolean("enabled", "restore the volume the representative masses say the fluid should have")
+            .defaultValue("no");
+        correction.scalar("gamma", "largest relative volume change asked of a point per step (Eq. 25)")
+            .defaultValue("0.01")
+            .positive()
+            .max(0.5);
+        correction.word("method", "displacement: move the points after the flow step (Eq. 26-27; velocity and "
+                                  "pressure untouched); pressure: add the artificial divergence to the projection")
+            .defaultValue("displacement")
+            .oneOf({"displacement", "pressure"});
+        k.dict("representativeMass", "representative masses (libraries/masses)", representativeMassKeys())
+            .defaultValue("{}");
+        k.dict("volumeCorrection", "volume correction", correction).defaultValue("{}");
         k.anyDict("walls", "one entry per wall patch of the cloud: NAME { type slip|noSlip; }").required();
         k.dict("pressure", "linear solver of the hydrostatic and dynamic pressure", linearSolverKeys()).required();
         k.dict("velocity", "linear solver of the implicit viscous predictor", linearSolverKeys())
@@ -119,6 +135,17 @@ FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::str
                                                                  std::to_string(s.alphaFS) + "): holes are filled before they look like void",
                          std::to_string(s.management.rMax));
     s.volume = solution.subDict("volume");
+    s.masses = readMassSettings(solution.subDict("representativeMass"));
+    const Dictionary& correction = solution.subDict("volumeCorrection");
+    s.correction.enabled = correction.get<bool>("enabled");
+    s.correction.gamma = correction.get<double>("gamma");
+    s.correction.method = correction.get<std::string>("method") == "pressure" ? CorrectionMethod::pressure
+                                                                                : CorrectionMethod::displacement;
+    if (s.correction.enabled && !s.masses.enabled)
+        throw InputError(correction.whereOf("enabled"), "enabled",
+                         "representativeMass { enabled yes; } as well: the correction restores the volume the "
+                         "representative masses carry",
+                         "volumeCorrection enabled without representative masses");
     s.pressure = readLinearSolverSettings(solution.subDict("pressure"));
     s.velocity = readLinearSolverSettings(solution.subDict("velocity"));
 

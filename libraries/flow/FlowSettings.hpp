@@ -5,9 +5,11 @@
 //     movement            secondOrder;   // secondOrder (M2, METHOD §5) | firstOrder (M1) | frozen (points fixed)
 //     divergenceFeedback  0;             // β of METHOD §4.4: the last step's divergence fed back, in [0, 1]
 //     correctionLimit     2;             // corrected speed <= 2 x the largest predicted speed around (0: off)
-//     freeSurface         { alpha 0.75; }                 // admissible circumradius / h (METHOD §6.2)
+//     freeSurface         { alpha 0.6; }                  // admissible circumradius / h (METHOD §6.2)
 //     pointManagement     { enabled yes; rMin 0.2; rMax 0.45; }   // METHOD §7
 //     volume              { type delaunayDual; }          // the point volume (libraries/volumes)
+//     representativeMass  { enabled no; alphaK 2; smoothing yes; }    // the paper's §5 (libraries/masses)
+//     volumeCorrection    { enabled no; gamma 0.01; method displacement; }   // §6 (needs representativeMass)
 //     walls               { tank { type slip; } }         // one entry per wall patch: slip | noSlip
 //     pressure            { solver gmres; preconditioner boomerAMG; tolerance 1e-8; }
 //     velocity            { solver bicgstab; preconditioner jacobi; tolerance 1e-10; }
@@ -28,6 +30,7 @@
 #include "core/Keys.hpp"
 #include "geometry/Shape.hpp"
 #include "linearSolvers/LinearSolver.hpp"
+#include "masses/RepresentativeMasses.hpp"
 
 #include <string>
 #include <vector>
@@ -36,18 +39,29 @@ namespace conflux {
 
 enum class Movement { secondOrder, firstOrder, frozen };
 enum class WallVelocity { slip, noSlip };
+/// How the volume correction acts (the paper's §6.2): an artificial displacement of the points after the flow
+/// step (velocity and pressure untouched), or the artificial divergence added to the projection.
+enum class CorrectionMethod { displacement, pressure };
 const char* toString(Movement movement);
 const char* toString(WallVelocity condition);
+
+struct VolumeCorrectionSettings {
+    bool enabled = false;
+    double gamma = 0.01; ///< the largest relative volume change asked of a point per step (Eq. 25, both signs)
+    CorrectionMethod method = CorrectionMethod::displacement;
+};
 
 template <int D>
 struct FlowSettings {
     Movement movement = Movement::secondOrder;
     double divergenceFeedback = 0;
     double correctionLimit = 2; ///< corrected speed <= this x the largest predicted speed around (0: off)
-    double alphaFS = 0.75;
+    double alphaFS = 0.6;
     bool managePoints = true;
     PointManagementSettings management;
     Dictionary volume;                      ///< the checked `volume { type ...; }` sub-dictionary
+    MassSettings masses;
+    VolumeCorrectionSettings correction;
     std::vector<WallVelocity> wallVelocity; ///< per wall patch of the cloud, in its order
     LinearSolverSettings pressure;
     LinearSolverSettings velocity;

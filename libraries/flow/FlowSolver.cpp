@@ -5,7 +5,9 @@
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 #include "flow/ActiveSystem.hpp"
+#include "masses/RepresentativeMasses.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,6 +25,8 @@ constexpr const char* pressureName = "pressure";
 constexpr const char* dynamicPressureName = "dynamicPressure";
 constexpr const char* volumeName = "volume";
 constexpr const char* divergenceName = "divergence"; // GFDM div v after the projection
+constexpr const char* massName = "mass";             // representative mass m̂ (libraries/masses)
+constexpr const char* densityName = "density";       // representative density ρ̂ (Eq. 24)
 
 bool isFluidKind(PointKind kind) { return kind != PointKind::wall; }
 
@@ -83,7 +87,20 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
         }
     }
     if (!restarted) initialVolume_ = complex_.volume();
+    if (settings_.masses.enabled) {
+        if (!restarted || !cloud_.hasScalarField(massName)) initialiseMasses();
+        updateMasses();
+    }
     report_.points = active_->toFull.size();
+}
+
+// m̂ = ρ V (Eq. 8), at the start of a run or when a restart turns the masses on.
+template <int D>
+void FlowSolver<D>::initialiseMasses() {
+    auto& m = cloud_.scalarField(massName);
+    const auto& V = cloud_.scalarField(volumeName);
+    for (std::size_t i = 0; i < cloud_.size(); ++i) m[i] = inFluid_[i] ? settings_.rho * V[i] : 0.0;
+    Log::info("Representative masses initialised: m = rho V, total " + std::to_string(settings_.rho * complex_.volume()) + " kg");
 }
 
 template <int D>
@@ -150,6 +167,7 @@ void FlowSolver<D>::movePoints() {
     for (std::size_t i = 0; i < cloud_.size(); ++i)
         if (isFluidKind(cloud_.kinds()[i])) x[i] += dt * v[i] + a2 * a[i];
     report_.added = report_.removed = report_.stencilPasses = 0;
+    report_.massLost = 0;
 }
 
 // 2-4. Walls, Delaunay complex, free surface (METHOD §6, §7.6).
@@ -179,6 +197,7 @@ void FlowSolver<D>::managePoints() {
         report_.removed += removed;
         if (cloud_.size() == changes.firstAdded && removed == 0) return;
         interpolateToNewPoints(changes.firstAdded, changes.remove);
+        if (settings_.masses.enabled) handOverMasses(changes.firstAdded, changes.remove);
         cloud_.remove(changes.remove);
     }
     ScopedPhase phase(timers_, "triangulation");
@@ -237,6 +256,26 @@ void FlowSolver<D>::interpolateToNewPoints(std::size_t firstAdded, const std::ve
     }
 }
 
+// §5.3: a point flagged for deletion gives its mass to its neighbours (target 0) before it goes. New points
+// (mass 0) take nothing here: the transfer to a point is proportional to its own mass. They get theirs in
+// updateMasses, once their volume is known.
+template <int D>
+void FlowSolver<D>::handOverMasses(std::size_t firstAdded, const std::vector<bool>& remove) {
+    auto& m = cloud_.scalarField(massName);
+    std::vector<MassRole> role(cloud_.size(), MassRole::added);
+    for (std::size_t i = 0; i < firstAdded; ++i) {
+        const bool inFluid = (complex_.isFluid(i) && !complex_.isIsolated(i)) || complex_.isActiveWall(i);
+        role[i] = remove[i] ? MassRole::flagged : inFluid ? MassRole::regular : MassRole::frozen;
+    }
+    const std::vector<double> target(cloud_.size(), 0.0);
+    NeighbourSearch<D> search(cloud_.positions());
+    const NeighbourLists pairs = search.pairs(cloud_.h());
+    const MassExchange<D> exchange(cloud_.positions(), cloud_.h(), pairs, settings_.masses.alphaK);
+    exchange.adapt(role, target, m, false);
+    for (std::size_t i = 0; i < cloud_.size(); ++i)
+        if (remove[i]) report_.massLost += m[i];
+}
+
 // 6. Volumes (METHOD §9).
 template <int D>
 void FlowSolver<D>::updateVolumes() {
@@ -248,6 +287,55 @@ void FlowSolver<D>::updateVolumes() {
         inFluid_[i] = complex_.isFluid(i) || complex_.isActiveWall(i);
         isolated_[i] = complex_.isIsolated(i);
     }
+}
+
+// 7-10. Representative masses (§5.2-5.4) and densities (Eq. 24). Points of the fluid without mass (added
+// this step, or wall points just wetted) take ρV from their neighbours; points that left the fluid (wall
+// points that dried) give theirs away; then every point adapts towards ρV (smoothing); isolated points keep
+// their mass. Σ m̂ only changes by what deleted points could not hand over (report_.massLost).
+template <int D>
+void FlowSolver<D>::updateMasses() {
+    if (!settings_.masses.enabled) return;
+    ScopedPhase phase(timers_, "masses");
+    auto& m = cloud_.scalarField(massName);
+    const auto& V = cloud_.scalarField(volumeName);
+    const std::size_t n = cloud_.size();
+    std::vector<char> inside(n, 0);
+    std::vector<MassRole> role(n, MassRole::frozen);
+    std::vector<double> target(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        inside[i] = inFluid_[i] && !isolated_[i];
+        target[i] = inside[i] ? settings_.rho * V[i] : 0.0;
+        if (inside[i])
+            role[i] = m[i] > 0 ? MassRole::regular : MassRole::added;
+        else if (!isolated_[i] && m[i] > 0)
+            role[i] = MassRole::flagged;
+    }
+    NeighbourSearch<D> search(cloud_.positions());
+    const NeighbourLists pairs = search.pairs(cloud_.h());
+    const MassExchange<D> exchange(cloud_.positions(), cloud_.h(), pairs, settings_.masses.alphaK);
+    report_.massUnmatched = exchange.adapt(role, target, m, false).unmatched;
+    // A wall point the fluid left behind may have no neighbour with mass within its support: its mass goes to
+    // the nearest point of the fluid within 2 h instead of staying on the dry wall, out of the fluid's budget.
+    std::vector<std::uint32_t> near;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (role[i] != MassRole::flagged || !(m[i] > 0)) continue;
+        search.within(cloud_.positions()[i], 2 * cloud_.h()[i], near);
+        std::size_t best = n;
+        double bestD2 = 0;
+        for (std::uint32_t j : near) {
+            const double d2 = (cloud_.positions()[j] - cloud_.positions()[i]).squaredNorm();
+            if (inside[j] && m[j] > 0 && (best == n || d2 < bestD2)) best = j, bestD2 = d2;
+        }
+        if (best == n) continue;
+        m[best] += m[i];
+        m[i] = 0;
+    }
+    if (settings_.masses.smoothing) {
+        for (std::size_t i = 0; i < n; ++i) role[i] = inside[i] ? MassRole::regular : MassRole::frozen;
+        exchange.adapt(role, target, m, true);
+    }
+    exchange.representativeDensity(m, V, inside, cloud_.scalarField(densityName));
 }
 
 template <int D>
@@ -293,7 +381,13 @@ void FlowSolver<D>::solveFlow() {
     {
         ScopedPhase phase(timers_, "pressure solve");
         const auto& oldDivergence = cloud_.scalarField(divergenceName);
-        report_.pressure = active_->solveProjection(predicted, dt, settings_.rho, settings_.divergenceFeedback, oldDivergence);
+        std::vector<double> artificial;
+        if (settings_.correction.enabled && settings_.correction.method == CorrectionMethod::pressure) {
+            artificial = volumeChangeAsked();
+            for (double& e : artificial) e /= dt; // (∇·v)^art of Eq. 25
+        }
+        report_.pressure =
+            active_->solveProjection(predicted, dt, settings_.rho, settings_.divergenceFeedback, oldDivergence, artificial);
         if (!report_.pressure.converged) fail("the pressure (projection) solve did not converge" + residualText(report_.pressure));
     }
 
@@ -355,6 +449,42 @@ void FlowSolver<D>::solveFlow() {
     timers_.addPointSteps(report_.points);
 }
 
+// Eq. 25 with a symmetric clamp (METHOD §10.3): the relative volume change clamp((ρ̂ - ρ)/ρ, -γ, γ) asked
+// of each active point this step; ρ̂ > ρ means the points hold more mass than their volume should, so they
+// must spread.
+template <int D>
+std::vector<double> FlowSolver<D>::volumeChangeAsked() const {
+    const auto& rhoHat = cloud_.scalarField(densityName);
+    const double gamma = settings_.correction.gamma;
+    std::vector<double> e(active_->toFull.size(), 0.0);
+    for (std::size_t k = 0; k < e.size(); ++k) {
+        const double r = rhoHat[active_->toFull[k]];
+        if (r > 0) e[k] = std::clamp((r - settings_.rho) / settings_.rho, -gamma, gamma);
+    }
+    return e;
+}
+
+// 12-14. Volume correction (§6.2, METHOD §10.3): the artificial displacement moves the fluid points after
+// the flow step without touching velocity or pressure; wall points stay where they are.
+template <int D>
+void FlowSolver<D>::correctVolume() {
+    report_.maxDisplacement = 0;
+    report_.artificial = SolveResult{};
+    if (!settings_.correction.enabled || settings_.correction.method != CorrectionMethod::displacement) return;
+    ScopedPhase phase(timers_, "volume correction");
+    std::vector<Vec<D>> dx;
+    report_.artificial = active_->solveArtificialDisplacement(volumeChangeAsked(), dx);
+    if (!report_.artificial.converged)
+        fail("the artificial pressure solve of the volume correction did not converge" + residualText(report_.artificial));
+    auto& x = cloud_.positions();
+    for (std::size_t k = 0; k < dx.size(); ++k) {
+        const std::size_t i = active_->toFull[k];
+        if (!isFluidKind(cloud_.kinds()[i])) continue;
+        x[i] += dx[k];
+        report_.maxDisplacement = std::max(report_.maxDisplacement, dx[k].norm() / cloud_.h()[i]);
+    }
+}
+
 template <int D>
 double FlowSolver<D>::stableDeltaT() const {
     const auto& v = cloud_.vectorField(velocityName);
@@ -407,12 +537,14 @@ void FlowSolver<D>::fail(const std::string& what) {
 
 template <int D>
 FlowFields<D> FlowSolver<D>::fields() const {
-    return FlowFields<D>{cloud_, inFluid_, time_.time(), time_.deltaT(), time_.timeIndex(), settings_.rho, &isolated_};
+    return FlowFields<D>{cloud_,         inFluid_,  time_.time(),
+                         time_.deltaT(), time_.timeIndex(), settings_.rho,
+                         &isolated_,     settings_.masses.enabled ? &cloud_.scalarField(massName) : nullptr};
 }
 
 template <int D>
 std::string FlowSolver<D>::logLine() const {
-    char line[400];
+    char line[560];
     const std::size_t f = std::min(report_.fastest, cloud_.size() - 1);
     std::ostringstream where;
     where << "(" << cloud_.positions()[f].transpose() << ") " << toString(cloud_.kinds()[f]);
@@ -424,7 +556,18 @@ std::string FlowSolver<D>::logLine() const {
                   report_.velocity.iterations, report_.maxVelocity, where.str().c_str(), report_.divergenceError,
                   active_->stencils.report().linear + active_->stencils.report().isolated, report_.stencilPasses,
                   active_->limited);
-    return line;
+    std::string text = line;
+    if (settings_.correction.enabled && settings_.correction.method == CorrectionMethod::displacement) {
+        std::snprintf(line, sizeof line, "  volume correction %d it, max dx %.2e h", report_.artificial.iterations,
+                      report_.maxDisplacement);
+        text += line;
+    }
+    if (settings_.masses.enabled && (report_.massUnmatched > 0 || report_.massLost > 0)) {
+        std::snprintf(line, sizeof line, "  masses: %zu without donors, %.3g kg lost", report_.massUnmatched,
+                      report_.massLost);
+        text += line;
+    }
+    return text;
 }
 
 template class FlowSolver<2>;

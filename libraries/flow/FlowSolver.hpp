@@ -9,13 +9,16 @@
 //         solver.updateFluid();                      // walls, Delaunay complex, free surface (§6, §7.6)
 //         solver.managePoints();                     // merge, fill, surface points (§7)
 //         solver.updateVolumes();                    // V_i (§9)
+//         solver.updateMasses();                     // m̂ for added/deleted points, smoothing, ρ̂ (§10.1-10.2)
 //         solver.solveFlow();                        // hydrostatic, viscous, projection (§4.3)
+//         solver.correctVolume();                    // artificial displacement (§10.3)
 //         functions.execute(solver.fields());
 //         if (time.writeTime()) solver.write();
 //     }
 //
 // Case files: <startTime>/cloud.vtp (positions, kinds, normals, h, patch; fields velocity and, after
-// a write, velocityOld, pressure, dynamicPressure, volume), system/pointCloudDict (the walls'
+// a write, acceleration, pressure, dynamicPressure, volume, divergence, and with representative masses
+// mass and density (ρ̂)), system/pointCloudDict (the walls'
 // geometry and the spacing field h(x), shared with pointCloudGenerate), system/gfdmSolution,
 // system/gfdmSchemes (optional), constant/transportProperties, constant/g (FlowSettings.hpp).
 // A write produces <t>/cloud.vtp and <t>/uniform/time (time index, the last two steps, the expected
@@ -62,6 +65,10 @@ struct StepReport {
     double maxVelocity = 0;       ///< m/s
     std::size_t fastest = 0;      ///< the cloud index of the fastest point
     double divergenceError = 0;   ///< max |div v| h / max |v| after the projection
+    std::size_t massUnmatched = 0; ///< points that needed mass but had no neighbour with mass
+    double massLost = 0;          ///< kg of deleted points that had no neighbour to take their mass
+    SolveResult artificial;       ///< the artificial-pressure solve of the volume correction
+    double maxDisplacement = 0;   ///< the largest artificial displacement / h
 };
 
 template <int D>
@@ -75,7 +82,9 @@ public:
     void updateFluid();
     void managePoints();
     void updateVolumes();
+    void updateMasses();
     void solveFlow();
+    void correctVolume();
 
     /// The largest stable step for the next move: maxCo min(h/|v|, sqrt(h/|g|)) (METHOD §4.6).
     double stableDeltaT() const;
@@ -105,6 +114,9 @@ private:
     void fail(const std::string& what);
     void writeState(const Cloud<D>& cloud, double time, std::int64_t timeIndex, double deltaT, double deltaT0) const;
     void updateSmoothingLengths();
+    void initialiseMasses();
+    void handOverMasses(std::size_t firstAdded, const std::vector<bool>& remove);
+    std::vector<double> volumeChangeAsked() const;
 
     const Case& case_;
     TimeControl& time_;

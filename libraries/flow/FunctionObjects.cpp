@@ -155,8 +155,6 @@ Conservation<D>::Conservation(const FunctionObjectSetup& setup, std::optional<do
     if (!(volumeExpected_ > 0) || !std::isfinite(volumeExpected_))
         throw RuntimeError("function object " + setup.name + ": the expected volume " + formatted(volumeExpected_) +
                            " m³ is not positive (no fluid at the start? give volumeExpected)");
-    this->setHeader({"nPoints", "volume", "volumeExpected", "volumeError", "mass", "massExpected", "massError"},
-                    {"mass = rho*volume (representative masses not enabled)"});
 }
 
 template <int D> void Conservation<D>::execute(const FlowFields<D>& f) {
@@ -170,10 +168,20 @@ template <int D> void Conservation<D>::execute(const FlowFields<D>& f) {
             ++n;
             sum += volume[i];
         }
+    if (!headerSet_) {
+        this->setHeader({"nPoints", "volume", "volumeExpected", "volumeError", "mass", "massExpected", "massError"},
+                        {f.mass ? "mass = sum of the representative masses; massExpected = rho*volumeExpected"
+                                : "mass = rho*volume (representative masses not enabled)"});
+        headerSet_ = true;
+    }
+    double mass = 0;
+    if (f.mass)
+        for (std::size_t i = 0; i < f.cloud.size(); ++i)
+            if (f.inFluid[i]) mass += (*f.mass)[i];
     points_ = n;
     volume_ = sum;
     volumeError_ = std::abs(volumeExpected_ - volume_) / volumeExpected_;
-    mass_ = f.rho * volume_;
+    mass_ = f.mass ? mass : f.rho * volume_;
     massExpected_ = f.rho * volumeExpected_;
     massError_ = std::abs(massExpected_ - mass_) / massExpected_;
     this->writeRow(f.time,

@@ -72,6 +72,8 @@ template <int D> struct FlowFields {
     double rho; ///< constant/transportProperties [kg/m³]
     /// 1 for isolated points (spray, METHOD §6.5), which `extent` leaves out; null: none are isolated
     const std::vector<char>* isolated = nullptr;
+    /// The representative masses m̂ [kg] (field "mass"), or null when the case does not carry them
+    const std::vector<double>* mass = nullptr;
 };
 
 /// What every function object is built with besides its dictionary.
@@ -128,6 +130,7 @@ public:
 
 private:
     double volumeExpected_;
+    bool headerSet_ = false;
     std::size_t points_ = 0;
     double volume_ = 0, volumeError_ = 0, mass_ = 0, massExpected_ = 0, massError_ = 0;
 };

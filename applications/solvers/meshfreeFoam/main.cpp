@@ -3,9 +3,10 @@
 //     pointCloudGenerate -case damBreak      # the initial cloud 0/cloud.vtp
 //     meshfreeFoam -case damBreak            # to endTime; restart: startFrom latestTime in controlDict
 //
-// One time step is the paper's Algorithm 2 (standard method, no volume correction yet): move the
-// points, triangulate the fluid and find its free surface, manage the points, compute volumes, solve
-// the flow on the moved cloud. The physics is in libraries/flow (FlowSolver).
+// One time step is the paper's Algorithm 2: move the points, triangulate the fluid and find its free
+// surface, manage the points, compute volumes, adapt the representative masses, solve the flow on the
+// moved cloud, correct the volume. Masses and correction are off unless system/gfdmSolution turns them
+// on (representativeMass, volumeCorrection). The physics is in libraries/flow (FlowSolver).
 #include "cloud/CloudIO.hpp"
 #include "core/Arguments.hpp"
 #include "core/Log.hpp"
@@ -31,7 +32,9 @@ int run(const Case& theCase, TimeControl& time) {
         solver.updateFluid();     // Delaunay complex: wetted walls, free surface, normals
         solver.managePoints();    // merge close points, fill holes, fields of new points
         solver.updateVolumes();   // V_i
+        solver.updateMasses();    // representative masses of added and deleted points, smoothing, densities
         solver.solveFlow();       // hydrostatic pressure, viscous predictor, projection
+        solver.correctVolume();   // the artificial displacement that restores the volume the masses carry
         functions.execute(solver.fields());
         if (time.writeTime()) solver.write();
         // On a terminal the progress line stands in for the per-step log (kept at write times).

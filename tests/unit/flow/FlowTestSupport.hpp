@@ -60,7 +60,9 @@ public:
         solver_.updateFluid();
         solver_.managePoints();
         solver_.updateVolumes();
+        solver_.updateMasses();
         solver_.solveFlow();
+        solver_.correctVolume();
         functions_.execute(solver_.fields());
         if (time_.writeTime()) solver_.write();
     }

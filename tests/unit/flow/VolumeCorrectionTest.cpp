@@ -1,0 +1,66 @@
+// The volume correction of the paper's §6 with the sign of METHOD §10.3: a drop at rest (no gravity)
+// whose points were squeezed (or stretched) by 1 % after its representative masses were set must get its
+// volume back within a few steps, without moving otherwise; Σ m̂ stays exact.
+#include "FlowTestSupport.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+namespace conflux::test {
+namespace {
+
+const std::string dropCloud = "dimension 2; spacing { h 0.02; } spacingRatio 0.37;\n"
+                              "fluid { type sphere; centre (0.25 0.25); radius 0.1; }\n"
+                              "walls ( { name tank; shape { type box; min (0 0); max (0.5 0.5); } fluidSide inside; } );\n";
+const std::string corrected = "walls { tank { type slip; } }\n"
+                              "pressure { solver gmres; preconditioner boomerAMG; tolerance 1e-10; }\n"
+                              "representativeMass { enabled yes; } volumeCorrection { enabled yes; }\n";
+
+double totalMass(const Cloud<2>& c) {
+    const auto& m = c.scalarField("mass");
+    return std::accumulate(m.begin(), m.end(), 0.0);
+}
+
+// Masses of the drop as generated, then its fluid points scaled about the centre so that its area changes
+// by the factor `area`; returns the case, ready to restart from time 0.
+void squeeze(const TestCase& c, double area) {
+    {
+        SolverRun<2> first(c);
+        first.solver().write(); // 0/cloud.vtp with m̂ = ρV of the generated drop, 0/uniform/time with V0
+    }
+    const auto file = c.path() / "0" / "cloud.vtp";
+    Cloud<2> cloud = readCloud<2>(file);
+    const Vec<2> centre(0.25, 0.25);
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+        if (cloud.kinds()[i] != PointKind::wall)
+            cloud.positions()[i] = centre + std::sqrt(area) * (cloud.positions()[i] - centre);
+    writeCloud(cloud, file, 0.0);
+}
+
+void recovers(double area) {
+    TestCase c(dropCloud, control(0.05, 1), corrected, "rho 1000; nu 1e-6;", "value (0 0);");
+    squeeze(c, area);
+    SolverRun<2> run(c);
+    const double v0 = run.solver().initialVolume();
+    const double m0 = totalMass(run.solver().cloud());
+    std::vector<double> errors;
+    for (int k = 0; k < 10; ++k) {
+        run.step();
+        errors.push_back(run.functions().conservation().volume() / v0 - 1);
+    }
+    std::printf("    area x %.2f: volume error after steps 1..10:", area);
+    for (double e : errors) std::printf(" %.1e", e);
+    std::printf("\n    mass drift %.1e\n", totalMass(run.solver().cloud()) / m0 - 1);
+    EXPECT_GT(std::abs(errors.front()), 0.005) << "the first step measures the squeezed volume";
+    EXPECT_LE(std::abs(errors.back()), 1e-4);
+    EXPECT_NEAR(totalMass(run.solver().cloud()) / m0, 1.0, 1e-12);
+}
+
+} // namespace
+
+TEST(VolumeCorrection, SqueezedDropExpandsBackToItsVolume) { recovers(0.99); }
+TEST(VolumeCorrection, StretchedDropContractsBackToItsVolume) { recovers(1.01); }
+
+} // namespace conflux::test
