@@ -1,6 +1,7 @@
 #include "flow/ActiveSystem.hpp"
 
 #include "core/Error.hpp"
+#include "linearSolvers/DirectSolver.hpp"
 #include "linearSolvers/StencilAssembly.hpp"
 
 #include <algorithm>
@@ -195,7 +196,9 @@ template <int D>
 SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<double>& e, std::vector<Vec<D>>& displacement) {
     const std::size_t n = cloud.size();
     rhs_.resize(n);
-    for (std::size_t k = 0; k < n; ++k) rhs_[k] = dirichlet[k] || contactLine[k] ? 0.0 : e[k]; // rows are -Δq
+    // Rows are -Δq; no source at wall points (as in the projection; their Neumann data is 0).
+    for (std::size_t k = 0; k < n; ++k)
+        rhs_[k] = dirichlet[k] || contactLine[k] || cloud.kinds()[k] == PointKind::wall ? 0.0 : e[k];
     std::vector<double> q(n, 0.0);
     const SolveResult r = solveWithFreshSetupOnFailure(separateDynamic_ ? dynamicSolver : pressureSolver, q);
     std::vector<Vec<D>> gradient = stencils.gradient(q);
@@ -207,16 +210,38 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
 
 // A hierarchy re-used from earlier steps (reuseSetup > 1) can fail when the free surface or the wetted
 // walls changed a lot: then solve once more with a fresh one (matrix_ still holds this system).
+// The last resort on one rank: a sparse LU of the same system. In the dam break a wall point at a corner of
+// the water can get an embedded Neumann row with a non-negative diagonal; GMRES and BiCGSTAB then both
+// diverged (t = 0.08 s, seed 3), the LU solves it to round-off. (Replacing such rows by the plain Neumann
+// condition instead broke the still-water corner: StillWater.RaisedSurfacePointIsPulledBack.)
 template <int D>
 SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x) {
     const std::vector<double> start = x;
     SolveResult r = solver.trySolve(rhs_, x);
-    if (r.converged || solver.settings().reuseSetup <= 1) return r;
-    x = start;
-    solver.requestSetup();
-    solver.setMatrix(matrix_);
-    ++freshSetups;
-    return solver.trySolve(rhs_, x);
+    if (r.converged) return r;
+    if (solver.settings().reuseSetup > 1) {
+        x = start;
+        solver.requestSetup();
+        solver.setMatrix(matrix_);
+        ++freshSetups;
+        r = solver.trySolve(rhs_, x);
+        if (r.converged) return r;
+    }
+    if (!solver.settings().directFallback || !matrix_.isSerial() ||
+        static_cast<std::size_t>(matrix_.rows()) > directFallbackRows)
+        return r;
+    try {
+        DirectSolver direct(std::max(1e-10, solver.settings().tolerance));
+        direct.setMatrix(matrix_);
+        std::vector<double> y(x.size());
+        const SolveResult d = direct.trySolve(rhs_, y);
+        if (!d.converged) return r;
+        x = y;
+        ++directSolves;
+        return d;
+    } catch (const RuntimeError&) { // singular: report the Krylov failure
+        return r;
+    }
 }
 
 template <int D>
@@ -278,7 +303,15 @@ void ActiveSystem<D>::filterSurface(std::vector<Vec<D>>& v) const {
             columns.empty())
             continue;
         Vec<D> value = Vec<D>::Zero();
-        for (std::size_t j = 0; j < columns.size(); ++j) value += coefficients[j] * v[columns[j]];
+        double largest = 0;
+        for (std::size_t j = 0; j < columns.size(); ++j) {
+            value += coefficients[j] * v[columns[j]];
+            largest = std::max(largest, v[columns[j]].norm());
+        }
+        // No faster than the fastest point it is fitted to: at a surface point beside a wall the fit is
+        // nearly an extrapolation, and its coefficients can amplify (a kick from 0.2 to 5.6 m/s in a calm
+        // dam break at t = 1.75 s).
+        if (value.norm() > largest) value *= largest / value.norm();
         filtered.emplace_back(k, value);
     }
     for (const auto& [k, value] : filtered) v[k] = value;

@@ -87,6 +87,8 @@ public:
     double gravity = 9.81;    ///< |g|, for the rest-state allowance of the limiter
     mutable std::size_t limited = 0; ///< points capped by the last correct()
     std::size_t freshSetups = 0;     ///< solves repeated with a fresh AMG hierarchy after a re-used one failed
+    std::size_t directSolves = 0;    ///< pressure systems solved by sparse LU after the Krylov solver failed
+    std::size_t directFallbackRows = 200000; ///< the largest (serial) system the LU fallback takes on
 
 private:
 

@@ -241,14 +241,20 @@ void FlowSolver<D>::interpolateToNewPoints(std::size_t firstAdded, const std::ve
             coefficients = {1.0};
         }
         Vec<D> vi = Vec<D>::Zero(), ai = Vec<D>::Zero();
-        double pi = 0, pdi = 0;
+        double pi = 0, pdi = 0, vMax = 0, aMax = 0;
         for (std::size_t k = 0; k < columns.size(); ++k) {
             const std::size_t j = donors[columns[k]];
             vi += coefficients[k] * v[j];
             ai += coefficients[k] * a[j];
             pi += coefficients[k] * p[j];
             pdi += coefficients[k] * pd[j];
+            vMax = std::max(vMax, v[j].norm());
+            aMax = std::max(aMax, a[j].norm());
         }
+        // A new surface point lies at the edge of its donors, where the quadratic fit extrapolates: it may
+        // not move faster (or accelerate harder) than any of them.
+        if (vi.norm() > vMax) vi *= vMax / vi.norm();
+        if (ai.norm() > aMax) ai *= aMax / ai.norm();
         v[i] = vi;
         a[i] = ai;
         p[i] = pi;
@@ -315,17 +321,22 @@ void FlowSolver<D>::updateMasses() {
     const NeighbourLists pairs = search.pairs(cloud_.h());
     const MassExchange<D> exchange(cloud_.positions(), cloud_.h(), pairs, settings_.masses.alphaK);
     report_.massUnmatched = exchange.adapt(role, target, m, false).unmatched;
-    // A wall point the fluid left behind may have no neighbour with mass within its support: its mass goes to
-    // the nearest point of the fluid within 2 h instead of staying on the dry wall, out of the fluid's budget.
+    // A wall point the fluid left behind may have no neighbour with mass within its support (a splash that
+    // touched the wall and flew on as spray): its mass goes to the nearest fluid point, spray included,
+    // instead of staying on the dry wall, out of the fluid's budget. The search widens until it finds one
+    // (rare: a few points per run).
     std::vector<std::uint32_t> near;
     for (std::size_t i = 0; i < n; ++i) {
         if (role[i] != MassRole::flagged || !(m[i] > 0)) continue;
-        search.within(cloud_.positions()[i], 2 * cloud_.h()[i], near);
+        for (double radius = 3 * cloud_.h()[i]; radius < 1e3 * cloud_.h()[i]; radius *= 2) {
+            search.within(cloud_.positions()[i], radius, near);
+            if (std::any_of(near.begin(), near.end(), [&](std::uint32_t j) { return inFluid_[j] && m[j] > 0; })) break;
+        }
         std::size_t best = n;
         double bestD2 = 0;
         for (std::uint32_t j : near) {
             const double d2 = (cloud_.positions()[j] - cloud_.positions()[i]).squaredNorm();
-            if (inside[j] && m[j] > 0 && (best == n || d2 < bestD2)) best = j, bestD2 = d2;
+            if (inFluid_[j] && m[j] > 0 && (best == n || d2 < bestD2)) best = j, bestD2 = d2;
         }
         if (best == n) continue;
         m[best] += m[i];
@@ -539,7 +550,8 @@ template <int D>
 FlowFields<D> FlowSolver<D>::fields() const {
     return FlowFields<D>{cloud_,         inFluid_,  time_.time(),
                          time_.deltaT(), time_.timeIndex(), settings_.rho,
-                         &isolated_,     settings_.masses.enabled ? &cloud_.scalarField(massName) : nullptr};
+                         &isolated_,     settings_.masses.enabled ? &cloud_.scalarField(massName) : nullptr,
+                         settings_.g};
 }
 
 template <int D>
@@ -560,6 +572,10 @@ std::string FlowSolver<D>::logLine() const {
     if (settings_.correction.enabled && settings_.correction.method == CorrectionMethod::displacement) {
         std::snprintf(line, sizeof line, "  volume correction %d it, max dx %.2e h", report_.artificial.iterations,
                       report_.maxDisplacement);
+        text += line;
+    }
+    if (active_->directSolves > 0) {
+        std::snprintf(line, sizeof line, "  LU fallbacks so far %zu", active_->directSolves);
         text += line;
     }
     if (settings_.masses.enabled && (report_.massUnmatched > 0 || report_.massLost > 0)) {

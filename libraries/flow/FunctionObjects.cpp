@@ -54,6 +54,10 @@ template <int D> Keys extentKeys() {
     return k;
 }
 
+template <int D> Keys energyKeys() {
+    return Keys("energy", "kinetic and potential energy of the fluid (is a dam break nearly at rest?)");
+}
+
 template <int D> Keys probesKeys() {
     Keys k("probes", "field values at fixed locations, by GFDM interpolation over the fluid points");
     k.vectorList("locations", "where to sample [m]").required().dimensioned();
@@ -76,6 +80,11 @@ std::unique_ptr<FunctionObject<D>> makeExtent(const Dictionary& d, const CheckCo
     const int index = static_cast<int>(std::find(axisNames, axisNames + D, axis) - axisNames);
     return std::make_unique<Extent<D>>(setup, makeShape<D>(d.subDict("region")), index,
                                        d.get<std::string>("direction") == "max");
+}
+
+template <int D>
+std::unique_ptr<FunctionObject<D>> makeEnergy(const Dictionary&, const CheckContext&, const FunctionObjectSetup& setup) {
+    return std::make_unique<Energy<D>>(setup);
 }
 
 template <int D>
@@ -103,6 +112,7 @@ template <int D> const Selector<FunctionObject<D>, const FunctionObjectSetup&>& 
                               "(entries of controlDict/functions)");
         t.add("conservation", conservationKeys<D>(), makeConservation<D>);
         t.add("extent", extentKeys<D>(), makeExtent<D>);
+        t.add("energy", energyKeys<D>(), makeEnergy<D>);
         t.add("probes", probesKeys<D>(), makeProbes<D>);
         return t;
     }();
@@ -186,6 +196,28 @@ template <int D> void Conservation<D>::execute(const FlowFields<D>& f) {
     massError_ = std::abs(massExpected_ - mass_) / massExpected_;
     this->writeRow(f.time,
                    {static_cast<double>(n), volume_, volumeExpected_, volumeError_, mass_, massExpected_, massError_});
+}
+
+// ---------------------------------------------------------------------------------------------
+// energy
+
+template <int D> Energy<D>::Energy(const FunctionObjectSetup& setup) : FunctionObject<D>(setup) {
+    this->setHeader({"kinetic", "potential"}, {"sum of m |v|^2 / 2 and of -m g.x over the fluid points [J] (J/m in 2D); "
+                                               "m: representative mass, else rho V"});
+}
+
+template <int D> void Energy<D>::execute(const FlowFields<D>& f) {
+    const auto& x = f.cloud.positions();
+    const auto& v = f.cloud.vectorField("velocity");
+    const auto& volume = f.cloud.scalarField("volume");
+    kinetic_ = potential_ = 0;
+    for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+        if (!f.inFluid[i] || f.cloud.kinds()[i] == PointKind::wall) continue;
+        const double m = f.mass ? (*f.mass)[i] : f.rho * volume[i];
+        kinetic_ += 0.5 * m * v[i].squaredNorm();
+        potential_ -= m * f.g.dot(x[i]);
+    }
+    this->writeRow(f.time, {kinetic_, potential_});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -405,6 +437,8 @@ template class Conservation<2>;
 template class Conservation<3>;
 template class Extent<2>;
 template class Extent<3>;
+template class Energy<2>;
+template class Energy<3>;
 template class Probes<2>;
 template class Probes<3>;
 template class FunctionObjects<2>;

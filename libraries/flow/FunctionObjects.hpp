@@ -7,6 +7,7 @@
 //     {
 //         conservation { type conservation; volumeExpected 0.08; }   // optional: always on anyway
 //         front  { type extent; region { type box; min (0 0); max (1 0.02); } axis x; direction max; }
+//         energy { type energy; }
 //         probes { type probes; locations ((0.1 0.01) (0.2 0.01)); fields (pressure velocity); }
 //     }
 //
@@ -23,15 +24,18 @@
 //  * conservation: `time nPoints volume volumeExpected volumeError mass massExpected massError`. nPoints
 //    counts the points in the fluid (inFluid), volume = Σ V_i over them, volumeError =
 //    |volumeExpected - volume| / volumeExpected (seed Eq. 28, METHOD §10.4). volumeExpected is the
-//    option, else the initial volume the solver passes. mass = rho·volume and massExpected =
-//    rho·volumeExpected for now (the file says so in its second line): representative masses m̂_i are
-//    not enabled yet. An entry of type conservation in the list replaces the default one (named
+//    option, else the initial volume the solver passes. mass = Σ m̂_i with representative masses
+//    (gfdmSolution representativeMass), else rho·volume; massExpected = rho·volumeExpected (the file
+//    says which in its second line). An entry of type conservation in the list replaces the default one (named
 //    `conservation`), whose name other types may not take.
 //  * extent: `time value count`: the largest (direction max) or smallest (min) coordinate along axis
 //    (x, y, or z in 3D) of the fluid points (interior or freeSurface, and inFluid, not isolated spray) inside region (any
 //    shape of geometry/Shape.hpp), and how many there are. With no point inside, value is the region's
 //    lower bound along axis for direction max (upper bound for min) — for a region unbounded that way,
 //    the lowest (highest) coordinate of any cloud point — and count is 0: the file never holds NaN.
+//  * energy: `time kinetic potential`: Σ ½ m |v|² and -Σ m g·x over the fluid points (interior, free
+//    surface, isolated; m = m̂ with representative masses, else rho V) [J, J/m in 2D]. The dam break's
+//    "nearly at rest" is kinetic(t) against potential(0) - potential(t).
 //  * probes: `time p_0 p_1 ... Ux_0 Uy_0 Ux_1 ...`: fields at the locations by the GFDM interpolation
 //    (gfdm/Interpolation.hpp, the `stencil` settings of system/gfdmSchemes when the case has one) over
 //    the points in the fluid, with h of the fluid point nearest the location (the mean fluid h when
@@ -74,6 +78,7 @@ template <int D> struct FlowFields {
     const std::vector<char>* isolated = nullptr;
     /// The representative masses m̂ [kg] (field "mass"), or null when the case does not carry them
     const std::vector<double>* mass = nullptr;
+    Vec<D> g = Vec<D>::Zero(); ///< constant/g [m/s²]
 };
 
 /// What every function object is built with besides its dictionary.
@@ -153,6 +158,18 @@ private:
     std::size_t count_ = 0;
 };
 
+template <int D> class Energy : public FunctionObject<D> {
+public:
+    explicit Energy(const FunctionObjectSetup& setup);
+    void execute(const FlowFields<D>& fields) override;
+
+    double kinetic() const { return kinetic_; }
+    double potential() const { return potential_; }
+
+private:
+    double kinetic_ = 0, potential_ = 0;
+};
+
 template <int D> class Probes : public FunctionObject<D> {
 public:
     /// fieldsWhere: the `fields` entry, for the InputError about a field the cloud does not have.
@@ -209,6 +226,8 @@ extern template class Conservation<2>;
 extern template class Conservation<3>;
 extern template class Extent<2>;
 extern template class Extent<3>;
+extern template class Energy<2>;
+extern template class Energy<3>;
 extern template class Probes<2>;
 extern template class Probes<3>;
 extern template class FunctionObjects<2>;

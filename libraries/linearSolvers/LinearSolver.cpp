@@ -296,6 +296,9 @@ const Keys& linearSolverKeys() {
         k.integer("reuseSetup", "rebuild the AMG hierarchy on every k-th matrix only (1: always)")
             .defaultValue("1")
             .min(1);
+        k.boolean("directFallback", "on one rank, solve a system the Krylov solver failed on once more by sparse LU "
+                                    "(up to 2e5 rows; where the application offers it: meshfreeFoam's pressure)")
+            .defaultValue("yes");
         return k;
     }();
     return keys;
@@ -316,6 +319,7 @@ LinearSolverSettings readLinearSolverSettings(const Dictionary& dictionary) {
     s.strongThreshold = d.get<double>("strongThreshold");
     s.pMaxElements = d.get<int>("pMaxElements");
     s.reuseSetup = d.get<int>("reuseSetup");
+    s.directFallback = d.get<bool>("directFallback");
     return s;
 }
 

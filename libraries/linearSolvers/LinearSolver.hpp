@@ -16,6 +16,7 @@
 //         strongThreshold 0.25;           // AMG strength threshold θ (0.5 is often better in 3D)
 //         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
 //         reuseSetup      1;              // rebuild the AMG hierarchy every k-th setMatrix
+//         directFallback  yes;            // a failed solve is retried by sparse LU (one rank; if the caller offers it)
 //     }
 //
 //     LinearSolver solver(gfdmSolution.subDict("pressure"));     // checked: InputError with file:line
@@ -73,6 +74,7 @@ struct LinearSolverSettings {
     double strongThreshold = 0.25;
     int pMaxElements = 4;
     int reuseSetup = 1;
+    bool directFallback = true; ///< read by callers that offer the LU retry (LinearSolver itself does not)
 
     /// Whether a BoomerAMG hierarchy is built (as the solver or as its preconditioner).
     bool usesAmg() const { return solver == SolverType::boomerAMG || preconditioner == PreconditionerType::boomerAMG; }

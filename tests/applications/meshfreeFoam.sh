@@ -76,7 +76,7 @@ sed -i 's/max (0.5 0.4); }/max (0.3 0.4); }/' "$work/outsideWalls/system/pointCl
 expectFailure outsideWalls "cloud.vtp" "outside"
 
 newCase diverging
-sed -i 's/tolerance       1e-10;/tolerance 1e-15; maxIter 1;/' "$work/diverging/system/gfdmSolution"
+sed -i "s/tolerance       1e-10;/tolerance 1e-15; maxIter 1; directFallback no;/" "$work/diverging/system/gfdmSolution"
 expectFailure diverging "hydrostatic pressure solve did not converge (relative residual" "at time 0"
 
 # A solve that fails after the first step: the state the step started from is written, then exit 1.
