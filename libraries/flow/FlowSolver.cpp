@@ -278,8 +278,35 @@ void FlowSolver<D>::handOverMasses(std::size_t firstAdded, const std::vector<boo
     const NeighbourLists pairs = search.pairs(cloud_.h());
     const MassExchange<D> exchange(cloud_.positions(), cloud_.h(), pairs, settings_.masses.alphaK);
     exchange.adapt(role, target, m, false);
+    // A deleted point without a neighbour with mass in its support (spray next to a dry wall) gives its
+    // mass to the nearest point of the fluid that stays.
+    for (std::size_t i = 0; i < firstAdded; ++i)
+        if (remove[i] && m[i] > 0) giveToNearest(search, i, [&](std::size_t j) { return role[j] == MassRole::regular && m[j] > 0; });
     for (std::size_t i = 0; i < cloud_.size(); ++i)
         if (remove[i]) report_.massLost += m[i];
+}
+
+// All of point i's mass to the nearest point j with takes(j), the search widening from 3 h until one is
+// found (rare: a few points per run, so the cost does not matter). Conserves the total exactly.
+template <int D>
+template <class Takes>
+void FlowSolver<D>::giveToNearest(const NeighbourSearch<D>& search, std::size_t i, Takes&& takes) {
+    auto& m = cloud_.scalarField(massName);
+    const Vec<D>& x = cloud_.positions()[i];
+    std::vector<std::uint32_t> near;
+    for (double radius = 3 * cloud_.h()[i]; radius < 1e3 * cloud_.h()[i]; radius *= 2) {
+        search.within(x, radius, near);
+        std::size_t best = cloud_.size();
+        double bestD2 = 0;
+        for (std::uint32_t j : near) {
+            const double d2 = (cloud_.positions()[j] - x).squaredNorm();
+            if (j != i && takes(j) && (best == cloud_.size() || d2 < bestD2)) best = j, bestD2 = d2;
+        }
+        if (best == cloud_.size()) continue;
+        m[best] += m[i];
+        m[i] = 0;
+        return;
+    }
 }
 
 // 6. Volumes (METHOD §9).
@@ -322,26 +349,10 @@ void FlowSolver<D>::updateMasses() {
     const MassExchange<D> exchange(cloud_.positions(), cloud_.h(), pairs, settings_.masses.alphaK);
     report_.massUnmatched = exchange.adapt(role, target, m, false).unmatched;
     // A wall point the fluid left behind may have no neighbour with mass within its support (a splash that
-    // touched the wall and flew on as spray): its mass goes to the nearest fluid point, spray included,
-    // instead of staying on the dry wall, out of the fluid's budget. The search widens until it finds one
-    // (rare: a few points per run).
-    std::vector<std::uint32_t> near;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (role[i] != MassRole::flagged || !(m[i] > 0)) continue;
-        for (double radius = 3 * cloud_.h()[i]; radius < 1e3 * cloud_.h()[i]; radius *= 2) {
-            search.within(cloud_.positions()[i], radius, near);
-            if (std::any_of(near.begin(), near.end(), [&](std::uint32_t j) { return inFluid_[j] && m[j] > 0; })) break;
-        }
-        std::size_t best = n;
-        double bestD2 = 0;
-        for (std::uint32_t j : near) {
-            const double d2 = (cloud_.positions()[j] - cloud_.positions()[i]).squaredNorm();
-            if (inFluid_[j] && m[j] > 0 && (best == n || d2 < bestD2)) best = j, bestD2 = d2;
-        }
-        if (best == n) continue;
-        m[best] += m[i];
-        m[i] = 0;
-    }
+    // touched the wall and flew on as spray): its mass goes to the nearest fluid point instead.
+    for (std::size_t i = 0; i < n; ++i)
+        if (role[i] == MassRole::flagged && m[i] > 0)
+            giveToNearest(search, i, [&](std::size_t j) { return inFluid_[j] && m[j] > 0; });
     if (settings_.masses.smoothing) {
         for (std::size_t i = 0; i < n; ++i) role[i] = inside[i] ? MassRole::regular : MassRole::frozen;
         exchange.adapt(role, target, m, true);

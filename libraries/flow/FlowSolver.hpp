@@ -41,6 +41,7 @@
 #include "flow/FlowSettings.hpp"
 #include "flow/FunctionObjects.hpp"
 #include "geometry/SpacingField.hpp"
+#include "gfdm/NeighbourSearch.hpp"
 #include "gfdm/Stencils.hpp"
 #include "volumes/VolumeDefinition.hpp"
 
@@ -116,6 +117,8 @@ private:
     void updateSmoothingLengths();
     void initialiseMasses();
     void handOverMasses(std::size_t firstAdded, const std::vector<bool>& remove);
+    template <class Takes>
+    void giveToNearest(const NeighbourSearch<D>& search, std::size_t i, Takes&& takes);
     std::vector<double> volumeChangeAsked() const;
 
     const Case& case_;

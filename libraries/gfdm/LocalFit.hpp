@@ -47,6 +47,9 @@ enum class FitStatus { ok, tooFewPoints, illConditioned };
 
 /// Number of monomials of the complete quadratic basis in D dimensions.
 template <int D> inline constexpr int quadraticSize = D == 2 ? 6 : 10;
+/// The fewest points (self included) a first-pass quadratic stencil is built from: the basis size plus D
+/// (8 in 2D, 13 in 3D). Fewer go to the widened support (Stencils::compute).
+template <int D> inline constexpr std::size_t minimumSupport = static_cast<std::size_t>(quadraticSize<D> + D);
 
 /// The first M monomials of the basis at d (M = D + 1 or quadraticSize<D>).
 template <int D, int M> inline Eigen::Matrix<double, M, 1> monomials(const Vec<D>& d) {

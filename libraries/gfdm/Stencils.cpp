@@ -188,6 +188,13 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
             for (int k = 0; k <= D; ++k)
                 out[static_cast<std::size_t>(k)] =
                     rows_.coefficients[static_cast<std::size_t>(k)].data() + rows_.offsets[i];
+            // A support of barely the basis size makes the fit an interpolation whose Laplacian row can be
+            // nearly singular (an interior point with 6 neighbours in 2D made a dam-break projection matrix
+            // singular to 1e-14): such points take the widened support of pass 2.
+            if (columns(i).size() < minimumSupport<D>) {
+                localFailed.push_back(static_cast<std::uint32_t>(i));
+                continue;
+            }
             const std::int32_t s = slot_[i];
             bool usedQr = false;
             if (pointStencils<D, Q>(fit, x, columns(i), x[i], h[i],

@@ -36,6 +36,23 @@ if [ "$case" = hydrostatic ]; then
     below "${vmax:-1}" 1.7e-3 || { echo "FAILED: max |v| $vmax > 1.7e-3 m/s"; failures=$((failures + 1)); }
     echo "hydrostatic: volume change $dv, surface change $dh m, max |v| $vmax m/s"
 fi
+if [ "$case" = damBreak ]; then
+    # The volume-corrected run (issues 4 and 5): Martin & Moyce within the bounds, nearly at rest at 3 s,
+    # the volume restored and the representative mass exact. Bounds: the worst of the 10 seed/movement runs
+    # of tests/benchmark/damBreakStudy at this resolution, with a margin (the run is chaotic: another CPU or
+    # thread count gives another trajectory).
+    checks=$((checks + 5))
+    front=$(awk '/frontMaxDeviation/ { print $2; exit }' Allrun.out)
+    column=$(awk '/columnMaxDeviation/ { print $2; exit }' Allrun.out)
+    ke=$(awk '!/^#/ { if (!n++) p0 = $3; k = $2; p = $3 } END { print k / (p0 - p) }' postProcessing/energy/0/energy.dat)
+    read -r dv dm < <(awk '!/^#/ { v = $5; m = $8 } END { print v, m }' postProcessing/conservation/0/conservation.dat)
+    below "${front:-1}" 0.065 || { echo "FAILED: front deviation $front > 0.065"; failures=$((failures + 1)); }
+    below "${column:-1}" 0.06 || { echo "FAILED: column deviation $column > 0.06"; failures=$((failures + 1)); }
+    below "${ke:-1}" 0.02 || { echo "FAILED: kinetic energy at 3 s $ke > 2 % of the potential energy released"; failures=$((failures + 1)); }
+    below "${dv:-1}" 0.02 || { echo "FAILED: volume error at 3 s $dv > 0.02"; failures=$((failures + 1)); }
+    below "${dm:-1}" 1e-10 || { echo "FAILED: mass error at 3 s $dm > 1e-10"; failures=$((failures + 1)); }
+    echo "damBreak: front $front, column $column, kinetic energy $ke, volume error $dv, mass error $dm"
+fi
 ./Allclean
 [ -e 0 ] && { echo "FAILED: Allclean left 0/"; failures=$((failures + 1)); }
 echo "$((checks + 1 - failures)) passed, $failures failed"

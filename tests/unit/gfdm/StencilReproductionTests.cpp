@@ -118,11 +118,15 @@ template <int D> void expectReproductionOnWidenedSupports(double h, const char* 
     settings.widenFactor = 2;
     Stencils<D> stencils(settings);
     stencils.compute(cloud, search);
-    std::size_t widened = 0;
+    std::size_t widened = 0, widenedAll = 0;
     for (std::size_t i = 0; i < cloud.size(); i += 7)
         widened += stencils.status(i) == StencilStatus::widened;
+    // Besides the shrunk points, a few corner points with fewer than minimumSupport neighbours.
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+        widenedAll += stencils.status(i) == StencilStatus::widened;
     EXPECT_GT(widened, shrunk * 9 / 10);
-    EXPECT_EQ(stencils.report().widened, widened);
+    EXPECT_EQ(stencils.report().widened, widenedAll);
+    EXPECT_LE(widenedAll - widened, cloud.size() / 100);
     for (std::size_t i = 0; i < cloud.size(); ++i) {
         if (stencils.status(i) != StencilStatus::widened) continue;
         for (std::uint32_t j : stencils.columns(i))

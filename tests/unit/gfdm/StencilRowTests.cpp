@@ -80,7 +80,9 @@ TEST_F(StencilRows, EmbeddedNeumannLaplacianIsTheMinimumNormStencilWithAVirtualN
     std::size_t checked = 0;
     double worst = 0;
     for (std::size_t i = 0; i < cloud.size(); ++i) {
-        if (!stencils.hasBoundaryStencils(i)) continue;
+        // The reference is the stencil on the point's own support (not the widened one of a point with
+        // fewer than minimumSupport neighbours).
+        if (!stencils.hasBoundaryStencils(i) || stencils.status(i) != StencilStatus::quadratic) continue;
         const double h = cloud.h()[i];
         const Vec<2> n = stencils.normal(i);
         const auto cols = stencils.columns(i);
