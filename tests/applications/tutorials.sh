@@ -38,9 +38,10 @@ if [ "$case" = hydrostatic ]; then
 fi
 if [ "$case" = damBreak ]; then
     # The volume-corrected run (issues 4 and 5): Martin & Moyce within the bounds, nearly at rest at 3 s,
-    # the volume restored and the representative mass exact. Bounds: the worst of the 10 seed/movement runs
-    # of tests/benchmark/damBreakStudy at this resolution, with a margin (the run is chaotic: another CPU or
-    # thread count gives another trajectory).
+    # the volume restored and the representative mass exact. Bounds: the worst of the five seeds with this
+    # movement rule (secondOrder) in tests/benchmark/damBreakStudy at this resolution, with a margin, since
+    # the run is chaotic and another CPU (libm, BLAS kernels) may give another trajectory: front 0.045,
+    # column 0.040, kinetic energy 0.038 (the others <= 0.012), volume error at 3 s 0.013.
     checks=$((checks + 5))
     front=$(awk '/frontMaxDeviation/ { print $2; exit }' Allrun.out)
     column=$(awk '/columnMaxDeviation/ { print $2; exit }' Allrun.out)
@@ -48,7 +49,7 @@ if [ "$case" = damBreak ]; then
     read -r dv dm < <(awk '!/^#/ { v = $5; m = $8 } END { print v, m }' postProcessing/conservation/0/conservation.dat)
     below "${front:-1}" 0.065 || { echo "FAILED: front deviation $front > 0.065"; failures=$((failures + 1)); }
     below "${column:-1}" 0.06 || { echo "FAILED: column deviation $column > 0.06"; failures=$((failures + 1)); }
-    below "${ke:-1}" 0.02 || { echo "FAILED: kinetic energy at 3 s $ke > 2 % of the potential energy released"; failures=$((failures + 1)); }
+    below "${ke:-1}" 0.05 || { echo "FAILED: kinetic energy at 3 s $ke > 5 % of the potential energy released"; failures=$((failures + 1)); }
     below "${dv:-1}" 0.02 || { echo "FAILED: volume error at 3 s $dv > 0.02"; failures=$((failures + 1)); }
     below "${dm:-1}" 1e-10 || { echo "FAILED: mass error at 3 s $dm > 1e-10"; failures=$((failures + 1)); }
     echo "damBreak: front $front, column $column, kinetic energy $ke, volume error $dv, mass error $dm"

@@ -47,6 +47,14 @@ struct Block {
     NeighbourLists pairs;
 };
 
+// A block with consistent masses m = ρV, targets ρV and every point regular, for the role tests.
+struct Consistent {
+    Block b;
+    MassExchange<2> exchange{b.positions, b.h, b.pairs, 2.0};
+    std::vector<double> m = b.targets(), target = b.targets();
+    std::vector<MassRole> role = std::vector<MassRole>(b.size(), MassRole::regular);
+};
+
 double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
 
 double mismatch(const std::vector<double>& m, const std::vector<double>& target) {
@@ -114,11 +122,8 @@ TEST(MassExchange, DrivesARandomMismatchDown) {
 }
 
 TEST(MassExchange, AnAddedPointTakesItsShareAndAFlaggedPointGivesAllOfItsMass) {
-    const Block b;
-    const MassExchange<2> exchange(b.positions, b.h, b.pairs, 2.0);
-    std::vector<double> m = b.targets();
-    std::vector<double> target = b.targets();
-    std::vector<MassRole> role(b.size(), MassRole::regular);
+    Consistent c;
+    auto& [b, exchange, m, target, role] = c;
     const std::size_t added = b.nearest(Vec<2>(0.3, 0.3)), flagged = b.nearest(Vec<2>(0.7, 0.7));
     m[added] = 0;
     role[added] = MassRole::added;
@@ -132,11 +137,8 @@ TEST(MassExchange, AnAddedPointTakesItsShareAndAFlaggedPointGivesAllOfItsMass) {
 }
 
 TEST(MassExchange, TwoFlaggedPointsDoNotTradeAndFrozenPointsKeepTheirMass) {
-    const Block b;
-    const MassExchange<2> exchange(b.positions, b.h, b.pairs, 2.0);
-    std::vector<double> m = b.targets();
-    std::vector<double> target = b.targets();
-    std::vector<MassRole> role(b.size(), MassRole::regular);
+    Consistent c;
+    auto& [b, exchange, m, target, role] = c;
     // A flagged point whose only pairs are flagged or frozen keeps its mass (unmatched); the frozen one
     // neither gives nor takes.
     const std::size_t centre = b.nearest(Vec<2>(0.5, 0.5)), frozen = b.nearest(Vec<2>(0.2, 0.8));
