@@ -86,6 +86,10 @@ echo 'velocity { solver bicgstab; preconditioner jacobi; tolerance 1e-15; maxIte
 expectFailure divergingLater "viscous predictor solve did not converge" "last good state"
 check "divergingLater wrote the last good state" test -s "$work/divergingLater/0/uniform/time"
 
+newCase correctionWithoutMasses
+echo 'volumeCorrection { enabled yes; }' >> "$work/correctionWithoutMasses/system/gfdmSolution"
+expectFailure correctionWithoutMasses "gfdmSolution:" "representativeMass { enabled yes; }"
+
 newCase badMovement
 sed -i 's/^movement .*/movement thirdOrder;/' "$work/badMovement/system/gfdmSolution"
 expectFailure badMovement "gfdmSolution:" "movement" "secondOrder"

@@ -144,6 +144,46 @@ TEST(FunctionObjects, BalancesVolumeAndMassOfTheFluidPoints) {
         EXPECT_NEAR(row[k], expected[k], 1e-8 * std::abs(expected[k])) << "column " << k; // %.9g
 }
 
+TEST(FunctionObjects, ConservationSumsTheRepresentativeMassesWhenTheCaseCarriesThem) {
+    CaseDir dir;
+    const Rectangle r;
+    std::vector<double> mass(r.cloud.size(), 0.05); // 204 points in the fluid, the dry walls' 0.05 left out
+    FlowFields<2> f = r.fields(0.05);
+    f.mass = &mass;
+    FunctionObjects<2> functions(Case(dir.path()), nullptr, 0, 0.021);
+    functions.execute(f);
+    EXPECT_NEAR(functions.conservation().mass(), 204 * 0.05, 1e-12);
+    EXPECT_NEAR(functions.conservation().massError(), std::abs(21 - 10.2) / 21, 1e-12);
+    const std::vector<std::string> text = lines(datFile(dir, "conservation", "0"));
+    ASSERT_GE(text.size(), 2u);
+    EXPECT_EQ(text[1], "# mass = sum of the representative masses; massExpected = rho*volumeExpected");
+}
+
+TEST(FunctionObjects, EnergyOfTheFluidPointsWithoutTheWalls) {
+    CaseDir dir;
+    const Rectangle r;
+    FlowFields<2> f = r.fields(0.05);
+    f.g = Vec<2>(0, -9.81);
+    const Dictionary d = functionsDict("f { energy { type energy; } }");
+    FunctionObjects<2> functions(Case(dir.path()), &d.subDict("f"), 0, 0.02);
+    functions.execute(f);
+    // 200 interior and surface points of volume 1e-4 (m = 0.1 kg), v = (x + y, 2x - y); walls excluded.
+    double kinetic = 0, potential = 0;
+    for (int j = 0; j < 10; ++j)
+        for (int i = 0; i < 20; ++i) {
+            const double x = 0.005 + 0.01 * i, y = 0.005 + 0.01 * j;
+            kinetic += 0.5 * 0.1 * ((x + y) * (x + y) + (2 * x - y) * (2 * x - y));
+            potential += 0.1 * 9.81 * y;
+        }
+    const auto* energy = dynamic_cast<const Energy<2>*>(functions.find("energy"));
+    ASSERT_NE(energy, nullptr);
+    EXPECT_NEAR(energy->kinetic(), kinetic, 1e-12 * kinetic);
+    EXPECT_NEAR(energy->potential(), potential, 1e-12 * potential);
+    const std::vector<double> row = numbers(lines(datFile(dir, "energy", "0")).back());
+    ASSERT_EQ(row.size(), 3u);
+    EXPECT_NEAR(row[1], kinetic, 1e-8 * kinetic);
+}
+
 TEST(FunctionObjects, WritesOneFlushedRowPerExecute) {
     CaseDir dir;
     const Rectangle r;
