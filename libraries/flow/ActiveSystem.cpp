@@ -210,10 +210,11 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
 
 // A hierarchy re-used from earlier steps (reuseSetup > 1) can fail when the free surface or the wetted
 // walls changed a lot: then solve once more with a fresh one (matrix_ still holds this system).
-// The last resort on one rank: a sparse LU of the same system. In the dam break a wall point at a corner of
-// the water can get an embedded Neumann row with a non-negative diagonal; GMRES and BiCGSTAB then both
-// diverged (t = 0.08 s, seed 3), the LU solves it to round-off. (Replacing such rows by the plain Neumann
-// condition instead broke the still-water corner: StillWater.RaisedSurfacePointIsPulledBack.)
+// The last resort on one rank: a sparse LU of the same system. A wall point at a corner of the water can
+// get an embedded Neumann row with a non-negative diagonal, and GMRES and BiCGSTAB both diverged on such
+// systems in the dam break; about one pressure solve in a 3 s run needs the LU (damBreakStudy logs count
+// them), which then solves it to the tolerance. (Replacing such rows by the plain Neumann condition
+// instead broke the still-water corner: StillWater.RaisedSurfacePointIsPulledBack.)
 template <int D>
 SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x) {
     const std::vector<double> start = x;

@@ -190,7 +190,10 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
                     rows_.coefficients[static_cast<std::size_t>(k)].data() + rows_.offsets[i];
             // A support of barely the basis size makes the fit an interpolation whose Laplacian row can be
             // nearly singular (an interior point with 6 neighbours in 2D made a dam-break projection matrix
-            // singular to 1e-14): such points take the widened support of pass 2.
+            // singular to 1e-14): such points take the widened support of pass 2. There a support of exactly
+            // the basis size takes the linear fallback (a drop of four points stuck at a wall, each with 6
+            // widened neighbours, made another one exactly singular); asking minimumSupport there too
+            // turned 20 points of the dam break's thin front linear and spoiled the column height.
             if (columns(i).size() < minimumSupport<D>) {
                 localFailed.push_back(static_cast<std::uint32_t>(i));
                 continue;
@@ -235,7 +238,7 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
             const Vec<D>* normal = s < 0 ? nullptr : &boundaryNormals_[static_cast<std::size_t>(s)];
             double* cN = s < 0 ? nullptr : &neumannCoefficient_[static_cast<std::size_t>(s)];
             bool usedQr = false;
-            if (pointStencils<D, Q>(quadraticFit, x, row, x[i], hw, normal, out, cN, &usedQr)) {
+            if (row.size() > static_cast<std::size_t>(Q) && pointStencils<D, Q>(quadraticFit, x, row, x[i], hw, normal, out, cN, &usedQr)) {
                 status_[i] = StencilStatus::widened;
             } else if (pointStencils<D, D + 1>(linearFit, x, row, x[i], hw, normal, out, cN, &usedQr)) {
                 status_[i] = StencilStatus::linear;
