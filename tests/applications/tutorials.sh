@@ -41,7 +41,7 @@ if [ "$case" = damBreak ]; then
     # the volume restored and the representative mass exact. Bounds: the worst of the five seeds with this
     # movement rule (secondOrder) in tests/benchmark/damBreakStudy at this resolution, with a margin, since
     # the run is chaotic and another CPU (libm, BLAS kernels) may give another trajectory: front 0.045,
-    # column 0.040, kinetic energy 0.038 (the others <= 0.012), volume error at 3 s 0.013.
+    # column 0.047, kinetic energy 0.030, volume error at 3 s 0.0067.
     checks=$((checks + 5))
     front=$(awk '/frontMaxDeviation/ { print $2; exit }' Allrun.out)
     column=$(awk '/columnMaxDeviation/ { print $2; exit }' Allrun.out)
