@@ -68,6 +68,29 @@ TEST(StillWater, MovingPointsStayAtRestAndKeepSurfaceAndVolume) {
     EXPECT_LE(std::abs(run.solver().complex().volume() / v0 - 1), 1e-3);
 }
 
+// A restart reads the representative masses back instead of setting m̂ = ρV again: masses changed in the
+// written state (all by +1 %) must be what the restarted run carries, to round-off.
+TEST(Restart, ReadsTheRepresentativeMassesBack) {
+    TestCase c(stillWaterCloud(0.04), control(0.03, 0.03),
+               solution("secondOrder") + "representativeMass { enabled yes; } volumeCorrection { enabled yes; }");
+    {
+        SolverRun<2> run(c);
+        run.toEnd();
+    }
+    const auto file = c.path() / "0.03" / "cloud.vtp";
+    Cloud<2> cloud = readCloud<2>(file);
+    double total = 0;
+    for (double& m : cloud.scalarField("mass")) total += (m *= 1.01);
+    writeCloud(cloud, file, 0.03);
+    c.setControl(control(0.06, 0.03));
+    SolverRun<2> run(c);
+    run.toEnd();
+    double after = 0;
+    for (double m : run.solver().cloud().scalarField("mass")) after += m;
+    EXPECT_NEAR(after / total, 1.0, 1e-12);
+    EXPECT_NEAR(run.functions().conservation().mass() / total, 1.0, 1e-12);
+}
+
 TEST(Restart, FromTheLatestTimeGivesTheUninterruptedResult) {
     const std::string cloudDict = stillWaterCloud(0.04);
     TestCase whole(cloudDict, control(0.06, 0.03), solution("secondOrder"));
