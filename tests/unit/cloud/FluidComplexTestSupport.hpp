@@ -92,6 +92,15 @@ template <int D> void jitter(Cloud<D>& c, PointKind kind, double amplitude, std:
     }
 }
 
+/// The disk of ballCloud<2>(dx) with interior and free-surface points jittered by `amplitude` (the two
+/// kinds with their own random streams, as validation-data.md §H.3's jittered-disk checks).
+inline Cloud<2> jitteredDisk(double dx, double amplitude) {
+    Cloud<2> c = ballCloud<2>(dx);
+    jitter(c, PointKind::interior, amplitude);
+    jitter(c, PointKind::freeSurface, amplitude, 5);
+    return c;
+}
+
 /// Angle between two vectors in degrees.
 template <int D> double angleDegrees(const Vec<D>& a, const Vec<D>& b) {
     return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / std::numbers::pi;

@@ -124,9 +124,7 @@ TEST(FluidComplex, KeepsFindingTheSurfaceOfAJitteredDisk) {
     // validation-data.md §H.3: 0.1 dx jitter, mean normal error 1.9 deg, max 6.0 deg; 0.2 dx jitter of
     // every point: 94-98 % detected, no false interior detections.
     const double dx = 0.025;
-    Cloud<2> c = ballCloud<2>(dx);
-    jitter(c, PointKind::interior, 0.1 * dx);
-    jitter(c, PointKind::freeSurface, 0.1 * dx, 5);
+    Cloud<2> c = jitteredDisk(dx, 0.1 * dx);
     FluidComplex<2> complex;
     complex.build(c, 0.75);
     const auto [mean, worst] = normalErrors(c, complex, [](const Vec<2>& x) { return x; });

@@ -83,9 +83,7 @@ TEST(DelaunayDualVolume, SumsToTheBallVolumeWithinMeasuredError) {
 
 TEST(DelaunayDualVolume, StaysCloseToTheDiskAreaOnAJitteredCloud) {
     const double dx = 0.025;
-    Cloud<2> c = ballCloud<2>(dx);
-    jitter(c, PointKind::interior, 0.2 * dx);
-    jitter(c, PointKind::freeSurface, 0.2 * dx, 5);
+    Cloud<2> c = jitteredDisk(dx, 0.2 * dx);
     FluidComplex<2> complex;
     complex.build(c, 0.75);
     const std::vector<double> v = volumesOf(c, complex);
