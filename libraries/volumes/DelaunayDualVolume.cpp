@@ -11,12 +11,7 @@ void DelaunayDualVolume<D>::compute(const Cloud<D>& cloud, const FluidComplex<D>
     const auto& fans = complex.fans();
     constexpr double share = 1.0 / (D + 1);
     for (std::size_t i = 0; i < cloud.size(); ++i) {
-        if (offsets[i + 1] == offsets[i]) {
-            // In no simplex: an isolated fluid point keeps its last well-defined volume (§6.5), a dry
-            // wall point has none.
-            if (!complex.isFluid(i)) volumes[i] = 0;
-            continue;
-        }
+        if (this->inNoSimplex(complex, i, volumes)) continue;
         double v = 0;
         for (std::size_t k = offsets[i]; k < offsets[i + 1]; ++k)
             v += simplices[fans[k]].size;

@@ -1,9 +1,12 @@
 // VolumeDefinition: the local volumes V_i of the points (METHOD.md §9), selected at run time from
-// the `volume` family, so other definitions (the clipped local Voronoi cell of §9.3, ...) can be
-// added beside the Delaunay-dual one without touching their callers.
+// the `volume` family: delaunayDual (the default, §9.2), localVoronoi (the clipped local Voronoi cell
+// of §9.3), globalVoronoi (one tessellation cut to the complex), sphere (a ball of the local
+// spacing) and massOverDensity (m̂_i / ρ). Each has its own header with its keys and notes.
 //
 // Usage (the `volume` sub-dictionary; -printDict volume lists the types and their keys):
 //     volume { type delaunayDual; }
+//     volume { type sphere; diameterFrom spacing; spacingRatio 0.37; }
+//     volume { type massOverDensity; rho 1000; }
 //
 //     std::unique_ptr<VolumeDefinition<2>> def = makeVolumeDefinition<2>(dict.subDict("volume"));
 //     FluidComplex<2> complex;  complex.build(cloud, 0.75);
@@ -40,6 +43,15 @@ public:
 protected:
     /// The checks every definition makes first (sizes of cloud, complex and volumes agree).
     static void checkSizes(const Cloud<D>& cloud, const FluidComplex<D>& complex, const std::vector<double>& volumes);
+
+    /// The rule every definition shares for a point in no simplex of the complex: an isolated fluid
+    /// point keeps its last well-defined volume (§6.5), a dry (inactive) wall point has none (0).
+    /// True when point i is such a point (its volume is then set); false when it is in the complex.
+    static bool inNoSimplex(const FluidComplex<D>& complex, std::size_t i, std::vector<double>& volumes) {
+        if (complex.fanOffsets()[i + 1] > complex.fanOffsets()[i]) return false;
+        if (!complex.isFluid(i)) volumes[i] = 0;
+        return true;
+    }
 };
 
 /// The `volume` family: every volume definition with its declared keys and factory.
