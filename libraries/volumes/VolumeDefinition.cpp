@@ -2,6 +2,10 @@
 #include "volumes/VolumeDefinition.hpp"
 
 #include "volumes/DelaunayDualVolume.hpp"
+#include "volumes/GlobalVoronoiVolume.hpp"
+#include "volumes/LocalVoronoiVolume.hpp"
+#include "volumes/MassOverDensityVolume.hpp"
+#include "volumes/SphereVolume.hpp"
 
 #include <string>
 
@@ -26,6 +30,40 @@ template <int D> const Selector<VolumeDefinition<D>>& volumeSelector() {
         t.add(DelaunayDualVolume<D>::typeName, dual,
               [](const Dictionary&, const CheckContext&) -> std::unique_ptr<VolumeDefinition<D>> {
                   return std::make_unique<DelaunayDualVolume<D>>();
+              });
+        Keys local(LocalVoronoiVolume<D>::typeName,
+                   "Voronoi cell of each point among its support, closed by tangent planes at the boundary "
+                   "(the seed's literal definition, METHOD §9.3)");
+        t.add(LocalVoronoiVolume<D>::typeName, local,
+              [](const Dictionary&, const CheckContext&) -> std::unique_ptr<VolumeDefinition<D>> {
+                  return std::make_unique<LocalVoronoiVolume<D>>();
+              });
+        Keys global(GlobalVoronoiVolume<D>::typeName,
+                    "cell of each point in one Voronoi tessellation of all points, cut to the admissible complex");
+        t.add(GlobalVoronoiVolume<D>::typeName, global,
+              [](const Dictionary&, const CheckContext&) -> std::unique_ptr<VolumeDefinition<D>> {
+                  return std::make_unique<GlobalVoronoiVolume<D>>();
+              });
+        Keys sphere(SphereVolume<D>::typeName, "disk / ball whose diameter is the local spacing (no fluid shape)");
+        sphere.word("diameterFrom", "the diameter: spacing (spacingRatio h) or h")
+            .defaultValue("spacing")
+            .oneOf({"spacing", "h"});
+        sphere.scalar("spacingRatio", "point spacing / h (diameterFrom spacing)")
+            .defaultValue("0.37")
+            .min(0, false)
+            .max(1);
+        t.add(SphereVolume<D>::typeName, sphere,
+              [](const Dictionary& d, const CheckContext&) -> std::unique_ptr<VolumeDefinition<D>> {
+                  const auto from = d.get<std::string>("diameterFrom") == "h" ? SphereVolume<D>::Diameter::h
+                                                                              : SphereVolume<D>::Diameter::spacing;
+                  return std::make_unique<SphereVolume<D>>(from, d.get<double>("spacingRatio"));
+              });
+        Keys overDensity(MassOverDensityVolume<D>::typeName,
+                         "representative mass / density, V_i = m_i / rho (needs the cloud's `mass` field)");
+        overDensity.scalar("rho", "density [kg/m^3], as in constant/transportProperties").required().positive();
+        t.add(MassOverDensityVolume<D>::typeName, overDensity,
+              [](const Dictionary& d, const CheckContext&) -> std::unique_ptr<VolumeDefinition<D>> {
+                  return std::make_unique<MassOverDensityVolume<D>>(d.get<double>("rho"));
               });
         return t;
     }();
