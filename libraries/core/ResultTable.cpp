@@ -53,9 +53,11 @@ std::size_t ResultTable::columnNumber(const std::string& name) const {
 
 std::string ResultTable::dat() const {
     std::string out = "#";
-    for (const std::string& c : columns_) out += " " + c;
+    for (const std::string& c : columns_)
+        out += " " + c;
     out += "\n";
-    for (const std::string& c : comments_) out += "# " + c + "\n";
+    for (const std::string& c : comments_)
+        out += "# " + c + "\n";
     for (const auto& row : rows_) {
         for (std::size_t j = 0; j < row.size(); ++j) {
             if (j) out += ' ';
@@ -74,7 +76,8 @@ void ResultTable::write(const std::filesystem::path& file) const {
 std::string ResultTable::text() const {
     std::vector<std::size_t> width(columns_.size());
     std::vector<std::vector<std::string>> cells;
-    for (std::size_t j = 0; j < columns_.size(); ++j) width[j] = columns_[j].size();
+    for (std::size_t j = 0; j < columns_.size(); ++j)
+        width[j] = columns_[j].size();
     for (const auto& row : rows_) {
         cells.emplace_back();
         for (std::size_t j = 0; j < row.size(); ++j) {
@@ -98,7 +101,8 @@ std::string ResultTable::text() const {
 
 std::string gnuplotQuoted(const std::string& text) {
     std::string out = "'";
-    for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+    for (char c : text)
+        out += c == '\'' ? std::string("''") : std::string(1, c);
     return out + "'";
 }
 

@@ -18,7 +18,8 @@ const SourceLocation commandLine{"command line", 0};
 
 std::string names(const std::vector<TimeDirectory>& times) {
     std::vector<std::string> words;
-    for (const TimeDirectory& t : times) words.push_back(t.name);
+    for (const TimeDirectory& t : times)
+        words.push_back(t.name);
     return joinWords(words);
 }
 
@@ -83,14 +84,16 @@ TimeSelection selectTimes(const Case& theCase, const Arguments& args, const std:
                 return d.name == item || sameTime(d.time, *t);
             });
             if (it == s.all.end())
-                throw InputError(commandLine, "-time", valid, "'" + item + "' (no " + item + "/" + file + " in '" +
-                                                                  theCase.root().string() + "')");
+                throw InputError(commandLine, "-time", valid,
+                                 "'" + item + "' (no " + item + "/" + file + " in '" + theCase.root().string() + "')");
             chosen[static_cast<std::size_t>(it - s.all.begin())] = 1;
             continue;
         }
         const std::string lowText = item.substr(0, colon), highText = item.substr(colon + 1);
-        const auto low = lowText.empty() ? std::optional<double>(-std::numeric_limits<double>::infinity()) : number(lowText);
-        const auto high = highText.empty() ? std::optional<double>(std::numeric_limits<double>::infinity()) : number(highText);
+        const auto low =
+            lowText.empty() ? std::optional<double>(-std::numeric_limits<double>::infinity()) : number(lowText);
+        const auto high =
+            highText.empty() ? std::optional<double>(std::numeric_limits<double>::infinity()) : number(highText);
         if (!low || !high || *high < *low)
             throw InputError(commandLine, "-time", "a range A:B of two times with A <= B", "'" + item + "'");
         bool any = false;

@@ -31,7 +31,8 @@ TEST(ResultTable, WriteIsAtomicAndLeavesNoTemporaryFile) {
     text << in.rdbuf();
     EXPECT_EQ(text.str(), "# time x\n1 2\n");
     std::size_t files = 0;
-    for (const auto& e : std::filesystem::directory_iterator(file.parent_path())) files += e.is_regular_file();
+    for (const auto& e : std::filesystem::directory_iterator(file.parent_path()))
+        files += e.is_regular_file();
     EXPECT_EQ(files, 1u);
 }
 

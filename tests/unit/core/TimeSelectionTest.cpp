@@ -14,7 +14,8 @@ namespace {
 struct TimeCase {
     TempDir dir;
     TimeCase() {
-        for (const char* t : {"0", "0.5", "1", "1.5"}) dir.write(std::string(t) + "/cloud.vtp", "x");
+        for (const char* t : {"0", "0.5", "1", "1.5"})
+            dir.write(std::string(t) + "/cloud.vtp", "x");
         std::filesystem::create_directories(dir.path() / "2");
         std::filesystem::create_directories(dir.path() / "system");
     }
@@ -22,7 +23,8 @@ struct TimeCase {
         Arguments args("test", "test");
         addTimeOptions(args);
         std::vector<const char*> argv = {"test"};
-        for (const std::string& o : options) argv.push_back(o.c_str());
+        for (const std::string& o : options)
+            argv.push_back(o.c_str());
         args.parse(static_cast<int>(argv.size()), argv.data());
         return selectTimes(Case(dir.path()), args, "cloud.vtp");
     }
@@ -30,7 +32,8 @@ struct TimeCase {
 
 std::string names(const TimeSelection& s) {
     std::string out;
-    for (const TimeDirectory& t : s.times) out += (out.empty() ? "" : " ") + t.name;
+    for (const TimeDirectory& t : s.times)
+        out += (out.empty() ? "" : " ") + t.name;
     return out;
 }
 
