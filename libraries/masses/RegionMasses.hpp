@@ -48,15 +48,15 @@ namespace conflux {
 template <int D> struct MassRegion {
     std::string name;
     std::shared_ptr<const Shape<D>> shape;
-    std::string type;      ///< the shape's type name as written ("box"), for reports
-    SourceLocation where;  ///< the region's entry, for reports
+    std::string type;     ///< the shape's type name as written ("box"), for reports
+    SourceLocation where; ///< the region's entry, for reports
 };
 
 struct RegionMassTally {
-    double total = 0;                ///< Σ m̂ [kg]
-    std::size_t points = 0;          ///< points summed
-    std::vector<double> mass;        ///< per region, in the order of regions()
-    std::vector<std::size_t> count;  ///< points per region
+    double total = 0;               ///< Σ m̂ [kg]
+    std::size_t points = 0;         ///< points summed
+    std::vector<double> mass;       ///< per region, in the order of regions()
+    std::vector<std::size_t> count; ///< points per region
 };
 
 template <int D> class RegionMasses {

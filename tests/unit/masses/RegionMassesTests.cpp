@@ -90,11 +90,12 @@ TEST(RegionMasses, TotalsAndRegionMassesMatchABruteForceSum) {
 
 TEST(RegionMasses, RegionsAreClosedSoBoundaryPointsCount) {
     Cloud<2> cloud;
-    cloud.add(Vec<2>(0, 0.5), PointKind::wall, Vec<2>(-1, 0), 0.1);      // on the left edge
-    cloud.add(Vec<2>(1, 1), PointKind::wall, Vec<2>(1, 1), 0.1);         // a corner
+    cloud.add(Vec<2>(0, 0.5), PointKind::wall, Vec<2>(-1, 0), 0.1);             // on the left edge
+    cloud.add(Vec<2>(1, 1), PointKind::wall, Vec<2>(1, 1), 0.1);                // a corner
     cloud.add(Vec<2>(1 + 1e-6, 0.5), PointKind::interior, Vec<2>::Zero(), 0.1); // 1e-5 h outside
     cloud.scalarField("mass") = {1, 2, 4};
-    const RegionMasses<2> regions = regionsOf({{"tank", std::make_shared<Box<2>>(Vec<2>(0, 0), Vec<2>(1, 1)), "box", {}}});
+    const RegionMasses<2> regions =
+        regionsOf({{"tank", std::make_shared<Box<2>>(Vec<2>(0, 0), Vec<2>(1, 1)), "box", {}}});
     const RegionMassTally t = regions.measure(cloud, cloud.scalarField("mass"));
     EXPECT_DOUBLE_EQ(t.mass[0], 3);
     EXPECT_EQ(t.count[0], 2u);
@@ -106,10 +107,12 @@ TEST(RegionMasses, AMaskLeavesPointsOut) {
     const auto& m = cloud.scalarField("mass");
     std::vector<char> counted(cloud.size(), 1);
     counted[0] = counted[10] = 0;
-    const RegionMasses<2> regions = regionsOf({{"all", std::make_shared<Box<2>>(Vec<2>(-1, -1), Vec<2>(1, 1)), "box", {}}});
+    const RegionMasses<2> regions =
+        regionsOf({{"all", std::make_shared<Box<2>>(Vec<2>(-1, -1), Vec<2>(1, 1)), "box", {}}});
     const RegionMassTally t = regions.measure(cloud, m, &counted);
     double expected = 0;
-    for (std::size_t i = 0; i < cloud.size(); ++i) expected += counted[i] ? m[i] : 0.0;
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+        expected += counted[i] ? m[i] : 0.0;
     EXPECT_NEAR(t.total, expected, 1e-14);
     EXPECT_NEAR(t.mass[0], expected, 1e-14);
     EXPECT_EQ(t.points, cloud.size() - 2);
@@ -121,9 +124,9 @@ TEST(RegionMasses, ThreeDimensionalCylinderAndSphere) {
     cloud.add(Vec<3>(0.3, 0, 0.5), PointKind::interior, Vec<3>::Zero(), 0.1); // outside the radius
     cloud.add(Vec<3>(2, 2, 2), PointKind::interior, Vec<3>::Zero(), 0.1);     // in the sphere
     cloud.scalarField("mass") = {1, 10, 100};
-    const auto regions = RegionMasses<3>::read(Dictionary::readString(
-        "regions { pipe { type cylinder; point1 (0 0 0); point2 (0 0 1); radius 0.2; }"
-        " ball { type sphere; centre (2 2 2); radius 0.1; } }"));
+    const auto regions = RegionMasses<3>::read(
+        Dictionary::readString("regions { pipe { type cylinder; point1 (0 0 0); point2 (0 0 1); radius 0.2; }"
+                               " ball { type sphere; centre (2 2 2); radius 0.1; } }"));
     const RegionMassTally t = regions.measure(cloud, cloud.scalarField("mass"));
     EXPECT_DOUBLE_EQ(t.mass[0], 1);
     EXPECT_DOUBLE_EQ(t.mass[1], 100);
@@ -156,12 +159,14 @@ TEST(RegionMasses, BadEntriesAreInputErrors) {
               }).find("system/massRegions:3"),
               std::string::npos);
     // No `regions`.
-    EXPECT_NE(messageOf<InputError>([] { RegionMasses<2>::read(Dictionary::readString("", "system/massRegions")); })
-                  .find("regions"),
+    EXPECT_NE(messageOf<InputError>([] {
+                  RegionMasses<2>::read(Dictionary::readString("", "system/massRegions"));
+              }).find("regions"),
               std::string::npos);
     // A misspelt key, a 3D vector in 2D, a 3D-only shape in 2D.
     EXPECT_NE(messageOf<InputError>([] {
-                  RegionMasses<2>::read(Dictionary::readString("regions { a { type sphere; centre (0 0); radus 1; } }"));
+                  RegionMasses<2>::read(
+                      Dictionary::readString("regions { a { type sphere; centre (0 0); radus 1; } }"));
               }).find("radius"),
               std::string::npos);
     EXPECT_NE(messageOf<InputError>([] {
@@ -169,8 +174,8 @@ TEST(RegionMasses, BadEntriesAreInputErrors) {
               }).find("min"),
               std::string::npos);
     EXPECT_NE(messageOf<InputError>([] {
-                  RegionMasses<2>::read(Dictionary::readString(
-                      "regions { a { type cylinder; point1 (0 0); point2 (0 1); radius 1; } }"));
+                  RegionMasses<2>::read(
+                      Dictionary::readString("regions { a { type cylinder; point1 (0 0); point2 (0 1); radius 1; } }"));
               }).find("cylinder"),
               std::string::npos);
 }
@@ -201,8 +206,9 @@ TEST(RegionMasses, KeysServeAsAFunctionObjectTypeAndFromRegionsReadsItsRegions) 
     // How an in-run function object reuses the class: its type declares keys(), its factory calls fromRegions.
     TypeTable table("functionObject", "test");
     table.addType("regionMass", RegionMasses<2>::keys());
-    const Dictionary checked = table.check(
-        Dictionary::readString("type regionMass; regions { tank { type box; min (0 0); max (1 1); } }"), {.dimension = 2});
+    const Dictionary checked =
+        table.check(Dictionary::readString("type regionMass; regions { tank { type box; min (0 0); max (1 1); } }"),
+                    {.dimension = 2});
     const auto regions = RegionMasses<2>::fromRegions(checked.subDict("regions"));
     ASSERT_EQ(regions.regions().size(), 1u);
     EXPECT_EQ(regions.regions()[0].name, "tank");
