@@ -1,0 +1,45 @@
+// ExpectedVolume: the volume the fluid should have at a time, found the way the run's `conservation`
+// monitor finds it (flow/FunctionObjects.hpp), so volumeCheck's ε_V of delaunayDual is the monitor's
+// volumeError:
+//   1. `volumeExpected` of the first function object of type conservation in system/controlDict
+//      `functions` (checked with the solver's own keys): a constant;
+//   2. else volumeExpected of <t>/uniform/time, which the solver writes at every write time: the fluid
+//      volume at the start of the run, carried over restarts (the monitor's initialVolume);
+//   3. else (a time the solver did not write, e.g. the cloud of pointCloudGenerate) what the solver
+//      would take as the initial volume: the Delaunay complex's volume at the case's first time.
+#pragma once
+
+#include "core/Case.hpp"
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace conflux {
+
+template <int D> class ExpectedVolume {
+public:
+    /// firstTime: the case's first time holding cloud.vtp; alphaFS: the case's freeSurface alpha.
+    ExpectedVolume(const Case& theCase, TimeDirectory firstTime, double alphaFS);
+
+    /// The expected volume at time t [m³]; InputError for an unreadable uniform/time.
+    double at(const TimeDirectory& t);
+
+    /// One line per source used so far: "<source>: times 0 0.5 1".
+    std::vector<std::string> sources() const;
+
+private:
+    const Case& case_;
+    TimeDirectory firstTime_;
+    double alphaFS_;
+    std::optional<double> constant_;
+    std::string constantSource_;
+    std::optional<double> initial_; // rule 3, computed once
+    std::map<std::string, std::vector<std::string>> used_;
+};
+
+extern template class ExpectedVolume<2>;
+extern template class ExpectedVolume<3>;
+
+} // namespace conflux
