@@ -1,0 +1,1 @@
+conflux_executable(massReport SOURCES main.cpp LIBS masses)

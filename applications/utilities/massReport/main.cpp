@@ -1,0 +1,199 @@
+// massReport: how much representative mass is where, and does the mass budget close.
+//
+//     massReport -case damBreak                                 # system/massRegions if present, every time
+//     massReport -case damBreak -regions system/massRegions -latestTime -tolerance 1e-12 -plot
+//     massReport -printDict massRegions                         # the annotated region dictionary
+//
+// For each selected time with a `mass` field: Σ m̂ over the cloud, the mass inside each named region
+// (masses/RegionMasses.hpp), and the ledger M(t) = M(0) + inflow - outflow with its closure error
+// |M - ledger| / ledger. M(0) is Σ m̂ at the case's first time whose cloud has a `mass` field (the cloud of
+// pointCloudGenerate has none: the solver sets m̂ = ρV at the start and conserves it). Inflow and outflow
+// are zero: Conflux has no inflow or outflow boundaries yet. Writes postProcessing/massReport/mass.dat (and
+// mass.png with -plot). Exit code 2 when the closure error exceeds -tolerance at a selected time, 1 for
+// bad input.
+#include "cloud/CloudIO.hpp"
+#include "core/Arguments.hpp"
+#include "core/Log.hpp"
+#include "core/ResultTable.hpp"
+#include "core/TimeSelection.hpp"
+#include "masses/RegionMasses.hpp"
+
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+using namespace conflux;
+
+namespace {
+
+const SourceLocation commandLine{"command line", 0};
+const char* const massField = "mass";
+
+std::string general(double x) {
+    std::ostringstream os;
+    os.precision(9);
+    os << x;
+    return os.str();
+}
+
+InputError noMass(const std::filesystem::path& file) {
+    return InputError(SourceLocation{file.string(), 0}, massField,
+                      "a point field 'mass' (the representative masses: representativeMass { enabled yes; } in "
+                      "system/gfdmSolution, then run meshfreeFoam)",
+                      "a cloud without it");
+}
+
+// -regions FILE (relative to the case, as the other case files), else system/massRegions when it exists.
+template <int D> RegionMasses<D> readRegions(const Case& theCase, const Arguments& a, std::string& source) {
+    if (a.has("regions")) {
+        std::filesystem::path file = a.value("regions");
+        if (file.is_relative()) file = theCase.root() / file;
+        if (!std::filesystem::exists(file))
+            throw InputError(commandLine, "-regions",
+                             "a region dictionary file (relative paths are relative to the case)",
+                             "'" + a.value("regions") + "': no file '" + file.string() + "'");
+        source = file.string();
+        return RegionMasses<D>::read(Dictionary::readFile(file));
+    }
+    const auto file = theCase.system("massRegions");
+    if (std::filesystem::exists(file)) {
+        source = file.string();
+        return RegionMasses<D>::read(Dictionary::readFile(file));
+    }
+    Log::info("massReport: no " + file.string() + " and no -regions: the total mass only");
+    source = "none";
+    return RegionMasses<D>(std::vector<MassRegion<D>>{});
+}
+
+std::string plotScript(const ResultTable& table, const std::vector<std::string>& regionColumns,
+                       const std::filesystem::path& dat, const std::filesystem::path& png) {
+    std::ostringstream gp;
+    const std::string data = gnuplotQuoted(dat.string());
+    gp << "# massReport -plot: gnuplot mass.gp -> mass.png\n"
+       << "set terminal pngcairo size 1200,500 noenhanced\nset output " << gnuplotQuoted(png.string()) << "\n"
+       << "set grid\nset xlabel 't [s]'\nset multiplot layout 1,2 title 'Representative mass (massReport)'\n"
+       << "set key top left\nset ylabel 'mass [kg]'\nplot " << data << " using 1:" << table.columnNumber("mass")
+       << " with linespoints lw 2 title 'total', " << data << " using 1:" << table.columnNumber("massLedger")
+       << " with lines lw 2 dt 2 title 'ledger M(0) + in - out'";
+    for (const std::string& c : regionColumns)
+        gp << ", \\\n     " << data << " using 1:" << table.columnNumber(c) << " with linespoints title "
+           << gnuplotQuoted(c);
+    gp << "\nset ylabel '|M - ledger| / ledger'\nset key top right\nplot " << data
+       << " using 1:" << table.columnNumber("closureError")
+       << " with linespoints lw 2 title 'closure error'\nunset multiplot\n";
+    return gp.str();
+}
+
+template <int D> int report(const Case& theCase, const TimeSelection& selection, const Arguments& a) {
+    std::optional<double> tolerance;
+    if (a.has("tolerance")) {
+        tolerance = a.scalar("tolerance");
+        if (*tolerance < 0)
+            throw InputError(commandLine, "-tolerance", "a relative mass error >= 0", a.value("tolerance"));
+    }
+    std::string regionSource;
+    const RegionMasses<D> regions = readRegions<D>(theCase, a, regionSource);
+
+    const auto fileOf = [&](const TimeDirectory& t) { return theCase.root() / t.name / "cloud.vtp"; };
+    // M(0): the first time of the case with masses (read again below if it is also selected; clouds are small
+    // next to the run that wrote them).
+    std::optional<MassLedger> ledger;
+    std::string startName;
+    for (const TimeDirectory& t : selection.all) {
+        const Cloud<D> cloud = readCloud<D>(fileOf(t));
+        if (!cloud.hasScalarField(massField)) continue;
+        ledger.emplace(regions.measure(cloud, cloud.scalarField(massField)).total);
+        startName = t.name;
+        break;
+    }
+    if (!ledger) throw noMass(fileOf(selection.all.back()));
+
+    std::vector<std::string> columns = {"time", "nPoints", "mass", "inflow", "outflow", "massLedger", "closureError"};
+    std::vector<std::string> regionColumns;
+    for (const MassRegion<D>& r : regions.regions()) {
+        regionColumns.push_back(r.name + "Mass");
+        columns.push_back(r.name + "Mass");
+        columns.push_back(r.name + "Points");
+    }
+    ResultTable table(columns);
+    std::vector<std::string> skipped, exceeded;
+    for (const TimeDirectory& t : selection.times) {
+        const Cloud<D> cloud = readCloud<D>(fileOf(t));
+        if (!cloud.hasScalarField(massField)) {
+            if (selection.explicitly) throw noMass(fileOf(t));
+            skipped.push_back(t.name);
+            continue;
+        }
+        const RegionMassTally tally = regions.measure(cloud, cloud.scalarField(massField));
+        const double error = ledger->closureError(tally.total);
+        std::vector<double> row = {t.time,
+                                   static_cast<double>(tally.points),
+                                   tally.total,
+                                   ledger->inflow(),
+                                   ledger->outflow(),
+                                   ledger->expected(),
+                                   error};
+        for (std::size_t k = 0; k < tally.mass.size(); ++k) {
+            row.push_back(tally.mass[k]);
+            row.push_back(static_cast<double>(tally.count[k]));
+        }
+        table.addRow(row);
+        if (tolerance && !(error <= *tolerance)) exceeded.push_back(t.name + " (" + general(error) + ")");
+    }
+    if (!skipped.empty())
+        Log::info("massReport: times without a 'mass' field skipped: " + joinWords(skipped) +
+                  " (the generated cloud has none; the solver initialises m = rho V at the start)");
+    if (table.rows().empty()) throw noMass(fileOf(selection.times.back()));
+
+    table.comment("massReport: mass = sum of the representative masses m over all points [kg" +
+                  std::string(D == 2 ? "/m (2D)" : "") + "]; <region>Mass, <region>Points: inside the region");
+    table.comment("inflow and outflow are zero: Conflux has no inflow or outflow boundaries yet, so the ledger is "
+                  "M(t) = M(0)");
+    table.comment("massLedger = M(0) + inflow - outflow, M(0) = mass at time " + startName +
+                  " (the first time with a mass field); closureError = |mass - massLedger| / massLedger");
+    std::string list;
+    for (const MassRegion<D>& r : regions.regions())
+        list += (list.empty() ? "" : ", ") + r.name + " (" + r.type + ", " + r.where.str() + ")";
+    table.comment("regions (closed: points on the boundary count) from " + regionSource +
+                  (list.empty() ? "" : ": " + list));
+
+    const auto dir = theCase.root() / "postProcessing" / "massReport";
+    table.write(dir / "mass.dat");
+    std::string log = table.text() + "\nWrote " + (dir / "mass.dat").string();
+    if (a.has("plot")) {
+        runGnuplot(dir / "mass.gp", plotScript(table, regionColumns, dir / "mass.dat", dir / "mass.png"));
+        log += " and " + (dir / "mass.png").string();
+    }
+    Log::info(log);
+    if (tolerance) {
+        if (!exceeded.empty()) {
+            Log::fatal("massReport: the mass closure error exceeds the tolerance " + a.value("tolerance") +
+                       " at time " + joinWords(exceeded, ", "));
+            return 2;
+        }
+        Log::info("massReport: the mass closure error is within the tolerance " + a.value("tolerance") +
+                  " at every reported time");
+    }
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    Arguments args("massReport", "Total representative mass, mass inside named regions and the mass ledger, per time "
+                                 "(postProcessing/massReport/mass.dat)");
+    addTimeOptions(args);
+    args.option("regions", "FILE",
+                "the region dictionary, relative to the case (default: system/massRegions if present)")
+        .option("tolerance", "TOL", "exit with code 2 when the ledger's closure error exceeds TOL at a selected time")
+        .flag("plot", "draw postProcessing/massReport/mass.png (gnuplot)")
+        .printable(RegionMasses<2>::keys())
+        .printable(shapeSelector<2>())
+        .printable(shapeSelector<3>());
+    return runMain(args, argc, argv, [](const Arguments& a) {
+        const Case theCase(a.casePath());
+        const TimeSelection selection = selectTimes(theCase, a, "cloud.vtp");
+        const int dimension = readCloudDimension(theCase.root() / selection.times.front().name / "cloud.vtp");
+        return dimension == 2 ? report<2>(theCase, selection, a) : report<3>(theCase, selection, a);
+    });
+}
