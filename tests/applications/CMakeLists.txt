@@ -6,3 +6,7 @@ foreach(tutorial damBreak droplet hydrostatic)
 endforeach()
 add_test(NAME meshfreeFoam.runRestartAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/meshfreeFoam.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME volumeCheck.optionsToleranceAndBadInput
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/volumeCheck.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME massReport.optionsToleranceAndBadInput
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/massReport.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)

@@ -1,0 +1,163 @@
+#!/usr/bin/env bash
+# massReport as a user runs it, on a tiny still-water run with representative masses (the hydrostatic
+# tutorial, coarse, two writes): every option, regions of every type, the exit code of -tolerance (0 within,
+# 2 beyond), and bad input (exit 1, one "--> FATAL ERROR:" line naming the file, the line, what was expected).
+# Usage: massReport.sh SOURCE_DIR BIN_DIR
+set -u
+src="$1"; bin="$2"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+passed=0
+
+check() { # check NAME CONDITION...
+    local name="$1"; shift
+    if "$@"; then passed=$((passed + 1)); else echo "FAILED: $name"; failures=$((failures + 1)); fi
+}
+run() { # run NAME ARGS...: massReport on $work/$case, output in $work/NAME.out, exit code in $rc
+    local name="$1"; shift
+    "$bin/massReport" -case "$work/$case" "$@" > "$work/$name.out" 2>&1
+    rc=$?
+}
+expectFailure() { # expectFailure NAME PATTERN... (after run): exit code 1 and every pattern in the output
+    local name="$1"; shift
+    check "$name exits 1 (got $rc)" test "$rc" -eq 1
+    check "$name prints FATAL ERROR" grep -q -- "--> FATAL ERROR" "$work/$name.out"
+    local p
+    for p in "$@"; do check "$name mentions '$p'" grep -q -- "$p" "$work/$name.out"; done
+}
+dat() { echo "$work/$case/postProcessing/massReport/mass.dat"; }
+rows() { grep -vc '^#' "$(dat)"; }
+column() { # column NAME TIME: the value of column NAME in the row of TIME
+    awk -v name="$1" -v t="$2" 'NR == 1 { for (i = 2; i <= NF; ++i) c[$i] = i - 1 } !/^#/ && $1 == t { print $c[name] }' "$(dat)"
+}
+close() { awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; exit !(d <= r * m) }'; }
+
+# newRun NAME ENDTIME RHO: the coarse still-water case with representative masses, run to ENDTIME.
+newRun() {
+    cp -r "$src/tutorials/hydrostatic" "$work/$1"
+    sed -i 's/h 0.02;/h 0.04;/' "$work/$1/system/pointCloudDict"
+    sed -i "s/^endTime .*/endTime $2;/; s/^writeInterval .*/writeInterval 0.01;/" "$work/$1/system/controlDict"
+    sed -i "s/^rho .*/rho $3;/" "$work/$1/constant/transportProperties"
+    printf 'representativeMass { enabled yes; }\n' >> "$work/$1/system/gfdmSolution"
+    "$bin/pointCloudGenerate" -case "$work/$1" -noReport > "$work/$1.generate" 2>&1 &&
+        "$bin/meshfreeFoam" -case "$work/$1" > "$work/$1.run" 2>&1
+}
+newRun masses 0.02 1000
+check "the fixture runs (pointCloudGenerate, meshfreeFoam with masses)" test $? -eq 0
+
+# Default: no system/massRegions, so the total only; time 0 (the generated cloud) has no masses.
+case=masses
+run total
+check "the total only exits 0 (got $rc)" test "$rc" -eq 0
+check "says there are no regions" grep -q "no .*massRegions and no -regions: the total mass only" "$work/total.out"
+check "skips time 0 and says why" grep -q "without a 'mass' field skipped: 0 " "$work/total.out"
+check "writes mass.dat with a named header" grep -q "^# time nPoints mass inflow outflow massLedger closureError$" "$(dat)"
+check "the header says inflow and outflow are zero" grep -q "^# inflow and outflow are zero" "$(dat)"
+check "one row per time with masses (0.01 0.02)" test "$(rows)" -eq 2
+check "no temporary file is left" test -z "$(find "$work/$case/postProcessing" -name '*.tmp.*')"
+check "M = rho V = 1000 x 0.5 x 0.3 kg/m" close "$(column mass 0.02)" 150 0.01
+check "the mass agrees with the conservation monitor" \
+    close "$(column mass 0.02)" "$(awk '!/^#/ && $1 == 0.02 { print $6 }' "$work/$case/postProcessing/conservation/0/conservation.dat")" 1e-9
+check "the ledger closes to round-off" awk -v e="$(column closureError 0.02)" 'BEGIN { exit !(e < 1e-12) }'
+check "inflow and outflow columns are zero" test "$(column inflow 0.02)" = 0 -a "$(column outflow 0.02)" = 0
+
+# system/massRegions: regions of every 2D type; left + right is the total; the tank box holds everything
+# (closed regions: the wall points on its boundary count).
+cat > "$work/$case/system/massRegions" <<'REGIONS'
+FoamFile { version 2.0; format ascii; class dictionary; object massRegions; }
+regions
+{
+    left    { type box; min (-1 -1); max (0.2513 1); }
+    right   { type halfSpace; point (0.2513 0); normal (-1 0); }
+    tank    { type box; min (0 0); max (0.5 0.4); }
+    centre  { type circle; centre (0.25 0.15); radius 0.1; }
+    wedge   { type polygon; points ((0 0) (0.5 0) (0 0.3)); }
+    ring    { type difference; shapes ( { type circle; centre (0.25 0.15); radius 0.1; }
+                                        { type circle; centre (0.25 0.15); radius 0.05; } ); }
+}
+REGIONS
+run regions
+check "regions exit 0 (got $rc)" test "$rc" -eq 0
+check "a column pair per region" grep -q "closureError leftMass leftPoints rightMass rightPoints tankMass tankPoints centreMass" "$(dat)"
+check "left + right = total" close "$(awk -v a="$(column leftMass 0.02)" -v b="$(column rightMass 0.02)" 'BEGIN { printf "%.12g", a + b }')" \
+    "$(column mass 0.02)" 1e-8  # three numbers of 9 digits each
+check "the tank region holds all the mass" close "$(column tankMass 0.02)" "$(column mass 0.02)" 1e-12
+check "the circle holds about pi 0.1^2 rho" close "$(column centreMass 0.02)" 31.4159 0.1
+check "the ring holds the circle minus the inner one" close "$(column ringMass 0.02)" 23.56 0.15
+check "the header lists the regions with their lines" grep -q "left (box, .*massRegions:4)" "$(dat)"
+
+mkdir -p "$work/$case/custom"
+printf 'regions { bottom { type box; min (0 0); max (0.5 0.1); } }\n' > "$work/$case/custom/regionsDict"
+run custom -regions custom/regionsDict -latestTime
+check "-regions FILE (relative to the case) exits 0 (got $rc)" test "$rc" -eq 0
+check "-regions FILE: its region, not system/massRegions" grep -q "closureError bottomMass bottomPoints$" "$(dat)"
+check "-latestTime: one row, t = 0.02" test "$(rows)" -eq 1 -a -n "$(column time 0.02)"
+run oneTime -time 0.01
+check "-time 0.01: one row, t = 0.01" test "$(rows)" -eq 1 -a -n "$(column time 0.01)"
+
+run within -tolerance 1e-9
+check "-tolerance 1e-9 within: exits 0 (got $rc)" test "$rc" -eq 0
+check "-tolerance within says so" grep -q "within the tolerance" "$work/within.out"
+
+# Beyond: the last time's cloud replaced by one of a run with 1 % more density (its masses are 1 % larger).
+newRun heavier 0.01 1010
+check "the heavier fixture runs" test $? -eq 0
+case=tampered
+cp -r "$work/masses" "$work/$case"
+cp "$work/heavier/0.01/cloud.vtp" "$work/$case/0.02/cloud.vtp"
+run beyond -tolerance 0.005
+check "-tolerance 0.005 beyond: exits 2 (got $rc)" test "$rc" -eq 2
+check "-tolerance beyond names the time" grep -q "exceeds the tolerance 0.005 at time 0.02" "$work/beyond.out"
+check "the closure error is 1 %" close "$(column closureError 0.02)" 0.01 0.01
+run beyondWide -tolerance 0.02
+check "-tolerance 0.02 passes it (exit 0, got $rc)" test "$rc" -eq 0
+
+case=masses
+run plot -plot
+check "-plot exits 0 (got $rc)" test "$rc" -eq 0
+check "-plot writes a PNG" bash -c "head -c 4 '$work/$case/postProcessing/massReport/mass.png' | grep -q PNG"
+
+"$bin/massReport" -help > "$work/help.out" 2>&1
+check "-help lists -regions, -tolerance, -plot, -time, -latestTime" \
+    bash -c "grep -q -- -regions '$work/help.out' && grep -q -- -tolerance '$work/help.out' && grep -q -- -plot '$work/help.out' && grep -q -- '-time LIST' '$work/help.out' && grep -q -- -latestTime '$work/help.out'"
+"$bin/massReport" -printDict massRegions > "$work/print.out" 2>&1
+check "-printDict massRegions documents regions" grep -q "regions" "$work/print.out"
+# The annotated example in etc/ is a valid region file.
+run etcExample -regions "$src/etc/massRegions"
+check "etc/massRegions reads (exit 0, got $rc)" test "$rc" -eq 0
+
+# Bad input.
+run missingTime -time 0.5
+expectFailure missingTime "command line" "-time" "0 0.01 0.02"
+run noMassAtTime -time 0
+expectFailure noMassAtTime "0/cloud.vtp" "'mass'" "representativeMass"
+run missingRegions -regions nowhere
+expectFailure missingRegions "-regions" "nowhere"
+run badTolerance -tolerance x
+expectFailure badTolerance "-tolerance" "a number"
+
+cp "$work/$case/system/massRegions" "$work/goodRegions"
+sed -i 's/type circle; centre (0.25 0.15); radius 0.1; }$/type blob; }/' "$work/$case/system/massRegions"
+run unknownType
+expectFailure unknownType "massRegions:7" "blob" "halfSpace"
+printf 'regions\n{\n    a   1;\n}\n' > "$work/$case/system/massRegions"
+run notADict
+expectFailure notADict "massRegions:3" "region sub-dictionary"
+printf 'regoins { }\n' > "$work/$case/system/massRegions"
+run misspelt
+expectFailure misspelt "massRegions:1" "regions"
+printf 'regions { a { type box; min (0 0 0); max (1 1 1); } }\n' > "$work/$case/system/massRegions"
+run wrongDimension
+expectFailure wrongDimension "massRegions:1" "min"
+cp "$work/goodRegions" "$work/$case/system/massRegions"
+
+# A case without masses at all (only the generated cloud).
+case=noMasses
+mkdir -p "$work/$case"
+cp -r "$work/masses/0" "$work/masses/system" "$work/masses/constant" "$work/$case/"
+run noMasses
+expectFailure noMasses "cloud.vtp" "'mass'" "representativeMass"
+
+echo "$passed passed, $failures failed"
+[ "$failures" -eq 0 ]
