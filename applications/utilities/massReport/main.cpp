@@ -70,15 +70,15 @@ std::string plotScript(const ResultTable& table, const std::vector<std::string>&
     std::ostringstream gp;
     const std::string data = gnuplotQuoted(dat.string());
     gp << "# massReport -plot: gnuplot mass.gp -> mass.png\n"
-       << "set terminal pngcairo size 1200,500 noenhanced\nset output " << gnuplotQuoted(png.string()) << "\n"
+       << "set terminal pngcairo size 1200,650 noenhanced\nset output " << gnuplotQuoted(png.string()) << "\n"
        << "set grid\nset xlabel 't [s]'\nset multiplot layout 1,2 title 'Representative mass (massReport)'\n"
-       << "set key top left\nset ylabel 'mass [kg]'\nplot " << data << " using 1:" << table.columnNumber("mass")
+       << "set key outside below\nset ylabel 'mass [kg]'\nplot " << data << " using 1:" << table.columnNumber("mass")
        << " with linespoints lw 2 title 'total', " << data << " using 1:" << table.columnNumber("massLedger")
        << " with lines lw 2 dt 2 title 'ledger M(0) + in - out'";
     for (const std::string& c : regionColumns)
         gp << ", \\\n     " << data << " using 1:" << table.columnNumber(c) << " with linespoints title "
            << gnuplotQuoted(c);
-    gp << "\nset ylabel '|M - ledger| / ledger'\nset key top right\nplot " << data
+    gp << "\nset ylabel '|M - ledger| / ledger'\nset key inside top left\nplot " << data
        << " using 1:" << table.columnNumber("closureError")
        << " with linespoints lw 2 title 'closure error'\nunset multiplot\n";
     return gp.str();
