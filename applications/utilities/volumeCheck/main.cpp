@@ -58,7 +58,14 @@ template <int D>
 std::unique_ptr<VolumeDefinition<D>> makeDefinition(const std::string& name, const FlowSettings<D>& settings) {
     if (settings.volume.has("type") && settings.volume.template get<std::string>("type") == name)
         return makeVolumeDefinition<D>(settings.volume);
-    return makeVolumeDefinition<D>(Dictionary::readString("type " + name + ";", "volume definition " + name));
+    // A definition that declares a density (m/rho) gets the case's, constant/transportProperties rho.
+    std::string text = "type " + name + ";";
+    if (volumeSelector<D>().keysOf(name, {}).find("rho")) {
+        text += " rho " + general(settings.rho) + ";";
+        Log::info("volumeCheck: definition " + name + " uses rho " + general(settings.rho) +
+                  " from constant/transportProperties");
+    }
+    return makeVolumeDefinition<D>(Dictionary::readString(text, "volume definition " + name));
 }
 
 std::string plotScript(const ResultTable& table, const std::vector<std::string>& definitions, bool rest,
