@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
 
 namespace conflux {
 
@@ -24,12 +25,22 @@ void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& comple
     toFull.clear();
     // The water line on a wall: wetted wall points that share no simplex with an interior fluid point (their
     // fluid neighbours are all free-surface points). With the contact-line points they get p_dyn = 0 below.
+    // heightOverSurface: how far (in h) a wall point lies outside the free surface of the surface points it
+    // shares a simplex with, along their outward normals (for aboveWater below).
     std::vector<char> touchesInterior(full.size(), 0);
+    std::vector<double> heightOverSurface(full.size(), -std::numeric_limits<double>::infinity());
     for (const Simplex<D>& t : complex.simplices()) {
         bool interior = false;
         for (std::uint32_t v : t.vertices) interior = interior || full.kinds()[v] == PointKind::interior;
-        if (interior)
-            for (std::uint32_t v : t.vertices) touchesInterior[v] = 1;
+        for (std::uint32_t v : t.vertices) {
+            if (interior) touchesInterior[v] = 1;
+            if (full.kinds()[v] != PointKind::wall) continue;
+            for (std::uint32_t s : t.vertices)
+                if (full.kinds()[s] == PointKind::freeSurface)
+                    heightOverSurface[v] = std::max(heightOverSurface[v],
+                                                    (full.positions()[v] - full.positions()[s]).dot(full.normals()[s]) /
+                                                        full.h()[v]);
+        }
     }
     // Every wetted wall point takes part, those on the contact line (just above the water line, ahead of a
     // front) included: without them a free-surface point next to the wall has a one-sided stencil that
@@ -48,6 +59,7 @@ void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& comple
     pDyn.resize(toFull.size());
     dirichlet.assign(toFull.size(), 0);
     contactLine.assign(toFull.size(), 0);
+    aboveWater.assign(toFull.size(), 0);
     for (std::size_t k = 0; k < toFull.size(); ++k) {
         const std::size_t i = toFull[k];
         cloud.add(full.positions()[i], full.kinds()[i], full.normals()[i], full.h()[i], full.ids()[i], full.patch()[i]);
@@ -55,6 +67,8 @@ void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& comple
         pDyn[k] = pd[i];
         dirichlet[k] = full.kinds()[i] == PointKind::freeSurface;
         contactLine[k] = complex.isContactLine(i) || (full.kinds()[i] == PointKind::wall && !touchesInterior[i]);
+        aboveWater[k] = full.kinds()[i] == PointKind::wall && !touchesInterior[i] &&
+                        heightOverSurface[i] > aboveWaterHeight;
     }
     search.rebuild();
 }
@@ -92,8 +106,12 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     const std::size_t n = cloud.size();
     conditions_.resize(n);
     f_.assign(n, 0.0);
+    // A wall point above or ahead of the water (aboveWater) gets p = 0 like the surface it lies beyond. With a
+    // Neumann row there its value is a one-sided extrapolation that nothing pins down: in the 3D dam break
+    // GMRES stalled at 1e-3 on every step's hydrostatic system (the residual sat on the wall points of the
+    // side walls just beyond the column), and the LU then solved a system with a near-null mode.
     for (std::size_t k = 0; k < n; ++k) {
-        if (dirichlet[k])
+        if (dirichlet[k] || aboveWater[k])
             conditions_[k] = Condition::dirichlet(0.0);
         else if (cloud.kinds()[k] == PointKind::wall)
             conditions_[k] = Condition::neumann(rho * g.dot(stencils.normal(k))); // dp/dn = rho g.n (static wall)
@@ -200,7 +218,8 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
     for (std::size_t k = 0; k < n; ++k)
         rhs_[k] = dirichlet[k] || contactLine[k] || cloud.kinds()[k] == PointKind::wall ? 0.0 : e[k];
     std::vector<double> q(n, 0.0);
-    const SolveResult r = solveWithFreshSetupOnFailure(separateDynamic_ ? dynamicSolver : pressureSolver, q);
+    const SolveResult r =
+        solveWithFreshSetupOnFailure(separateDynamic_ ? dynamicSolver : pressureSolver, q, DirectFallback::no);
     std::vector<Vec<D>> gradient = stencils.gradient(q);
     surfaceGradients(q, gradient);
     displacement.resize(n);
@@ -216,7 +235,8 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
 // them), which then solves it to the tolerance. (Replacing such rows by the plain Neumann condition
 // instead broke the still-water corner: StillWater.RaisedSurfacePointIsPulledBack.)
 template <int D>
-SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x) {
+SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x,
+                                                           DirectFallback fallback) {
     const std::vector<double> start = x;
     SolveResult r = solver.trySolve(rhs_, x);
     if (r.converged) return r;
@@ -228,7 +248,7 @@ SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, 
         r = solver.trySolve(rhs_, x);
         if (r.converged) return r;
     }
-    if (!solver.settings().directFallback || !matrix_.isSerial() ||
+    if (fallback == DirectFallback::no || !solver.settings().directFallback || !matrix_.isSerial() ||
         static_cast<std::size_t>(matrix_.rows()) > directFallbackRows)
         return r;
     try {

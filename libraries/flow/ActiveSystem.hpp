@@ -57,6 +57,7 @@ struct ActiveSystem {
     /// projection's matrix (0 at the free surface, zero normal derivative at walls) solve Δq = -e, where e is
     /// the relative volume change asked of each active point (its clamped (ρ̂ - ρ)/ρ) and q = Δt² p_art / ρ;
     /// then Δx = -∇q, so that div Δx = e. Call after solveProjection (it re-uses the projection's set-up).
+    /// A failed solve is returned as such (no LU fallback: see FlowSolver::correctVolume).
     SolveResult solveArtificialDisplacement(const std::vector<double>& e, std::vector<Vec<D>>& displacement);
     /// v = v* - dt/rho grad p_dyn, with the wall conditions re-imposed.
     std::vector<Vec<D>> correct(const std::vector<Vec<D>>& predicted, double dt, double rho) const;
@@ -66,6 +67,9 @@ struct ActiveSystem {
     std::vector<char> dirichlet; ///< pressure rows with p = 0
     /// wall points at the water line (contact line, or no interior fluid point in their simplices): p_dyn = 0
     std::vector<char> contactLine;
+    /// wall points with no interior fluid point in their simplices that lie more than aboveWaterHeight h
+    /// beyond the free surface next to them: p_hyd = 0 there as well
+    std::vector<char> aboveWater;
     std::vector<VelocityRow> velocityRows;
     std::vector<double> pHyd, pDyn;
     std::vector<Vec<D>> pressureGradient; ///< grad p_hyd of the last hydrostatic solve
@@ -80,7 +84,9 @@ private:
     void filterSurface(std::vector<Vec<D>>& v) const;
     void surfaceGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const;
     void limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const;
-    SolveResult solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x);
+    enum class DirectFallback { yes, no };
+    SolveResult solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x,
+                                             DirectFallback direct = DirectFallback::yes);
 
 public:
     double limitFactor = 2;   ///< corrected speed <= limitFactor x the largest predicted speed around (0: off)
@@ -89,6 +95,9 @@ public:
     std::size_t freshSetups = 0;     ///< solves repeated with a fresh AMG hierarchy after a re-used one failed
     std::size_t directSolves = 0;    ///< pressure systems solved by sparse LU after the Krylov solver failed
     std::size_t directFallbackRows = 200000; ///< the largest (serial) system the LU fallback takes on
+    /// In h. 0.1 h caught the wall point at the still-water line (StillWater.* failed: p 1 % off); 0.2-0.3
+    /// pass, and the 3D dam break's hydrostatic solves converge (60-160 iterations instead of stalling).
+    double aboveWaterHeight = 0.25;
 
 private:
 

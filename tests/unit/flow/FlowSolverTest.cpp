@@ -125,6 +125,26 @@ TEST(Restart, FromTheLatestTimeGivesTheUninterruptedResult) {
 
 // A free-surface point raised above still water must be pulled back down (gravity waves, not growth),
 // at the corner with a wall as well as in the middle of the surface.
+// The column of tutorials/damBreak3D at t = 0: the wall points of the side walls beyond the column carry
+// p_hyd = 0 (aboveWater), so GMRES solves the hydrostatic system itself. With Neumann rows there it stalled
+// at a relative residual of 6e-2 after 300 iterations on every step and left the system to the LU.
+TEST(DamBreak3D, HydrostaticSolveOfTheColumnConvergesWithoutTheLU) {
+    TestCase c("dimension 3; spacing { h 0.016; } spacingRatio 0.37;\n"
+               "fluid { type box; min (0 0 0); max (0.05715 0.1143 0.05715); }\n"
+               "walls ( { name tank; shape { type box; min (0 0 0); max (0.28575 0.2286 0.05715); } fluidSide inside; "
+               "wallPoints whole; } );\n",
+               control(0.001, 0.001),
+               "movement secondOrder; walls { tank { type slip; } }\n"
+               "pressure { solver gmres; preconditioner boomerAMG; tolerance 1e-8; }\n",
+               "rho 1000; nu 1e-6;", "value (0 -9.81 0);");
+    SolverRun<3> run(c);
+    const SolveResult& r = run.solver().report().hydrostatic;
+    EXPECT_TRUE(r.converged);
+    EXPECT_GT(r.iterations, 0); // the LU reports none
+    EXPECT_LT(r.iterations, 250);
+    EXPECT_LE(r.finalRelativeResidual, 1e-8);
+}
+
 TEST(StillWater, RaisedSurfacePointIsPulledBack) {
     TestCase c(stillWaterCloud(0.02), control(0.05, 0.05), solution("frozen"));
     Cloud<2> cloud = readCloud<2>(c.path() / "0" / "cloud.vtp");
