@@ -496,8 +496,13 @@ void FlowSolver<D>::correctVolume() {
     ScopedPhase phase(timers_, "volume correction");
     std::vector<Vec<D>> dx;
     report_.artificial = active_->solveArtificialDisplacement(volumeChangeAsked(), dx);
-    if (!report_.artificial.converged)
-        fail("the artificial pressure solve of the volume correction did not converge" + residualText(report_.artificial));
+    // The system is the projection's; when the Krylov solver fails on it, the matrix has a near-null mode
+    // (3D dam break: an odd-even mode on close pairs of points near the floor), and its exact solution
+    // moved points by 26 h. The correction is only asked of this step, so it waits for the next one.
+    if (!report_.artificial.converged) {
+        ++report_.correctionsSkipped;
+        return;
+    }
     auto& x = cloud_.positions();
     for (std::size_t k = 0; k < dx.size(); ++k) {
         const std::size_t i = active_->toFull[k];
@@ -584,6 +589,10 @@ std::string FlowSolver<D>::logLine() const {
         std::snprintf(line, sizeof line, "  volume correction %d it, max dx %.2e h", report_.artificial.iterations,
                       report_.maxDisplacement);
         text += line;
+        if (report_.correctionsSkipped > 0) {
+            std::snprintf(line, sizeof line, " (skipped so far %zu)", report_.correctionsSkipped);
+            text += line;
+        }
     }
     if (active_->directSolves > 0) {
         std::snprintf(line, sizeof line, "  LU fallbacks so far %zu", active_->directSolves);

@@ -70,6 +70,7 @@ struct StepReport {
     double massLost = 0;          ///< kg of deleted points that had no neighbour to take their mass
     SolveResult artificial;       ///< the artificial-pressure solve of the volume correction
     double maxDisplacement = 0;   ///< the largest artificial displacement / h
+    std::size_t correctionsSkipped = 0; ///< steps whose artificial-pressure solve failed (no correction), in this run
 };
 
 template <int D>
