@@ -135,6 +135,13 @@ FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::str
                                                                  std::to_string(s.alphaFS) + "): holes are filled before they look like void",
                          std::to_string(s.management.rMax));
     s.volume = solution.subDict("volume");
+    // ρ̂ = m̂/V is then ρ by definition: the correction would see no error and the masses would only be
+    // measured back. The definition answers "what volume do the masses stand for" (volumeCheck).
+    if (s.volume.template get<std::string>("type") == "massOverDensity")
+        throw InputError(s.volume.whereOf("type"), "type",
+                         "a geometric volume definition for the solver (delaunayDual, localVoronoi, globalVoronoi, "
+                         "sphere): massOverDensity makes the representative density equal rho by construction, "
+                         "so it is for post-processing (volumeCheck -definition massOverDensity)");
     s.masses = readMassSettings(solution.subDict("representativeMass"));
     const Dictionary& correction = solution.subDict("volumeCorrection");
     s.correction.enabled = correction.get<bool>("enabled");

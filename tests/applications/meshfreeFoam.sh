@@ -90,6 +90,10 @@ newCase correctionWithoutMasses
 echo 'volumeCorrection { enabled yes; }' >> "$work/correctionWithoutMasses/system/gfdmSolution"
 expectFailure correctionWithoutMasses "gfdmSolution:" "representativeMass { enabled yes; }"
 
+newCase massOverDensityVolume
+echo 'volume { type massOverDensity; rho 1000; }' >> "$work/massOverDensityVolume/system/gfdmSolution"
+expectFailure massOverDensityVolume "gfdmSolution:" "type" "volumeCheck"
+
 newCase badMovement
 sed -i 's/^movement .*/movement thirdOrder;/' "$work/badMovement/system/gfdmSolution"
 expectFailure badMovement "gfdmSolution:" "movement" "secondOrder"
