@@ -8,6 +8,10 @@ trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/tutorials" "$work/etc"
 cp -r "$src/tutorials/$case" "$work/tutorials/"
 cp "$src/etc/RunFunctions" "$work/etc/"
+# The dam-break family shares the experiment's tables and validation/compare of tutorials/damBreak.
+if [ "$case" != damBreak ] && [ -d "$src/tutorials/damBreak/validation" ]; then
+    mkdir -p "$work/tutorials/damBreak" && cp -r "$src/tutorials/damBreak/validation" "$work/tutorials/damBreak/"
+fi
 cd "$work/tutorials/$case" || exit 1
 ./Allrun > Allrun.out 2>&1 || { echo "FAILED: Allrun of $case"; cat Allrun.out; cat log.* 2>/dev/null | tail -20; exit 1; }
 cat Allrun.out
@@ -53,6 +57,17 @@ if [ "$case" = damBreak ]; then
     below "${dv:-1}" 0.02 || { echo "FAILED: volume error at 3 s $dv > 0.02"; failures=$((failures + 1)); }
     below "${dm:-1}" 1e-10 || { echo "FAILED: mass error at 3 s $dm > 1e-10"; failures=$((failures + 1)); }
     echo "damBreak: front $front, column $column, kinetic energy $ke, volume error $dv, mass error $dm"
+fi
+if [ "$case" = damBreak3D ]; then
+    # Issue 4: the 3D dam break runs past the far-wall impact (t = 0.21 s; the generic check above: it reached
+    # endTime without NaN or a failed solve). Front bound: 0.053 measured (seed 1), with a margin for other
+    # trajectories; the column of 10 points across is not judged (0.20 measured).
+    checks=$((checks + 2))
+    front=$(awk '/frontMaxDeviation/ { print $2; exit }' Allrun.out)
+    far=$(awk '!/^#/ { if ($2 > m) m = $2 } END { print m }' postProcessing/front/0/front.dat)
+    below "${front:-1}" 0.08 || { echo "FAILED: front deviation $front > 0.08"; failures=$((failures + 1)); }
+    below 0.27 "${far:-0}" || { echo "FAILED: the front reached x = $far m, not the far wall (0.286 m)"; failures=$((failures + 1)); }
+    echo "damBreak3D: front $front, furthest front $far m"
 fi
 ./Allclean
 [ -e 0 ] && { echo "FAILED: Allclean left 0/"; failures=$((failures + 1)); }
