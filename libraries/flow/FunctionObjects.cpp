@@ -88,6 +88,12 @@ std::unique_ptr<FunctionObject<D>> makeEnergy(const Dictionary&, const CheckCont
 }
 
 template <int D>
+std::unique_ptr<FunctionObject<D>> makeRegionMass(const Dictionary& d, const CheckContext&,
+                                                  const FunctionObjectSetup& setup) {
+    return std::make_unique<RegionMass<D>>(setup, RegionMasses<D>::fromRegions(d.subDict("regions")));
+}
+
+template <int D>
 std::unique_ptr<FunctionObject<D>> makeProbes(const Dictionary& d, const CheckContext&,
                                               const FunctionObjectSetup& setup) {
     std::vector<Vec<D>> locations;
@@ -114,6 +120,7 @@ template <int D> const Selector<FunctionObject<D>, const FunctionObjectSetup&>& 
         t.add("extent", extentKeys<D>(), makeExtent<D>);
         t.add("energy", energyKeys<D>(), makeEnergy<D>);
         t.add("probes", probesKeys<D>(), makeProbes<D>);
+        t.add("regionMass", RegionMasses<D>::keys(), makeRegionMass<D>);
         return t;
     }();
     return table;
@@ -218,6 +225,37 @@ template <int D> void Energy<D>::execute(const FlowFields<D>& f) {
         potential_ -= m * f.g.dot(x[i]);
     }
     this->writeRow(f.time, {kinetic_, potential_});
+}
+
+// ---------------------------------------------------------------------------------------------
+// regionMass
+
+template <int D>
+RegionMass<D>::RegionMass(const FunctionObjectSetup& setup, RegionMasses<D> regions)
+    : FunctionObject<D>(setup), regions_(std::move(regions)) {
+    std::vector<std::string> columns{"mass", "massLedger", "closureError"};
+    for (const MassRegion<D>& r : regions_.regions()) {
+        columns.push_back(r.name + "Mass");
+        columns.push_back(r.name + "Points");
+    }
+    this->setHeader(columns, {"representative masses [kg] (kg/m in 2D) of every point and in each region "
+                              "(masses/RegionMasses.hpp, as massReport); massLedger = M(t0) + inflow - outflow, "
+                              "inflow = outflow = 0 (no inflow/outflow boundaries yet)"});
+}
+
+template <int D> void RegionMass<D>::execute(const FlowFields<D>& f) {
+    if (!f.mass)
+        throw RuntimeError("function object " + this->name() + " (regionMass): the case carries no representative "
+                           "masses; turn them on in system/gfdmSolution: representativeMass { enabled yes; }");
+    tally_ = regions_.measure(f.cloud, *f.mass);
+    if (!ledger_) ledger_.emplace(tally_.total);
+    closureError_ = ledger_->closureError(tally_.total);
+    std::vector<double> row{tally_.total, ledger_->expected(), closureError_};
+    for (std::size_t k = 0; k < tally_.mass.size(); ++k) {
+        row.push_back(tally_.mass[k]);
+        row.push_back(static_cast<double>(tally_.count[k]));
+    }
+    this->writeRow(f.time, row);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -441,6 +479,8 @@ template class Energy<2>;
 template class Energy<3>;
 template class Probes<2>;
 template class Probes<3>;
+template class RegionMass<2>;
+template class RegionMass<3>;
 template class FunctionObjects<2>;
 template class FunctionObjects<3>;
 template const Selector<FunctionObject<2>, const FunctionObjectSetup&>& functionObjectSelector<2>();

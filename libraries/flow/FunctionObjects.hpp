@@ -9,6 +9,7 @@
 //         front  { type extent; region { type box; min (0 0); max (1 0.02); } axis x; direction max; }
 //         energy { type energy; }
 //         probes { type probes; locations ((0.1 0.01) (0.2 0.01)); fields (pressure velocity); }
+//         massBudget { type regionMass; regions { left { type box; min (0 0); max (0.1 1); } } }
 //     }
 //
 //     FunctionObjects<2> functions(theCase, time.functions(), time.startTime(), solver.initialVolume());
@@ -43,6 +44,13 @@
 //    field is pressure, velocity or any scalar or vector field of the cloud. A location where no
 //    stencil can be built (no fluid points within widenFactor·h: outside the fluid) writes nan; one
 //    just outside the free surface (within h of fluid points) gets the extrapolated fit.
+//  * regionMass: `time mass massLedger closureError <name>Mass <name>Points ...`: the representative
+//    masses summed over every point of the cloud and over each region of `regions` (the classes and
+//    the rules of masses/RegionMasses.hpp, which massReport uses after the run, so the figures agree),
+//    and the ledger M(t0) + inflow − outflow with its closure error; M(t0) is the total at the first
+//    execute of this run (a restart starts a new ledger with its new file); inflow and outflow are 0
+//    (no inflow/outflow boundaries yet). Needs representative masses (RuntimeError at the first
+//    execute otherwise).
 //
 // Notes: units SI (m, m³, kg, s). Bad input throws InputError with file:line (unknown type listing the
 // valid ones, an axis not of the dimension, a location with the wrong number of components, a field
@@ -53,6 +61,7 @@
 #include "core/Case.hpp"
 #include "core/Selector.hpp"
 #include "gfdm/StencilSettings.hpp"
+#include "masses/RegionMasses.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -170,6 +179,21 @@ private:
     double kinetic_ = 0, potential_ = 0;
 };
 
+template <int D> class RegionMass : public FunctionObject<D> {
+public:
+    RegionMass(const FunctionObjectSetup& setup, RegionMasses<D> regions);
+    void execute(const FlowFields<D>& fields) override;
+
+    const RegionMassTally& tally() const { return tally_; }
+    double closureError() const { return closureError_; }
+
+private:
+    RegionMasses<D> regions_;
+    std::optional<MassLedger> ledger_;
+    RegionMassTally tally_;
+    double closureError_ = 0;
+};
+
 template <int D> class Probes : public FunctionObject<D> {
 public:
     /// fieldsWhere: the `fields` entry, for the InputError about a field the cloud does not have.
@@ -228,6 +252,8 @@ extern template class Extent<2>;
 extern template class Extent<3>;
 extern template class Energy<2>;
 extern template class Energy<3>;
+extern template class RegionMass<2>;
+extern template class RegionMass<3>;
 extern template class Probes<2>;
 extern template class Probes<3>;
 extern template class FunctionObjects<2>;

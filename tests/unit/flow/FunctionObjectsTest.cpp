@@ -159,6 +159,52 @@ TEST(FunctionObjects, ConservationSumsTheRepresentativeMassesWhenTheCaseCarriesT
     EXPECT_EQ(text[1], "# mass = sum of the representative masses; massExpected = rho*volumeExpected");
 }
 
+TEST(FunctionObjects, RegionMassSumsEveryPointAndEachRegionAndClosesTheLedger) {
+    CaseDir dir;
+    const Rectangle r;
+    std::vector<double> mass(r.cloud.size(), 0.05); // 220 points; the dry walls hold mass too and count
+    FlowFields<2> f = r.fields(0.05);
+    f.mass = &mass;
+    const Dictionary d = functionsDict("f { budget { type regionMass; regions {\n"
+                                       "  left { type box; min (0 -1); max (0.05 1); }\n"       // 5 columns + 5 walls
+                                       "  top { type halfSpace; point (0 0.08); normal (0 -1); } } } }"); // y >= 0.08: 2 rows
+    FunctionObjects<2> functions(Case(dir.path()), &d.subDict("f"), 0, 0.02);
+    functions.execute(f);
+    const auto* budget = dynamic_cast<const RegionMass<2>*>(functions.find("budget"));
+    ASSERT_NE(budget, nullptr);
+    EXPECT_NEAR(budget->tally().total, 220 * 0.05, 1e-12);
+    ASSERT_EQ(budget->tally().mass.size(), 2u);
+    EXPECT_EQ(budget->tally().count[0], 55u);
+    EXPECT_NEAR(budget->tally().mass[0], 55 * 0.05, 1e-12);
+    EXPECT_EQ(budget->tally().count[1], 40u);
+    EXPECT_EQ(budget->closureError(), 0.0);
+    // Mass appearing from nowhere opens the ledger by exactly that much.
+    mass[0] += 0.11;
+    f.time = 0.06;
+    functions.execute(f);
+    EXPECT_NEAR(budget->closureError(), 0.11 / 11.0, 1e-12);
+    const std::vector<std::string> text = lines(datFile(dir, "budget", "0"));
+    ASSERT_GE(text.size(), 4u);
+    EXPECT_EQ(text[0], "# time mass massLedger closureError leftMass leftPoints topMass topPoints");
+    const std::vector<double> row = numbers(text.back());
+    ASSERT_EQ(row.size(), 8u);
+    EXPECT_NEAR(row[2], 11.0, 1e-9);
+    EXPECT_NEAR(row[4], 55 * 0.05 + 0.11, 1e-9);
+}
+
+TEST(FunctionObjects, RegionMassNeedsRepresentativeMasses) {
+    CaseDir dir;
+    const Rectangle r;
+    const Dictionary d = functionsDict("f { budget { type regionMass; regions { all { type box; min (0 0); max (1 1); } } } }");
+    FunctionObjects<2> functions(Case(dir.path()), &d.subDict("f"), 0, 0.02);
+    try {
+        functions.execute(r.fields(0.05));
+        FAIL() << "no error without masses";
+    } catch (const RuntimeError& e) {
+        EXPECT_TRUE(contains(e.what(), "representativeMass { enabled yes; }")) << e.what();
+    }
+}
+
 TEST(FunctionObjects, EnergyOfTheFluidPointsWithoutTheWalls) {
     CaseDir dir;
     const Rectangle r;
@@ -353,7 +399,7 @@ TEST(FunctionObjects, RejectsBadInputWithFileAndLine) {
 TEST(FunctionObjects, ListsItsTypesForPrintDict) {
     const TypeTable& table = functionObjectSelector<3>();
     EXPECT_EQ(table.family(), "functionObject");
-    EXPECT_EQ(table.typeNames(), (std::vector<std::string>{"conservation", "energy", "extent", "probes"}));
+    EXPECT_EQ(table.typeNames(), (std::vector<std::string>{"conservation", "energy", "extent", "probes", "regionMass"}));
     EXPECT_TRUE(contains(table.annotated(), "volumeExpected")) << table.annotated();
 }
 
