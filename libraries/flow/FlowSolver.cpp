@@ -143,6 +143,9 @@ void FlowSolver<D>::checkInsideWalls() const {
 
 template <int D>
 void FlowSolver<D>::updateSmoothingLengths() {
+    // A refinement zone whose h follows a table: the field at the current time, which point management
+    // (merging, hole filling) then uses too. A static field is left alone (it costs nothing).
+    if (geometry_.spacing.timeVarying()) geometry_.spacing = geometry_.spacing.at(time_.time());
     for (std::size_t i = 0; i < cloud_.size(); ++i)
         if (isFluidKind(cloud_.kinds()[i])) cloud_.h()[i] = geometry_.spacing(cloud_.positions()[i]);
 }

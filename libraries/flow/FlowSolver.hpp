@@ -115,6 +115,7 @@ private:
     void projection(const std::vector<Vec<D>>& predicted);
     void fail(const std::string& what);
     void writeState(const Cloud<D>& cloud, double time, std::int64_t timeIndex, double deltaT, double deltaT0) const;
+    /// h of every fluid point from the spacing field at the current time (refinement zones may vary).
     void updateSmoothingLengths();
     void initialiseMasses();
     void handOverMasses(std::size_t firstAdded, const std::vector<bool>& remove);
