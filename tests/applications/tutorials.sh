@@ -40,6 +40,24 @@ if [ "$case" = hydrostatic ]; then
     below "${vmax:-1}" 1.7e-3 || { echo "FAILED: max |v| $vmax > 1.7e-3 m/s"; failures=$((failures + 1)); }
     echo "hydrostatic: volume change $dv, surface change $dh m, max |v| $vmax m/s"
 fi
+if [ "$case" = adaptiveRefinement ]; then
+    # Paper §7.1 (issue 5): the points about double and return; |V - 0.7|/0.7 and |M - 7|/7 within 0.5 %
+    # at every written time (measured 4.3e-4 and 3.2e-4: the mass error is the Delaunay volume of the
+    # first step, 0.70022, times rho, carried exactly); max |v| within 1e-3 sqrt(g H) = 2.62e-3 m/s
+    # (measured 2.1e-3). N measured 2890 -> 5834 -> 2843.
+    checks=$((checks + 5))
+    read -r nUp nEnd < <(awk '/^points N at start/ { gsub(/[(]/, ""); print $10, $16 }' Allrun.out)
+    ev=$(awk '/largest volume error/ { print $10 }' Allrun.out)
+    em=$(awk '/largest mass error/ { print $10 }' Allrun.out)
+    vmax=$(awk '/^largest \|v\|/ { print $3 }' Allrun.out)
+    below 1.8 "${nUp:-0}" || { echo "FAILED: N grew to only $nUp x the start (not doubled)"; failures=$((failures + 1)); }
+    below "${nEnd:-9}" 1.1 && below 0.9 "${nEnd:-0}" ||
+        { echo "FAILED: N at the end is $nEnd x the start (not returned)"; failures=$((failures + 1)); }
+    below "${ev:-1}" 5e-3 || { echo "FAILED: volume error $ev > 5e-3"; failures=$((failures + 1)); }
+    below "${em:-1}" 5e-3 || { echo "FAILED: mass error $em > 5e-3"; failures=$((failures + 1)); }
+    below "${vmax:-1}" 2.62e-3 || { echo "FAILED: max |v| $vmax > 2.62e-3 m/s"; failures=$((failures + 1)); }
+    echo "adaptiveRefinement: N peak $nUp x, end $nEnd x the start, volume error $ev, mass error $em, max |v| $vmax m/s"
+fi
 if [ "$case" = damBreak ]; then
     # The volume-corrected run (issues 4 and 5): Martin & Moyce within the bounds, nearly at rest at 3 s,
     # the volume restored and the representative mass exact. Bounds: the worst of the five seeds with this
