@@ -42,7 +42,7 @@ if [ "$case" = hydrostatic ]; then
 fi
 if [ "$case" = adaptiveRefinement ]; then
     # Paper §7.1 (issue 5): the points about double and return; |V - 0.7|/0.7 and |M - 7|/7 within 0.5 %
-    # at every written time (measured 4.3e-4 and 3.2e-4: the mass error is the Delaunay volume of the
+    # at every written time (measured 3.9e-4, 4.3e-4 over every step, and 3.2e-4: the mass error is the volume of the
     # first step, 0.70022, times rho, carried exactly); max |v| within 1e-3 sqrt(g H) = 2.62e-3 m/s
     # (measured 2.1e-3). N measured 2890 -> 5834 -> 2843.
     checks=$((checks + 5))
