@@ -27,9 +27,18 @@ namespace conflux {
 const Keys& pointManagementKeys() {
     static const Keys keys = [] {
         Keys k("pointManagement", "Merging, deletion and filling of points while they move (METHOD.md §7)");
-        // rMin h must stay below the fresh spacing Δx = 0.37 h, or a fresh cloud is merged (§7.1).
-        k.scalar("rMin",
-                 "points closer than rMin h are merged (and fluid points that close to a wet wall point deleted)")
+        // rMin h must stay below the fresh spacing Δx = 0.37 h, or a fresh cloud is merged (§7.1). METHOD
+        // infers 0.2. tutorials/damBreak takes 0.25 (measured there: close pairs near the floor make the
+        // pressure systems ill-conditioned as the surge compresses the cloud); the coarse 3D dam break
+        // with 0.25 gained 8 times its volume, so the default stays 0.2.
+        k.scalar("rMin", "fluid points closer than rMin h are merged")
+            .defaultValue("0.2")
+            .positive()
+            .max(1, false);
+        // Apart from rMin: a 3D generator cloud has interior points half a spacing (0.185 h) from the walls,
+        // which 0.25 would delete at once; 0.2 is the distance the dam break was stabilised with.
+        k.scalar("wallDistance", "fluid points closer than wallDistance h to a wall surface or a wet wall point "
+                                 "are deleted (a point pushed through a wall comes back to half of it)")
             .defaultValue("0.2")
             .positive()
             .max(1, false);
@@ -48,6 +57,7 @@ PointManagementSettings readPointManagementSettings(const Dictionary& pointManag
     const Dictionary d = pointManagementKeys().check(pointManagement);
     PointManagementSettings s;
     s.rMin = d.get<double>("rMin");
+    s.wallDistance = d.get<double>("wallDistance");
     s.rMax = d.get<double>("rMax");
     if (!(s.rMin < s.rMax)) {
         // Blame the key the user wrote (rMax when both are written or only rMax is).
@@ -172,12 +182,13 @@ template <int D> struct Proposal {
 // 1. Before triangulation: back to the fluid side of the walls (§7.6: walls are static).
 // ---------------------------------------------------------------------------------------------------
 
-template <int D> std::size_t keepInsideWalls(Cloud<D>& cloud, const std::vector<WallSurface<D>>& walls, double rMin) {
+template <int D>
+std::size_t keepInsideWalls(Cloud<D>& cloud, const std::vector<WallSurface<D>>& walls, double wallDistance) {
     std::size_t moved = 0;
     auto& x = cloud.positions();
     for (std::size_t i = 0; i < cloud.size(); ++i) {
         if (!isFluidKind(cloud.kinds()[i])) continue;
-        const double offset = 0.5 * rMin * cloud.h()[i];
+        const double offset = 0.5 * wallDistance * cloud.h()[i];
         bool changed = false;
         // A point pushed off one face of a corner may land on the other: repeat (≤ D passes needed).
         for (int pass = 0; pass < 4; ++pass) {
@@ -211,7 +222,7 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
     if (complex.size() != n)
         throw RuntimeError("managePoints: the complex was built on " + std::to_string(complex.size()) +
                            " points, the cloud has " + std::to_string(n) + " (rebuild the complex first)");
-    const double rMin = settings.rMin, rMax = settings.rMax;
+    const double rMin = settings.rMin, rMax = settings.rMax, rWall = settings.wallDistance;
     PointChanges<D> out;
     out.remove.assign(n, false);
 
@@ -295,16 +306,16 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
     }
 
     // b. Fluid points too close to a wetted wall point (§7.6; wall points are fixed). Radius
-    //    rMin sqrt((h_i² + max h_wall²)/2) >= rMin h_ij for every wall point j.
+    //    wallDistance sqrt((h_i² + max h_wall²)/2) >= wallDistance h_ij for every wall point j.
     if (!wet.empty()) {
         for (const std::uint32_t i : fluid) {
             if (out.remove[i]) continue;
             const Vec<D>& xi = cloud.positions()[i];
             const double hi = cloud.h()[i];
-            wetTree.within(xi, rMin * std::sqrt(0.5 * (hi * hi + wetHMax * wetHMax)), found);
+            wetTree.within(xi, rWall * std::sqrt(0.5 * (hi * hi + wetHMax * wetHMax)), found);
             for (const auto& [b, d2] : found) {
                 const double hj = h0[wet[b]];
-                if (d2 < rMin * rMin * 0.5 * (hi * hi + hj * hj)) {
+                if (d2 < rWall * rWall * 0.5 * (hi * hi + hj * hj)) {
                     out.remove[i] = true;
                     ++out.report.nearWall;
                     break;
@@ -312,15 +323,15 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
             }
         }
     }
-    //    And fluid points closer than rMin h to a wall surface itself: between two wall points (0.37 h
-    //    apart) a point can sit 0.1 h off the wall and still be 0.2 h from both, and such a point was
-    //    kicked to several m/s by its near-singular stencil (dam break).
+    //    And fluid points closer than wallDistance h to a wall surface itself: between two wall points
+    //    (0.37 h apart) a point can sit 0.1 h off the wall and still be 0.2 h from both, and such a point
+    //    was kicked to several m/s by its near-singular stencil (dam break).
     for (const std::uint32_t i : fluid) {
         if (out.remove[i]) continue;
         const Vec<D>& xi = cloud.positions()[i];
         for (const WallSurface<D>& w : walls) {
-            if (std::abs(w.shape->signedDistance(xi)) >= rMin * cloud.h()[i]) continue; // a lower bound (CSG)
-            if ((xi - w.shape->closestPoint(xi)).norm() < rMin * cloud.h()[i]) {
+            if (std::abs(w.shape->signedDistance(xi)) >= rWall * cloud.h()[i]) continue; // a lower bound (CSG)
+            if ((xi - w.shape->closestPoint(xi)).norm() < rWall * cloud.h()[i]) {
                 out.remove[i] = true;
                 ++out.report.nearWall;
                 break;

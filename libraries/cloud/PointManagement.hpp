@@ -4,11 +4,11 @@
 // the free surface.
 //
 // Usage (system/gfdmSolution; -printDict gfdmSolution shows every key):
-//     pointManagement { rMin 0.2; rMax 0.45; }
+//     pointManagement { rMin 0.2; wallDistance 0.2; rMax 0.45; }
 //
 //     PointManagementSettings s = readPointManagementSettings(gfdmSolution.subDict("pointManagement"));
 //     // every step, after moving the points:
-//     std::size_t pushed = keepInsideWalls(cloud, walls, s.rMin);
+//     std::size_t pushed = keepInsideWalls(cloud, walls, s.wallDistance);
 //     complex.build(cloud, alphaFS);
 //     PointChanges<2> changes = managePoints(cloud, complex, walls, spacing, s);
 //     changes.report.pushedInside = pushed;
@@ -19,9 +19,9 @@
 //
 // Definitions (h_i = cloud.h()[i]; h_ij = sqrt((h_i² + h_j²)/2); fluid = kind interior or freeSurface):
 // - keepInsideWalls: a fluid point (interior or freeSurface; inflow and outflow points are Eulerian
-//   and stay) on the wrong side of a wall, or closer than 0.5 rMin h_i to it, is moved to closestPoint
-//   + 0.5 rMin h_i along the wall's inward normal (the fluid side, as fluidInside says). The walls
-//   are applied in turn, up to 4 passes, so a point pushed out of a corner ends 0.5 rMin h_i from
+//   and stay) on the wrong side of a wall, or closer than 0.5 wallDistance h_i to it, is moved to closestPoint
+//   + 0.5 wallDistance h_i along the wall's inward normal (the fluid side, as fluidInside says). The walls
+//   are applied in turn, up to 4 passes, so a point pushed out of a corner ends 0.5 wallDistance h_i from
 //   both faces.
 // - managePoints, in this order (a point flagged in a is not looked at in b):
 //   a. merge: fluid pairs with |x_i - x_j| < rMin h_ij, greedy by increasing distance, each point in
@@ -29,8 +29,8 @@
 //      vector fields become the means of the two (except the extensive "mass" and "volume": j's mass
 //      is handed over by the caller, METHOD §10.2), its h becomes spacing(midpoint), its kind
 //      freeSurface if either was (normal: normalised sum of the free-surface normals), j is flagged;
-//   b. near walls: a fluid point (the kept point of a at its new position) closer than rMin h_ij to
-//      an active wall point (complex.isActiveWall), or closer than rMin h to a wall surface, is
+//   b. near walls: a fluid point (the kept point of a at its new position) closer than wallDistance h_ij to
+//      an active wall point (complex.isActiveWall), or closer than wallDistance h to a wall surface, is
 //      flagged. Wall points never move, merge or vanish;
 //   c. holes: a simplex T of complex.simplices() with circumradius > rMax T.h is a hole when it has
 //      no open face that is not onWall (the free surface is not filled, or a front would creep
@@ -70,7 +70,8 @@
 namespace conflux {
 
 struct PointManagementSettings {
-    double rMin = 0.2;  ///< points closer than rMin h are merged (METHOD §7.1)
+    double rMin = 0.2;  ///< fluid points closer than rMin h are merged (METHOD §7.1)
+    double wallDistance = 0.2; ///< fluid points closer than this (in h) to a wall or a wet wall point are deleted
     double rMax = 0.45; ///< largest admitted empty-ball radius / h; larger holes are filled
 };
 
@@ -98,7 +99,8 @@ template <int D> struct PointChanges {
 
 /// Move fluid points that are outside the fluid side of a wall, or closer to it than 0.5 rMin h,
 /// back to 0.5 rMin h inside (see above). Returns how many points were moved.
-template <int D> std::size_t keepInsideWalls(Cloud<D>& cloud, const std::vector<WallSurface<D>>& walls, double rMin);
+template <int D>
+std::size_t keepInsideWalls(Cloud<D>& cloud, const std::vector<WallSurface<D>>& walls, double wallDistance);
 
 /// Merge, flag near-wall points and fill holes and surface gaps (a-d above); `complex` was built on
 /// `cloud` as it is now. Merged points are moved and their fields averaged in place; new points are

@@ -303,15 +303,18 @@ TEST(PointManagement2D, AddsFreeSurfacePointsWhereTheSurfaceIsStretched) {
 }
 
 TEST(PointManagementSettings, ParsesTheHeaderSnippet) {
-    const Dictionary d = Dictionary::readString("pointManagement { rMin 0.2; rMax 0.45; }\n", "system/gfdmSolution");
+    const Dictionary d = Dictionary::readString("pointManagement { rMin 0.25; wallDistance 0.2; rMax 0.45; }\n",
+                                                "system/gfdmSolution");
     const PointManagementSettings s = readPointManagementSettings(d.subDict("pointManagement"));
-    EXPECT_DOUBLE_EQ(s.rMin, 0.2);
+    EXPECT_DOUBLE_EQ(s.rMin, 0.25);
+    EXPECT_DOUBLE_EQ(s.wallDistance, 0.2);
     EXPECT_DOUBLE_EQ(s.rMax, 0.45);
     Log::setQuiet(true);
     const PointManagementSettings defaults = readPointManagementSettings(
         Dictionary::readString("pointManagement { }\n", "system/gfdmSolution").subDict("pointManagement"));
     Log::setQuiet(false);
     EXPECT_DOUBLE_EQ(defaults.rMin, PointManagementSettings{}.rMin);
+    EXPECT_DOUBLE_EQ(defaults.wallDistance, PointManagementSettings{}.wallDistance);
     EXPECT_DOUBLE_EQ(defaults.rMax, PointManagementSettings{}.rMax);
 }
 
