@@ -5,15 +5,7 @@
 # Usage: massReport.sh SOURCE_DIR BIN_DIR
 set -u
 src="$1"; bin="$2"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-passed=0
-
-check() { # check NAME CONDITION...
-    local name="$1"; shift
-    if "$@"; then passed=$((passed + 1)); else echo "FAILED: $name"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/TestFunctions"
 run() { # run NAME ARGS...: massReport on $work/$case, output in $work/NAME.out, exit code in $rc
     local name="$1"; shift
     "$bin/massReport" -case "$work/$case" "$@" > "$work/$name.out" 2>&1
@@ -159,5 +151,4 @@ cp -r "$work/masses/0" "$work/masses/system" "$work/masses/constant" "$work/$cas
 run noMasses
 expectFailure noMasses "cloud.vtp" "'mass'" "representativeMass"
 
-echo "$passed passed, $failures failed"
-[ "$failures" -eq 0 ]
+summary

@@ -5,15 +5,7 @@
 # Usage: meshfreeFoam.sh SOURCE_DIR BIN_DIR
 set -u
 src="$1"; bin="$2"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-passed=0
-
-check() { # check NAME CONDITION...
-    local name="$1"; shift
-    if "$@"; then passed=$((passed + 1)); else echo "FAILED: $name"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/TestFunctions"
 
 # newCase NAME: a copy of the still-water tutorial, coarse and short, with its cloud.
 newCase() {
@@ -98,5 +90,4 @@ newCase badMovement
 sed -i 's/^movement .*/movement thirdOrder;/' "$work/badMovement/system/gfdmSolution"
 expectFailure badMovement "gfdmSolution:" "movement" "secondOrder"
 
-echo "$passed passed, $failures failed"
-[ "$failures" -eq 0 ]
+summary

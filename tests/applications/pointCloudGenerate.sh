@@ -4,15 +4,7 @@
 # Usage: pointCloudGenerate.sh BIN_DIR
 set -u
 bin="$1"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-passed=0
-
-check() { # check NAME CONDITION...
-    local name="$1"; shift
-    if "$@"; then passed=$((passed + 1)); else echo "FAILED: $name"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/TestFunctions"
 
 newCase() { # newCase NAME DICT_TEXT
     mkdir -p "$work/$1/system"
@@ -106,5 +98,4 @@ check "an unknown option exits 1" test $? -eq 1
 "$bin/pointCloudGenerate" -help > "$work/help.out" 2>&1
 check "-help exits 0 and lists -case" grep -q -- "-case" "$work/help.out"
 
-echo "$passed passed, $failures failed"
-[ "$failures" -eq 0 ]
+summary

@@ -5,15 +5,7 @@
 # Usage: volumeCheck.sh SOURCE_DIR BIN_DIR
 set -u
 src="$1"; bin="$2"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-passed=0
-
-check() { # check NAME CONDITION...
-    local name="$1"; shift
-    if "$@"; then passed=$((passed + 1)); else echo "FAILED: $name"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/TestFunctions"
 # run NAME ARGS...: volumeCheck on the case $work/$case, output in $work/NAME.out, exit code in $rc.
 run() {
     local name="$1"; shift
@@ -145,5 +137,4 @@ sed -i '/volumeExpected/d' "$work/$case/0.02/uniform/time"
 run badUniform -latestTime
 expectFailure badUniform "0.02/uniform/time" "volumeExpected"
 
-echo "$passed passed, $failures failed"
-[ "$failures" -eq 0 ]
+summary
