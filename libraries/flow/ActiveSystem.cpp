@@ -108,8 +108,9 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     f_.assign(n, 0.0);
     // A wall point above or ahead of the water (aboveWater) gets p = 0 like the surface it lies beyond. With a
     // Neumann row there its value is a one-sided extrapolation that nothing pins down: in the 3D dam break
-    // GMRES stalled at 1e-3 on every step's hydrostatic system (the residual sat on the wall points of the
-    // side walls just beyond the column), and the LU then solved a system with a near-null mode.
+    // GMRES stalled at relative residuals of 1e-4 to 6e-2 after 300 iterations on every step's hydrostatic
+    // system (the residual sat on the wall points of the side walls just beyond the column), and the LU took
+    // each of them over.
     for (std::size_t k = 0; k < n; ++k) {
         if (dirichlet[k] || aboveWater[k])
             conditions_[k] = Condition::dirichlet(0.0);
@@ -233,7 +234,8 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
 // get an embedded Neumann row with a non-negative diagonal, and GMRES and BiCGSTAB both diverged on such
 // systems in the dam break; about one pressure solve in a 3 s run needs the LU (damBreakStudy logs count
 // them), which then solves it to the tolerance. (Replacing such rows by the plain Neumann condition
-// instead broke the still-water corner: StillWater.RaisedSurfacePointIsPulledBack.)
+// instead broke the still-water corner: StillWater.RaisedSurfacePointIsPulledBack.) DirectFallback::no
+// skips the LU (the volume correction: see FlowSolver::correctVolume).
 template <int D>
 SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x,
                                                            DirectFallback fallback) {

@@ -178,7 +178,8 @@ template <int D>
 void FlowSolver<D>::updateFluid() {
     {
         ScopedPhase phase(timers_, "management");
-        if (settings_.movement != Movement::frozen) keepInsideWalls(cloud_, geometry_.walls, settings_.management.wallDistance);
+        if (settings_.movement != Movement::frozen)
+            keepInsideWalls(cloud_, geometry_.walls, settings_.management.wallDistance);
         updateSmoothingLengths();
     }
     ScopedPhase phase(timers_, "triangulation");
