@@ -5,25 +5,9 @@
 # Usage: massReport.sh SOURCE_DIR BIN_DIR
 set -u
 src="$1"; bin="$2"
+app=massReport
 . "$(dirname "$0")/TestFunctions"
-run() { # run NAME ARGS...: massReport on $work/$case, output in $work/NAME.out, exit code in $rc
-    local name="$1"; shift
-    "$bin/massReport" -case "$work/$case" "$@" > "$work/$name.out" 2>&1
-    rc=$?
-}
-expectFailure() { # expectFailure NAME PATTERN... (after run): exit code 1 and every pattern in the output
-    local name="$1"; shift
-    check "$name exits 1 (got $rc)" test "$rc" -eq 1
-    check "$name prints FATAL ERROR" grep -q -- "--> FATAL ERROR" "$work/$name.out"
-    local p
-    for p in "$@"; do check "$name mentions '$p'" grep -q -- "$p" "$work/$name.out"; done
-}
 dat() { echo "$work/$case/postProcessing/massReport/mass.dat"; }
-rows() { grep -vc '^#' "$(dat)"; }
-column() { # column NAME TIME: the value of column NAME in the row of TIME
-    awk -v name="$1" -v t="$2" 'NR == 1 { for (i = 2; i <= NF; ++i) c[$i] = i - 1 } !/^#/ && $1 == t { print $c[name] }' "$(dat)"
-}
-close() { awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; exit !(d <= r * m) }'; }
 
 # newRun NAME ENDTIME RHO: the coarse still-water case with representative masses, run to ENDTIME.
 newRun() {

@@ -5,29 +5,9 @@
 # Usage: volumeCheck.sh SOURCE_DIR BIN_DIR
 set -u
 src="$1"; bin="$2"
+app=volumeCheck
 . "$(dirname "$0")/TestFunctions"
-# run NAME ARGS...: volumeCheck on the case $work/$case, output in $work/NAME.out, exit code in $rc.
-run() {
-    local name="$1"; shift
-    "$bin/volumeCheck" -case "$work/$case" "$@" > "$work/$name.out" 2>&1
-    rc=$?
-}
-# expectFailure NAME PATTERN... (after run): exit code 1 and every pattern in the output.
-expectFailure() {
-    local name="$1"; shift
-    check "$name exits 1 (got $rc)" test "$rc" -eq 1
-    check "$name prints FATAL ERROR" grep -q -- "--> FATAL ERROR" "$work/$name.out"
-    local p
-    for p in "$@"; do check "$name mentions '$p'" grep -q -- "$p" "$work/$name.out"; done
-}
 dat() { echo "$work/$case/postProcessing/volumeCheck/volumes.dat"; }
-rows() { grep -vc '^#' "$(dat)"; }
-# column NAME TIME: the value of column NAME in the row of TIME of volumes.dat.
-column() {
-    awk -v name="$1" -v t="$2" 'NR == 1 { for (i = 2; i <= NF; ++i) c[$i] = i - 1 } !/^#/ && $1 == t { print $c[name] }' "$(dat)"
-}
-# close A B REL: |A - B| <= REL |B|
-close() { awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; exit !(d <= r * m) }'; }
 
 case=still
 cp -r "$src/tutorials/hydrostatic" "$work/$case"
