@@ -170,6 +170,10 @@ bool canFree() {
 // ---------------------------------------------------------------------------------------------
 // Owning handles of hypre objects.
 
+double* localData(HYPRE_ParVector v) {
+    return hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(v)));
+}
+
 class Matrix {
 public:
     Matrix(MPI_Comm comm, HYPRE_BigInt first, HYPRE_BigInt last) {
@@ -214,27 +218,77 @@ public:
 
     HYPRE_ParVector par() const { return par_; }
     /// This rank's entries, written directly: the IJ interface would copy them through index lists.
-    double* data() const {
-        return hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(par_)));
-    }
+    double* data() const { return localData(par_); }
 
 private:
     HYPRE_IJVector ij_ = nullptr;
     HYPRE_ParVector par_ = nullptr;
 };
 
+// The current matrix's rows that a re-used hierarchy has no row for (points new since it was built), with
+// their couplings to this rank's other rows, for the preconditioner to solve each of them for itself.
+struct NewRows {
+    std::vector<LocalIndex> rows; // current row indices
+    std::vector<double> inverseDiagonal;
+    std::vector<LocalIndex> offsets{0}; // per new row: its off-diagonal entries in this rank's columns
+    std::vector<LocalIndex> columns;
+    std::vector<double> values;
+};
+
 // The AMG preconditioner applied with the matrix its hierarchy was built from. With a reused (stale)
 // hierarchy this is AMG(A0) of performance-notes B6: a fixed, consistent preconditioner for the new
 // matrix. Handing hypre's BoomerAMGSolve the new matrix instead would smooth the finest level with the
 // new values but the old l1 row norms, which diverges once the values change much (a scaled matrix).
+// When the current rows are another set than the hierarchy's (referenceRowOf set), the residual goes
+// through the row map: z = Pᵀ AMG(A0) P r on the rows the hierarchy knows. A new row i then gets the value
+// its own equation asks given its neighbours' corrections, z_i = (r_i − Σ_j a_ij z_j) / a_ii (a forward and
+// a backward Gauss-Seidel sweep over the new rows only, for clusters of new points). Plain Jacobi there,
+// z_i = r_i / a_ii, leaves a hole in the smooth part of the correction at every new point: one outlier of
+// the preconditioned spectrum per point, and GMRES needed 232 iterations instead of 8 with 0.5 % of the
+// rows new (benchmarkAmgReuse, 2e4 points) and failed from 1 %.
 struct AmgPreconditioner {
     HYPRE_Solver amg = nullptr;
     HYPRE_ParCSRMatrix matrix = nullptr;
+    // The row map (nullptr: the current rows are the hierarchy's): for each current row the hierarchy's
+    // row or RowMap::none, the new rows' equations, and two vectors on the hierarchy's rows for the moved
+    // residual and correction.
+    const LocalIndex* referenceRowOf = nullptr;
+    const NewRows* newRows = nullptr;
+    LocalIndex rows = 0, hierarchyRows = 0;
+    HYPRE_ParVector hierarchyResidual = nullptr, hierarchyCorrection = nullptr;
 };
 
 HYPRE_Int applyAmg(HYPRE_Solver data, HYPRE_ParCSRMatrix, HYPRE_ParVector b, HYPRE_ParVector x) {
     const auto* p = reinterpret_cast<const AmgPreconditioner*>(data);
-    return HYPRE_BoomerAMGSolve(p->amg, p->matrix, b, x);
+    if (!p->referenceRowOf) return HYPRE_BoomerAMGSolve(p->amg, p->matrix, b, x);
+    // Rows of this rank only: every rank maps its own rows, so no communication beyond the V-cycle's (a new
+    // row's couplings to other ranks' rows are left out of its equation: it is a preconditioner).
+    const double* r = localData(b);
+    double* z = localData(x);
+    double* moved = localData(p->hierarchyResidual);
+    std::fill(moved, moved + p->hierarchyRows, 0.0); // the hierarchy's rows without a current one stay 0
+    double* start = localData(p->hierarchyCorrection);
+    std::fill(start, start + p->hierarchyRows, 0.0); // the V-cycle's initial guess
+    for (LocalIndex i = 0; i < p->rows; ++i)
+        if (const LocalIndex j = p->referenceRowOf[i]; j != RowMap::none) moved[j] = r[i];
+    const HYPRE_Int code = HYPRE_BoomerAMGSolve(p->amg, p->matrix, p->hierarchyResidual, p->hierarchyCorrection);
+    const double* correction = localData(p->hierarchyCorrection);
+    for (LocalIndex i = 0; i < p->rows; ++i) {
+        const LocalIndex j = p->referenceRowOf[i];
+        z[i] = j != RowMap::none ? correction[j] : 0.0;
+    }
+    const NewRows& n = *p->newRows;
+    const auto solveRow = [&](std::size_t k) {
+        double sum = r[n.rows[k]];
+        for (auto e = static_cast<std::size_t>(n.offsets[k]); e < static_cast<std::size_t>(n.offsets[k + 1]); ++e)
+            sum -= n.values[e] * z[n.columns[e]];
+        z[n.rows[k]] = sum * n.inverseDiagonal[k];
+    };
+    for (std::size_t k = 0; k < n.rows.size(); ++k)
+        solveRow(k);
+    for (std::size_t k = n.rows.size(); k-- > 0;)
+        solveRow(k);
+    return code;
 }
 
 double norm(const Vector& v) {
@@ -296,6 +350,16 @@ const Keys& linearSolverKeys() {
         k.integer("reuseSetup", "rebuild the AMG hierarchy on every k-th matrix only (1: always)")
             .defaultValue("1")
             .min(1);
+        // benchmarkAmgReuse (GFDM Poisson, 2e4 points, a share of the points replaced, fresh: 8-9 iterations):
+        // the re-used hierarchy needs 10, 11, 12, 20 and 30 iterations with 0.5, 1, 2, 5 and 10 % of the rows
+        // new. A setup costs about as much as 15 iterations, and a step has three solves on one hierarchy, so
+        // beyond ~2 % a fresh hierarchy is cheaper (at 10 % even one re-used solve costs more than setup and
+        // solve afresh). The dam-break surge brings 0.05-0.2 % new rows per step.
+        k.scalar("maxNewRowShare", "with keyed rows (meshfreeFoam's pressure): rebuild the AMG hierarchy when "
+                                   "more than this share of the rows are new since it was built, or of its rows gone")
+            .defaultValue("0.02")
+            .min(0)
+            .max(1);
         k.boolean("directFallback", "on one rank, solve a system the Krylov solver failed on once more by sparse LU "
                                     "(up to 2e5 rows; where the application offers it: meshfreeFoam's pressure)")
             .defaultValue("yes");
@@ -319,6 +383,7 @@ LinearSolverSettings readLinearSolverSettings(const Dictionary& dictionary) {
     s.strongThreshold = d.get<double>("strongThreshold");
     s.pMaxElements = d.get<int>("pMaxElements");
     s.reuseSetup = d.get<int>("reuseSetup");
+    s.maxNewRowShare = d.get<double>("maxNewRowShare");
     s.directFallback = d.get<bool>("directFallback");
     return s;
 }
@@ -337,6 +402,16 @@ struct LinearSolver::Hypre {
     // reused, since the preconditioner applies the hierarchy with it (applyAmg).
     std::shared_ptr<Matrix> amgMatrix;
     AmgPreconditioner preconditioner;
+    // The hierarchy's rows: their partition, their keys (hierarchyKeyed: it was built from a keyed matrix)
+    // matched against the current matrix's, the two vectors the mapped V-cycle works on, and the current
+    // matrix's inverse diagonal for its new rows.
+    GlobalIndex hierarchyGlobalRows = -1, hierarchyFirstRow = -1;
+    LocalIndex hierarchyRows = -1;
+    bool hierarchyKeyed = false;
+    RowMap rowMap;
+    std::unique_ptr<Vector> hierarchyResidual, hierarchyCorrection;
+    NewRows newRows;
+    std::vector<LocalIndex> identityRows;
     HYPRE_Solver krylov = nullptr;
     HYPRE_Solver amg = nullptr;
     const KrylovFunctions* functions = nullptr;
@@ -363,10 +438,14 @@ struct LinearSolver::Hypre {
         amg = nullptr;
         amgMatrix.reset();
         preconditioner = {};
+        hierarchyKeyed = false;
     }
 
     bool samePartition(const CsrMatrix& A) const {
         return A.globalRows() == globalRows && A.firstRow() == firstRow && A.rows() == rows;
+    }
+    bool hierarchyPartitionIs(const CsrMatrix& A) const {
+        return A.globalRows() == hierarchyGlobalRows && A.firstRow() == hierarchyFirstRow && A.rows() == hierarchyRows;
     }
     bool samePattern(const CsrMatrix& A) const {
         if (!matrix || !samePartition(A)) return false;
@@ -377,9 +456,9 @@ struct LinearSolver::Hypre {
                std::memcmp(cols.data(), patternColumns.data(), cols.size_bytes()) == 0;
     }
 
+    // The AMG hierarchy, if any, survives: with row keys it may precondition the new rows (applyAmg).
     void newPartition(const CsrMatrix& A) {
         destroyKrylov();
-        destroyAmg();
         matrix.reset();
         b.reset(), x.reset(), r.reset();
         const auto first = static_cast<HYPRE_BigInt>(A.firstRow());
@@ -394,6 +473,8 @@ struct LinearSolver::Hypre {
     void mapSlots(const CsrMatrix& A);
     void updateValues(const CsrMatrix& A);
     void createAmg(const LinearSolverSettings& s);
+    void setUpAmg(const CsrMatrix& A, std::span<const RowKey> rowKeys, const LinearSolverSettings& s);
+    void precondition(const CsrMatrix& A, bool throughRowMap);
 };
 
 void LinearSolver::Hypre::assemble(const CsrMatrix& A) {
@@ -524,6 +605,67 @@ void LinearSolver::Hypre::createAmg(const LinearSolverSettings& s) {
     checkHypre(HYPRE_BoomerAMGSetMaxIter(amg, alone ? s.maxIter : 1), "HYPRE_BoomerAMGSetMaxIter");
 }
 
+// A fresh hierarchy for the current matrix (A, already in hypre), on vectors of its own: the mapped
+// V-cycle runs on them while later matrices have other rows. (Made anew every time, on all ranks alike:
+// two vectors cost nothing beside the setup.)
+void LinearSolver::Hypre::setUpAmg(const CsrMatrix& A, std::span<const RowKey> rowKeys, const LinearSolverSettings& s) {
+    createAmg(s);
+    const auto first = static_cast<HYPRE_BigInt>(A.firstRow());
+    const auto last = static_cast<HYPRE_BigInt>(A.firstRow() + A.rows() - 1);
+    hierarchyResidual = std::make_unique<Vector>(comm, first, last);
+    hierarchyCorrection = std::make_unique<Vector>(comm, first, last);
+    hierarchyGlobalRows = A.globalRows(), hierarchyFirstRow = A.firstRow(), hierarchyRows = A.rows();
+    checkHypre(HYPRE_BoomerAMGSetup(amg, matrix->parcsr(), hierarchyResidual->par(), hierarchyCorrection->par()),
+               "HYPRE_BoomerAMGSetup");
+    amgMatrix = matrix;
+    hierarchyKeyed = !rowKeys.empty();
+    if (hierarchyKeyed) rowMap.setReference(rowKeys);
+    preconditioner = {amg, matrix->parcsr()};
+}
+
+// Point the preconditioner at the current matrix's rows: straight through when they are the hierarchy's,
+// else through the row map (which match() has filled for A), with A's inverse diagonal for its new rows.
+void LinearSolver::Hypre::precondition(const CsrMatrix& A, bool throughRowMap) {
+    preconditioner = {amg, amgMatrix->parcsr()};
+    if (!throughRowMap) return;
+    const auto n = static_cast<std::size_t>(A.rows());
+    std::span<const LocalIndex> referenceRowOf = rowMap.referenceRowsOfCurrent();
+    if (rowMap.identical()) { // the same rows on another partition
+        identityRows.resize(n);
+        for (std::size_t i = 0; i < n; ++i)
+            identityRows[i] = static_cast<LocalIndex>(i);
+        referenceRowOf = identityRows;
+    }
+    // The new rows' equations, from A (which the caller may refill after setMatrix).
+    const auto offsets = A.rowOffsets();
+    const auto cols = A.columns();
+    const auto values = A.values();
+    const GlobalIndex first = A.firstRow(), end = A.firstRow() + A.rows();
+    newRows.rows.clear(), newRows.inverseDiagonal.clear(), newRows.columns.clear(), newRows.values.clear();
+    newRows.offsets.assign(1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (referenceRowOf[i] != RowMap::none) continue;
+        double diagonal = 0;
+        for (auto k = static_cast<std::size_t>(offsets[i]); k < static_cast<std::size_t>(offsets[i + 1]); ++k) {
+            if (cols[k] == first + GlobalIndex(i)) {
+                diagonal = values[k];
+            } else if (cols[k] >= first && cols[k] < end && values[k] != 0) {
+                newRows.columns.push_back(static_cast<LocalIndex>(cols[k] - first));
+                newRows.values.push_back(values[k]);
+            }
+        }
+        newRows.rows.push_back(static_cast<LocalIndex>(i));
+        newRows.inverseDiagonal.push_back(diagonal != 0 ? 1 / diagonal : 0.0);
+        newRows.offsets.push_back(static_cast<LocalIndex>(newRows.columns.size()));
+    }
+    preconditioner.referenceRowOf = referenceRowOf.data();
+    preconditioner.newRows = &newRows;
+    preconditioner.rows = A.rows();
+    preconditioner.hierarchyRows = hierarchyRows;
+    preconditioner.hierarchyResidual = hierarchyResidual->par();
+    preconditioner.hierarchyCorrection = hierarchyCorrection->par();
+}
+
 // ---------------------------------------------------------------------------------------------
 // LinearSolver
 
@@ -548,6 +690,36 @@ std::string LinearSolver::description() const {
 }
 
 void LinearSolver::setMatrix(const CsrMatrix& A) {
+    load(A, {}, Schedule::counted);
+}
+
+void LinearSolver::setMatrix(const CsrMatrix& A, std::span<const RowKey> rowKeys) {
+    load(A, rowKeys, Schedule::counted);
+}
+
+void LinearSolver::setVariantMatrix(const CsrMatrix& A, std::span<const RowKey> rowKeys) {
+    load(A, rowKeys, Schedule::sameStep);
+}
+
+// Whether a fresh hierarchy is due whatever the rows: none yet, asked for, or reuseSetup's turn. A matrix of
+// the same step as the last one is the hierarchy's turn only when nothing may be re-used (reuseSetup 1).
+bool LinearSolver::hierarchyDue(Schedule schedule) const {
+    if (!hypre_->amg || setupRequested_) return true;
+    return schedule == Schedule::counted ? matricesSinceSetup_ >= settings_.reuseSetup : settings_.reuseSetup == 1;
+}
+
+// Whether the current rows (matched into the row map) differ too much from the hierarchy's; sets newRowShare_.
+// Collective: the counts of all ranks decide, so that all rebuild or none.
+bool LinearSolver::tooManyNewRows(const CsrMatrix& A) {
+    const RowMap& map = hypre_->rowMap;
+    const std::int64_t newRows = comm_.sum(std::int64_t(map.newRows()));
+    const std::int64_t vanishedRows = comm_.sum(std::int64_t(map.vanishedRows()));
+    newRowShare_ = static_cast<double>(newRows) / static_cast<double>(A.globalRows());
+    const double vanishedShare = static_cast<double>(vanishedRows) / static_cast<double>(hypre_->hierarchyGlobalRows);
+    return newRowShare_ > settings_.maxNewRowShare || vanishedShare > settings_.maxNewRowShare;
+}
+
+void LinearSolver::load(const CsrMatrix& A, std::span<const RowKey> rowKeys, Schedule schedule) {
     Hypre& h = *hypre_;
     if (!A.complete())
         throw RuntimeError("LinearSolver::setMatrix: " + std::to_string(A.filledRows()) + " of " +
@@ -556,17 +728,41 @@ void LinearSolver::setMatrix(const CsrMatrix& A) {
     if (A.globalRows() > std::numeric_limits<HYPRE_BigInt>::max())
         throw RuntimeError("LinearSolver::setMatrix: " + std::to_string(A.globalRows()) +
                            " rows exceed this hypre build's index range");
-
-    // Rebuild the hierarchy on the first matrix, on every reuseSetup-th one after, and whenever the
-    // rows changed (a hierarchy of another size cannot precondition this matrix).
-    const bool partitionChanged = !h.samePartition(A);
-    const bool rebuild =
-        settings_.usesAmg() && (!h.amg || partitionChanged || matricesSinceSetup_ >= settings_.reuseSetup);
+    if (!rowKeys.empty() && rowKeys.size() != static_cast<std::size_t>(A.rows()))
+        throw RuntimeError("LinearSolver::setMatrix: " + std::to_string(rowKeys.size()) + " row keys for " +
+                           std::to_string(A.rows()) + " rows");
 
     auto start = std::chrono::steady_clock::now();
+    // Decided for all ranks at once: hierarchies, IJ assembly and vectors are built collectively.
+    const bool partitionChanged = comm_.max(int(!h.samePartition(A))) > 0;
+    bool rebuild = false, throughRowMap = false;
+    newRowShare_ = 0;
+    if (settings_.usesAmg()) {
+        rebuild = hierarchyDue(schedule);
+        if (!rebuild && h.hierarchyKeyed && !rowKeys.empty()) {
+            h.rowMap.match(rowKeys);
+            rebuild = tooManyNewRows(A);
+            // The same keys on another partition (other ranks' rows changed) still go through the map: the
+            // V-cycle needs vectors of the hierarchy's partition.
+            throughRowMap = !h.rowMap.identical() || !h.hierarchyPartitionIs(A);
+            // BoomerAMG as the solver cycles on A itself, which needs the hierarchy's rows.
+            if (!h.functions) rebuild = rebuild || comm_.max(int(throughRowMap)) > 0;
+        } else if (!rebuild) {
+            // Without keys on both sides, only the same rows (taken as the same unknowns) can share it.
+            rebuild = comm_.max(int(!h.hierarchyPartitionIs(A))) > 0;
+        }
+        if (rebuild) {
+            h.destroyAmg();
+            newRowShare_ = 0;
+            throughRowMap = false;
+        }
+    }
+    const double matching = secondsSince(start);
+
+    start = std::chrono::steady_clock::now();
     if (partitionChanged) h.newPartition(A);
     // In place, unless the values to be overwritten are still the reused hierarchy's own.
-    if (h.samePattern(A) && (rebuild || h.matrix != h.amgMatrix)) {
+    if (comm_.min(int(h.samePattern(A) && h.matrix != h.amgMatrix)) > 0) {
         h.updateValues(A);
         ++valueUpdates_;
     } else {
@@ -578,14 +774,18 @@ void LinearSolver::setMatrix(const CsrMatrix& A) {
     start = std::chrono::steady_clock::now();
     HYPRE_ParCSRMatrix parA = h.matrix->parcsr();
     if (rebuild) {
-        h.createAmg(settings_);
-        checkHypre(HYPRE_BoomerAMGSetup(h.amg, parA, h.b->par(), h.x->par()), "HYPRE_BoomerAMGSetup");
-        h.amgMatrix = h.matrix;
-        h.preconditioner = {h.amg, parA};
+        h.setUpAmg(A, rowKeys, settings_);
         matricesSinceSetup_ = 0;
+        setupRequested_ = false;
         ++setupsDone_;
+    } else if (settings_.usesAmg()) {
+        h.precondition(A, throughRowMap);
+        if (throughRowMap) ++mappedMatrices_;
     }
-    if (settings_.usesAmg()) ++matricesSinceSetup_;
+    reusedHierarchy_ = settings_.usesAmg() && !rebuild;
+    // A hierarchy built for a matrix of the same step has served a matrix too: with reuseSetup 1 the next
+    // setMatrix rebuilds.
+    if (settings_.usesAmg() && (schedule == Schedule::counted || rebuild)) ++matricesSinceSetup_;
     if (const KrylovFunctions* f = h.functions) {
         const std::string name = f->prefix;
         if (!h.krylov) {
@@ -612,7 +812,7 @@ void LinearSolver::setMatrix(const CsrMatrix& A) {
         }
         checkHypre(f->setup(h.krylov, parA, h.b->par(), h.x->par()), (name + "Setup").c_str());
     }
-    timings_.setup = secondsSince(start);
+    timings_.setup = matching + secondsSince(start);
 }
 
 SolveResult LinearSolver::trySolve(std::span<const double> b, std::span<double> x) {

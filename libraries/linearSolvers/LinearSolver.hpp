@@ -16,33 +16,50 @@
 //         strongThreshold 0.25;           // AMG strength threshold θ (0.5 is often better in 3D)
 //         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
 //         reuseSetup      1;              // rebuild the AMG hierarchy every k-th setMatrix
+//         maxNewRowShare  0.02;           // ... or when more of the rows than this are new (keyed rows)
 //         directFallback  yes;            // a failed solve is retried by sparse LU (one rank; if the caller offers it)
 //     }
 //
 //     LinearSolver solver(gfdmSolution.subDict("pressure"));     // checked: InputError with file:line
 //     solver.setMatrix(A);                                       // a CsrMatrix (this rank's rows)
 //     SolveResult r = solver.solve(b, p);                        // p: previous pressure in, new out
+//     solver.setMatrix(A, rowKeys);                              // rows named by stable keys (see below)
+//     solver.setVariantMatrix(A2, rowKeys2);                     // a second system of the same step
 //
-// Notes: the matrix is copied into hypre, so A may be refilled right after setMatrix. When the next
-// matrix has the same rows and columns (only the values changed), its values are written in place into
-// hypre's matrix (no re-assembly); a changed pattern is assembled afresh (preallocated, all rows in one
-// call). With reuseSetup k > 1 the AMG hierarchy is rebuilt only on every k-th setMatrix (and whenever
-// the number or partition of rows changes); in between, the Krylov method preconditions the new matrix
-// with the stale hierarchy applied with the matrix it was built from (kept for that purpose), which
-// costs at most an iteration or two while points move by less than ~0.1 h per rebuild
-// (performance-notes B6). Solver boomerAMG cycles on the new matrix itself, with the stale coarse
-// levels and smoother weights: reuse suits it only for small changes. The convergence test is on the
-// true residual ‖b − A x‖/‖b‖ of the returned x, recomputed after hypre stops. setupsDone() counts AMG
-// hierarchies built (it stays 0 with jacobi or none). Every rank must make the same calls (they are
-// collective). Needs an MpiSession that outlives the solver.
+// Notes: the matrix is copied into hypre, so A may be refilled right after setMatrix. When the next matrix
+// has the same rows and columns (only the values changed), its values are written in place into hypre's
+// matrix (no re-assembly); a changed pattern is assembled afresh (preallocated, all rows in one call). With
+// reuseSetup k > 1 the AMG hierarchy is rebuilt only on every k-th setMatrix (and whenever the rows change
+// beyond what it can serve, below); in between, the Krylov method preconditions the new matrix with the
+// stale hierarchy applied with the matrix it was built from (kept for that purpose), which costs at most an
+// iteration or two while points move by less than ~0.1 h per rebuild (performance-notes B6). Without row
+// keys, a matrix with another number or partition of rows always gets a fresh hierarchy, and one with the
+// same rows is taken to have the same unknowns in the same order. With row keys (setMatrix(A, rowKeys): one
+// stable key per row of this rank, such as a point's id and the kind of its row; see RowMap) the rows may be
+// another set than the hierarchy's: the residual of each row whose key the hierarchy's matrix had is moved
+// to that row (the hierarchy's rows without a current key get 0), one V-cycle runs on the hierarchy's own
+// matrix, and the result is moved back; a row with a new key then gets what its own equation asks given its
+// neighbours' values (a local Gauss-Seidel solve; plain r / diagonal took several times the iterations). The
+// hierarchy is then rebuilt on schedule (reuseSetup), when more than maxNewRowShare of the current rows (all
+// ranks) are new or of the hierarchy's rows have no current row, and on requestSetup(). setVariantMatrix(A,
+// rowKeys) is for a second matrix of the same step (the projection's after the hydrostatic one): with
+// reuseSetup > 1 it is preconditioned by the current hierarchy the same way and does not count towards
+// reuseSetup; with reuseSetup 1 it gets its own. The Krylov method always iterates on the matrix given.
+// Solver boomerAMG cycles on the new matrix itself, with the stale coarse levels and smoother weights: reuse
+// suits it only for small changes, and only with the same rows (any other row set rebuilds). The convergence
+// test is on the true residual ‖b − A x‖/‖b‖ of the returned x, recomputed after hypre stops. setupsDone()
+// counts AMG hierarchies built (it stays 0 with jacobi or none). Every rank must make the same calls (they
+// are collective; each rank maps its own rows, the rebuild decision is taken for all). Needs an MpiSession
+// that outlives the solver.
 #pragma once
 
 #include "core/Keys.hpp"
 #include "linearSolvers/Communicator.hpp"
+#include "linearSolvers/RowMap.hpp"
 #include "linearSolvers/SparseSolver.hpp"
 
-#include <algorithm>
 #include <memory>
+#include <span>
 
 namespace conflux {
 
@@ -74,6 +91,7 @@ struct LinearSolverSettings {
     double strongThreshold = 0.25;
     int pMaxElements = 4;
     int reuseSetup = 1;
+    double maxNewRowShare = 0.02;
     bool directFallback = true; ///< read by callers that offer the LU retry (LinearSolver itself does not)
 
     /// Whether a BoomerAMG hierarchy is built (as the solver or as its preconditioner).
@@ -104,15 +122,29 @@ public:
     /// Copy A into hypre and prepare the preconditioner. A must be complete, each row must hold its
     /// diagonal and no column twice (RuntimeError naming the row otherwise); collective.
     void setMatrix(const CsrMatrix& A) override;
+    /// The same, with a stable key for each of this rank's rows (rowKeys.size() == A.rows(), unique), so
+    /// that a hierarchy built for another set of rows can precondition A (see the notes above).
+    void setMatrix(const CsrMatrix& A, std::span<const RowKey> rowKeys);
+    /// A second matrix of the same step (keyed as above): with reuseSetup > 1 preconditioned by the current
+    /// hierarchy, not counted towards reuseSetup; with reuseSetup 1 it gets a fresh one, like setMatrix.
+    void setVariantMatrix(const CsrMatrix& A, std::span<const RowKey> rowKeys);
     SolveResult trySolve(std::span<const double> b, std::span<double> x) override;
     std::string description() const override;
 
     const LinearSolverSettings& settings() const { return settings_; }
-    /// Make the next setMatrix build a fresh AMG hierarchy whatever reuseSetup says (e.g. after a solve
-    /// preconditioned by a re-used one failed to converge).
-    void requestSetup() { matricesSinceSetup_ = std::max(matricesSinceSetup_, settings_.reuseSetup); }
+    /// Make the next setMatrix or setVariantMatrix build a fresh AMG hierarchy whatever reuseSetup and
+    /// the row keys say (e.g. after a solve preconditioned by a re-used one failed to converge).
+    void requestSetup() { setupRequested_ = true; }
+    /// Whether the current matrix is preconditioned by a hierarchy built from an earlier matrix (so a
+    /// failed solve may succeed with a fresh one).
+    bool usesReusedHierarchy() const { return reusedHierarchy_; }
+    /// The share of the current matrix's rows (all ranks) that its hierarchy has no row for (0 when the
+    /// hierarchy was built from it or has the same rows).
+    double newRowShare() const { return newRowShare_; }
     /// AMG hierarchies built so far (BoomerAMG setups).
     int setupsDone() const { return setupsDone_; }
+    /// Matrices preconditioned by a hierarchy of another row set, through the row keys, so far.
+    int mappedMatrices() const { return mappedMatrices_; }
     /// Fresh hypre assemblies (new pattern) and in-place value updates (same pattern) so far.
     int matrixAssemblies() const { return assemblies_; }
     int valueUpdates() const { return valueUpdates_; }
@@ -120,13 +152,23 @@ public:
 
 private:
     struct Hypre; // the hypre objects, kept out of this header
+    /// Whether a matrix counts towards reuseSetup (setMatrix) or belongs to the last one's step (setVariantMatrix).
+    enum class Schedule { counted, sameStep };
+    void load(const CsrMatrix& A, std::span<const RowKey> rowKeys, Schedule schedule);
+    bool hierarchyDue(Schedule schedule) const;
+    bool tooManyNewRows(const CsrMatrix& A);
+
     LinearSolverSettings settings_;
     Communicator comm_;
     std::unique_ptr<Hypre> hypre_;
     int setupsDone_ = 0;
+    int mappedMatrices_ = 0;
     int assemblies_ = 0;
     int valueUpdates_ = 0;
     int matricesSinceSetup_ = 0;
+    bool setupRequested_ = false;
+    bool reusedHierarchy_ = false;
+    double newRowShare_ = 0;
     SolverTimings timings_;
 };
 

@@ -345,6 +345,8 @@ TEST(LinearSolverSettings, ParsesTheUsageSnippetOfTheHeader) {
         strongThreshold 0.25;           // AMG strength threshold θ (0.5 is often better in 3D)
         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
         reuseSetup      1;              // rebuild the AMG hierarchy every k-th setMatrix
+        maxNewRowShare  0.02;           // ... or when more of the rows than this are new (keyed rows)
+        directFallback  yes;            // a failed solve is retried by sparse LU (one rank; if the caller offers it)
     }
     )",
                                                 "system/gfdmSolution");
@@ -362,6 +364,8 @@ TEST(LinearSolverSettings, ParsesTheUsageSnippetOfTheHeader) {
     EXPECT_EQ(s.strongThreshold, defaults.strongThreshold);
     EXPECT_EQ(s.pMaxElements, defaults.pMaxElements);
     EXPECT_EQ(s.reuseSetup, defaults.reuseSetup);
+    EXPECT_EQ(s.maxNewRowShare, defaults.maxNewRowShare);
+    EXPECT_EQ(s.directFallback, defaults.directFallback);
 }
 
 TEST(LinearSolverSettings, OnlySolverIsRequiredAndTheOptionNamesMapToHypreCodes) {

@@ -35,6 +35,39 @@ inline CsrMatrix gridOperator(int dim, int n, double convection = 0) {
     return A;
 }
 
+/// The 2D operator of gridOperator(2, n, convection) on a subset of the grid points only, as the GFDM
+/// system of a cloud whose points changed: rows in the order of `points` (grid indices). A neighbour that
+/// is not in the subset is left out and its coupling taken off the diagonal, so that the row sums stay
+/// those of the full grid (a GFDM Laplacian row re-formed without the point also still sums to zero); the
+/// grid's edge stays Dirichlet. Every point needs a neighbour in the subset or on the edge.
+inline CsrMatrix subsetOperator(int n, const std::vector<GlobalIndex>& points, double convection = 0) {
+    const double h = 1.0 / (n + 1);
+    std::vector<GlobalIndex> row(static_cast<std::size_t>(n) * n, -1);
+    for (std::size_t k = 0; k < points.size(); ++k)
+        row[static_cast<std::size_t>(points[k])] = GlobalIndex(k);
+    CsrMatrix A(static_cast<GlobalIndex>(points.size()));
+    std::vector<GlobalIndex> columns;
+    std::vector<double> values;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+        const GlobalIndex p = points[k], i = p % n, j = p / n;
+        columns.assign(1, GlobalIndex(k));
+        values.assign(1, 4.0 + 2 * convection * h);
+        const auto couple = [&](bool inside, GlobalIndex q, double value) {
+            if (!inside) return; // the edge: Dirichlet
+            if (row[static_cast<std::size_t>(q)] >= 0)
+                columns.push_back(row[static_cast<std::size_t>(q)]), values.push_back(value);
+            else
+                values[0] += value;
+        };
+        couple(i > 0, p - 1, -1.0 - convection * h);
+        couple(i < n - 1, p + 1, -1.0);
+        couple(j > 0, p - n, -1.0 - convection * h);
+        couple(j < n - 1, p + n, -1.0);
+        A.appendRow(columns, values);
+    }
+    return A;
+}
+
 /// A smooth field that vanishes on the boundary, sampled at the interior grid points.
 inline std::vector<double> exactSolution(int dim, int n) {
     const GlobalIndex total = dim == 2 ? GlobalIndex(n) * n : GlobalIndex(n) * n * n;

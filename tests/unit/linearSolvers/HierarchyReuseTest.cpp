@@ -1,0 +1,315 @@
+// Re-using an AMG hierarchy for a matrix whose rows are another set of unknowns (LinearSolver's row keys):
+// the model is the 5-point Poisson (or convection-diffusion) operator on a subset of a grid's points, the
+// grid index being the row's key, so that points can leave the set and others join it, as in a cloud.
+#include "linearSolvers/LinearSolver.hpp"
+
+#include "TestMatrices.hpp"
+#include "core/Dictionary.hpp"
+#include "core/Error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+using namespace conflux;
+using test::exactSolution;
+using test::subsetOperator;
+
+namespace {
+
+constexpr int n = 40; // the grid: 1600 points, 1502 of them in a PointSet
+
+Dictionary pressureDict(const std::string& body) {
+    return Dictionary::readString("pressure\n{\n" + body + "\n}\n", "system/gfdmSolution").subDict("pressure");
+}
+
+// The points of the set: the grid without half of the points (i, j) with i and j multiples of 3 (holes that
+// points may leave or join later; no two are neighbours, so every point keeps neighbours), shuffled.
+struct PointSet {
+    std::vector<GlobalIndex> points, holes;
+
+    explicit PointSet(unsigned seed) : random(seed) {
+        std::vector<GlobalIndex> candidates;
+        for (GlobalIndex p = 0; p < GlobalIndex(n) * n; ++p)
+            (p % n % 3 == 0 && p / n % 3 == 0 ? candidates : points).push_back(p);
+        std::shuffle(candidates.begin(), candidates.end(), random);
+        holes.assign(candidates.begin(), candidates.begin() + std::ptrdiff_t(candidates.size() / 2));
+        points.insert(points.end(), candidates.begin() + std::ptrdiff_t(candidates.size() / 2), candidates.end());
+        std::shuffle(points.begin(), points.end(), random);
+    }
+    /// `leave` of the points that may (i and j multiples of 3) leave the set and `join` holes join it,
+    /// appended; the others keep their order.
+    PointSet changed(std::size_t leave, std::size_t join) const {
+        PointSet next = *this;
+        std::shuffle(next.holes.begin(), next.holes.end(), next.random);
+        std::vector<GlobalIndex> joining(next.holes.begin(), next.holes.begin() + std::ptrdiff_t(join));
+        next.holes.erase(next.holes.begin(), next.holes.begin() + std::ptrdiff_t(join));
+        std::vector<std::size_t> mobile;
+        for (std::size_t k = 0; k < next.points.size(); ++k)
+            if (next.points[k] % n % 3 == 0 && next.points[k] / n % 3 == 0) mobile.push_back(k);
+        std::shuffle(mobile.begin(), mobile.end(), next.random);
+        std::vector<bool> leaving(next.points.size(), false);
+        for (std::size_t k = 0; k < leave; ++k)
+            leaving[mobile.at(k)] = true;
+        std::vector<GlobalIndex> kept;
+        for (std::size_t k = 0; k < next.points.size(); ++k)
+            (leaving[k] ? next.holes : kept).push_back(next.points[k]);
+        kept.insert(kept.end(), joining.begin(), joining.end());
+        next.points = kept;
+        return next;
+    }
+    std::mt19937 random;
+};
+
+struct Problem {
+    CsrMatrix A;
+    std::vector<double> b, u;
+    std::vector<RowKey> keys;
+};
+
+Problem problem(const std::vector<GlobalIndex>& points, double convection = 0) {
+    Problem p{subsetOperator(n, points, convection), {}, {}, {}};
+    const std::vector<double> grid = exactSolution(2, n);
+    for (GlobalIndex q : points) {
+        p.u.push_back(grid[static_cast<std::size_t>(q)]);
+        p.keys.push_back(static_cast<RowKey>(q));
+    }
+    p.b = test::times(p.A, p.u);
+    return p;
+}
+
+struct Solved {
+    SolveResult result;
+    std::vector<double> x;
+};
+
+Solved solve(LinearSolver& solver, const Problem& p) {
+    solver.setMatrix(p.A, p.keys);
+    Solved s{{}, std::vector<double>(p.b.size(), 0.0)};
+    s.result = solver.trySolve(p.b, s.x);
+    return s;
+}
+
+Solved solveFresh(const Problem& p) {
+    LinearSolver fresh(pressureDict("solver gmres;"));
+    return solve(fresh, p);
+}
+
+} // namespace
+
+TEST(HierarchyReuse, MappedSolveOverAChangedRowSetReachesTheToleranceAndTheFreshSolution) {
+    const PointSet before(1);
+    // 1 % of the rows new, 1 % gone (so the rows after the first gone one are shifted as well)
+    const PointSet after = before.changed(15, 15);
+    LinearSolver reusing(pressureDict("solver gmres; reuseSetup 10;"));
+    solve(reusing, problem(before.points));
+    const Problem p = problem(after.points);
+    const Solved mapped = solve(reusing, p);
+    const Solved fresh = solveFresh(p);
+
+    EXPECT_EQ(reusing.setupsDone(), 1);
+    EXPECT_EQ(reusing.mappedMatrices(), 1);
+    EXPECT_TRUE(reusing.usesReusedHierarchy());
+    EXPECT_NEAR(reusing.newRowShare(), 15.0 / 1502, 1e-12);
+    ASSERT_TRUE(mapped.result.converged);
+    EXPECT_LE(mapped.result.finalRelativeResidual, 1e-8);
+    EXPECT_NEAR(mapped.result.finalRelativeResidual, test::relativeResidual(p.A, p.b, mapped.x),
+                1e-6 * mapped.result.finalRelativeResidual);
+    // Both solved to 1e-8 (cond ≈ 700): the same solution to 1e-5 of its size, and the known one.
+    EXPECT_LT(test::maxDifference(mapped.x, fresh.x), 1e-5);
+    EXPECT_LT(test::maxDifference(mapped.x, p.u), 1e-5);
+    // Measured: 14 against 6 (the neighbours of the points that left or joined have other rows now). With
+    // r / diagonal at the new rows (Jacobi) it took 33.
+    EXPECT_LE(mapped.result.iterations, 3 * fresh.result.iterations);
+}
+
+TEST(HierarchyReuse, APermutationOfTheSameRowsTakesTheIterationsOfTheOriginalOrder) {
+    // Preconditioning P A Pᵀ with Pᵀ M P is GMRES on A with M in other coordinates: the same iterations.
+    const PointSet set(2);
+    const Problem original = problem(set.points);
+    std::vector<GlobalIndex> reversed(set.points.rbegin(), set.points.rend());
+    LinearSolver reusing(pressureDict("solver gmres; reuseSetup 10;"));
+    const Solved first = solve(reusing, original);
+    const Solved permuted = solve(reusing, problem(reversed));
+    EXPECT_EQ(reusing.setupsDone(), 1);
+    EXPECT_EQ(reusing.mappedMatrices(), 1);
+    EXPECT_EQ(reusing.newRowShare(), 0);
+    EXPECT_TRUE(permuted.result.converged);
+    EXPECT_NEAR(permuted.result.iterations, first.result.iterations, 1);
+}
+
+TEST(HierarchyReuse, NewRowsKeepTheIterationsNearAFreshHierarchysUpToTheDefaultLimit) {
+    // New rows are solved for from their neighbours' corrections; r / diagonal there (Jacobi) leaves a hole in
+    // the smooth correction at every new point. Measured with 2 % new and 2 % gone: 15 iterations against a
+    // fresh hierarchy's 6; with Jacobi 50.
+    const PointSet before(3);
+    const LinearSolverSettings defaults;
+    const auto joining = static_cast<std::size_t>(defaults.maxNewRowShare * 1502);
+    const Problem p = problem(before.changed(joining, joining).points);
+    LinearSolver reusing(pressureDict("solver gmres; reuseSetup 10;"));
+    solve(reusing, problem(before.points));
+    const Solved mapped = solve(reusing, p);
+    EXPECT_EQ(reusing.setupsDone(), 1);
+    EXPECT_TRUE(mapped.result.converged);
+    EXPECT_LE(mapped.result.iterations, 3 * solveFresh(p).result.iterations);
+}
+
+TEST(HierarchyReuse, RebuildsWhenTooLargeAShareOfTheRowsIsNewOrGone) {
+    const PointSet before(4);
+    LinearSolver solver(pressureDict("solver gmres; reuseSetup 100; maxNewRowShare 0.05;"));
+    solve(solver, problem(before.points));
+    // 3.7 % new: re-used.
+    const PointSet few = before.changed(0, 58);
+    EXPECT_TRUE(solve(solver, problem(few.points)).result.converged);
+    EXPECT_EQ(solver.setupsDone(), 1);
+    EXPECT_NEAR(solver.newRowShare(), 58.0 / 1560, 1e-12);
+    // 5.5 % new since the hierarchy was built (the new rows count against the hierarchy, not the last matrix).
+    const PointSet more = few.changed(0, 30);
+    EXPECT_TRUE(solve(solver, problem(more.points)).result.converged);
+    EXPECT_EQ(solver.setupsDone(), 2);
+    EXPECT_EQ(solver.newRowShare(), 0);
+    EXPECT_FALSE(solver.usesReusedHierarchy());
+    // 5.3 % of the hierarchy's rows gone, none new: rebuilt as well.
+    const PointSet fewer = more.changed(85, 0);
+    EXPECT_TRUE(solve(solver, problem(fewer.points)).result.converged);
+    EXPECT_EQ(solver.setupsDone(), 3);
+    // 3.7 % gone: re-used.
+    EXPECT_TRUE(solve(solver, problem(fewer.changed(55, 0).points)).result.converged);
+    EXPECT_EQ(solver.setupsDone(), 3);
+    EXPECT_EQ(solver.mappedMatrices(), 2);
+}
+
+TEST(HierarchyReuse, ReuseSetupStillRebuildsEveryKthMatrixWhenTheRowsChange) {
+    PointSet set(5);
+    LinearSolver solver(pressureDict("solver gmres; reuseSetup 3;"));
+    for (int step = 0; step < 7; ++step) {
+        const Solved s = solve(solver, problem(set.points, 0.5 * step));
+        EXPECT_TRUE(s.result.converged) << "step " << step;
+        EXPECT_EQ(solver.setupsDone(), step / 3 + 1) << "step " << step;
+        EXPECT_EQ(solver.usesReusedHierarchy(), step % 3 != 0) << "step " << step;
+        set = set.changed(3, 3);
+    }
+    EXPECT_EQ(solver.mappedMatrices(), 4);
+}
+
+TEST(HierarchyReuse, AVariantMatrixOfTheStepSharesTheHierarchyWithoutCountingTowardsReuseSetup) {
+    // As the projection after the hydrostatic system: some rows turn Dirichlet (a new kind of row: new keys).
+    for (const int reuse : {1, 2}) {
+        LinearSolver solver(pressureDict("solver gmres; reuseSetup " + std::to_string(reuse) + ";"));
+        PointSet set(6);
+        for (int step = 0; step < 6; ++step) {
+            const Problem hydrostatic = problem(set.points);
+            EXPECT_TRUE(solve(solver, hydrostatic).result.converged);
+            Problem projection = hydrostatic;
+            CsrMatrix A(projection.A.globalRows());
+            for (LocalIndex i = 0; i < projection.A.rows(); ++i) {
+                const CsrMatrix::ConstRow row = std::as_const(projection.A).row(i);
+                std::vector<double> values(row.values.begin(), row.values.end());
+                if (i % 100 == 0) { // Dirichlet: the pattern kept, only the diagonal (first) left
+                    std::fill(values.begin(), values.end(), 0.0);
+                    values[0] = 1;
+                    projection.keys[static_cast<std::size_t>(i)] += 1u << 20;
+                }
+                A.appendRow(std::vector<GlobalIndex>(row.columns.begin(), row.columns.end()), values);
+            }
+            projection.A = A;
+            projection.b = test::times(projection.A, projection.u);
+            solver.setVariantMatrix(projection.A, projection.keys);
+            EXPECT_EQ(solver.usesReusedHierarchy(), reuse > 1) << "reuseSetup " << reuse << ", step " << step;
+            std::vector<double> x(projection.b.size(), 0.0);
+            const SolveResult r = solver.trySolve(projection.b, x);
+            EXPECT_TRUE(r.converged) << "reuseSetup " << reuse << ", step " << step;
+            EXPECT_LT(test::maxDifference(x, projection.u), 1e-5);
+            set = set.changed(2, 2);
+        }
+        // reuseSetup 1: both systems of every step get their own; 2: one hierarchy every second step.
+        EXPECT_EQ(solver.setupsDone(), reuse == 1 ? 12 : 3) << "reuseSetup " << reuse;
+    }
+}
+
+TEST(HierarchyReuse, AFailedReusedSolveConvergesWithTheRequestedFreshSetup) {
+    // The hierarchy of the Poisson operator for a strongly convective one: with few iterations allowed,
+    // the re-used hierarchy fails where a fresh one succeeds (what ActiveSystem's retry relies on).
+    const PointSet set(7);
+    const Problem convective = problem(set.points, 400.0);
+    const int freshIterations = solveFresh(convective).result.iterations;
+    LinearSolver solver(pressureDict("solver gmres; reuseSetup 10; maxIter " + std::to_string(freshIterations) + ";"));
+    solve(solver, problem(set.points));
+    const Solved stale = solve(solver, convective);
+    EXPECT_TRUE(solver.usesReusedHierarchy());
+    EXPECT_FALSE(stale.result.converged);
+    solver.requestSetup();
+    const Solved retried = solve(solver, convective);
+    EXPECT_EQ(solver.setupsDone(), 2);
+    EXPECT_FALSE(solver.usesReusedHierarchy());
+    EXPECT_TRUE(retried.result.converged);
+    EXPECT_LT(test::maxDifference(retried.x, convective.u), 1e-5);
+}
+
+TEST(HierarchyReuse, BoomerAmgAloneRebuildsForAnotherRowSet) {
+    // It cycles on the matrix itself, so only the hierarchy's own rows can use the hierarchy.
+    const PointSet set(8);
+    LinearSolver solver(pressureDict("solver boomerAMG; reuseSetup 10;"));
+    EXPECT_TRUE(solve(solver, problem(set.points)).result.converged);
+    EXPECT_TRUE(solve(solver, problem(set.points, 0.5)).result.converged);
+    EXPECT_EQ(solver.setupsDone(), 1);
+    const Solved other = solve(solver, problem(set.changed(1, 1).points));
+    EXPECT_TRUE(other.result.converged);
+    EXPECT_EQ(solver.setupsDone(), 2);
+}
+
+TEST(HierarchyReuse, WithoutRowKeysAnotherSizeStillRebuilds) {
+    const PointSet set(9);
+    LinearSolver solver(pressureDict("solver gmres; reuseSetup 10;"));
+    const Problem first = problem(set.points);
+    solver.setMatrix(first.A, first.keys);
+    const Problem second = problem(set.changed(0, 5).points);
+    solver.setMatrix(second.A); // no keys: the rows cannot be matched
+    EXPECT_EQ(solver.setupsDone(), 2);
+    EXPECT_EQ(solver.mappedMatrices(), 0);
+}
+
+TEST(HierarchyReuse, RejectsAWrongNumberOfRowKeys) {
+    const PointSet set(10);
+    const Problem p = problem(set.points);
+    LinearSolver solver(pressureDict("solver gmres;"));
+    const std::vector<RowKey> tooFew(p.keys.begin(), p.keys.end() - 1);
+    try {
+        solver.setMatrix(p.A, tooFew);
+        ADD_FAILURE() << "expected a RuntimeError";
+    } catch (const RuntimeError& e) {
+        EXPECT_NE(std::string(e.what()).find("1501 row keys for 1502 rows"), std::string::npos) << e.what();
+    }
+}
+
+// Distributed rows (run by ctest on 2 ranks as linearSolversParallel; on one rank it is the serial case):
+// each rank maps its own rows, whose partition changes with the row set.
+TEST(HierarchyReuse, MappedReuseGivesTheKnownSolutionOnAnyNumberOfRanks) {
+    const Communicator world = Communicator::world();
+    const PointSet before(11);
+    LinearSolver solver(pressureDict("solver gmres; reuseSetup 10;"));
+    for (const PointSet& set : {before, before.changed(10, 10), before.changed(20, 5)}) {
+        const Problem whole = problem(set.points);
+        const GlobalIndex N = whole.A.globalRows();
+        const GlobalIndex first = N * world.rank() / world.size(), end = N * (world.rank() + 1) / world.size();
+        CsrMatrix A(N, first, LocalIndex(end - first));
+        for (GlobalIndex p = first; p < end; ++p) {
+            const CsrMatrix::ConstRow row = whole.A.row(LocalIndex(p));
+            A.appendRow(row.columns, row.values);
+        }
+        const auto from = whole.keys.begin() + std::ptrdiff_t(first), to = whole.keys.begin() + std::ptrdiff_t(end);
+        solver.setMatrix(A, std::vector<RowKey>(from, to));
+        const std::vector<double> b(whole.b.begin() + std::ptrdiff_t(first), whole.b.begin() + std::ptrdiff_t(end));
+        std::vector<double> x(b.size(), 0.0);
+        const SolveResult r = solver.trySolve(b, x);
+        double error = 0;
+        for (std::size_t i = 0; i < x.size(); ++i)
+            error = std::max(error, std::abs(x[i] - whole.u[static_cast<std::size_t>(first) + i]));
+        EXPECT_TRUE(r.converged);
+        EXPECT_LT(world.max(error), 1e-5);
+    }
+    EXPECT_EQ(solver.setupsDone(), 1);
+    EXPECT_EQ(world.min(solver.mappedMatrices()), 2); // every rank's rows changed
+}
