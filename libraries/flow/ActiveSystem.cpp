@@ -15,8 +15,7 @@ namespace conflux {
 template <int D>
 ActiveSystem<D>::ActiveSystem(StencilSettings stencilSettings, const LinearSolverSettings& pressure,
                               const LinearSolverSettings& velocity)
-    : search(cloud.positions()), stencils(stencilSettings), pressureSolver(pressure), dynamicSolver(pressure),
-      velocitySolver(velocity), separateDynamic_(pressure.reuseSetup > 1) {
+    : search(cloud.positions()), stencils(stencilSettings), pressureSolver(pressure), velocitySolver(velocity) {
     stencils.setFallbackWarnings(false); // counted in the solver's log line instead, every step
 }
 
@@ -122,7 +121,8 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     matrix_ = CsrMatrix(static_cast<GlobalIndex>(n));
     rhs_.resize(n);
     assembleScalarSystem(stencils, 0.0, -1.0, f_, conditions_, matrix_, rhs_);
-    pressureSolver.setMatrix(matrix_);
+    keyPressureRows();
+    pressureSolver.setMatrix(matrix_, rowKeys_);
     const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, pHyd);
     pressureGradient = stencils.gradient(pHyd);
     surfaceGradients(pHyd, pressureGradient);
@@ -177,7 +177,8 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
     // wall value an unconstrained one-sided extrapolation (it reached 25 kPa next to a surface point 0.45 h
     // away in the dam break), whose gradient throws the neighbouring surface point off: the dam break blew
     // up within 0.02-0.03 s. The hydrostatic system keeps its Neumann rows (p = 0 at a wall point above the
-    // surface would be wrong for still water), so the projection then needs its own matrix.
+    // surface would be wrong for still water), so the projection then needs its own matrix; it differs
+    // only in those rows, so (with reuseSetup > 1) the hydrostatic hierarchy preconditions it.
     const std::size_t n = cloud.size();
     const std::vector<double> div = stencils.divergence(predicted);
     if (std::find(contactLine.begin(), contactLine.end(), 1) != contactLine.end()) {
@@ -193,9 +194,8 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
         }
         rhs_.resize(n);
         assembleScalarSystem(stencils, 0.0, -1.0, f_, conditions_, matrix_, rhs_);
-        (separateDynamic_ ? dynamicSolver : pressureSolver).setMatrix(matrix_);
-    } else if (separateDynamic_) {
-        dynamicSolver.setMatrix(matrix_); // the hydrostatic matrix, for this solver's own (re-used) hierarchy
+        keyPressureRows();
+        pressureSolver.setVariantMatrix(matrix_, rowKeys_);
     }
     rhs_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
@@ -208,7 +208,7 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
         const bool sourceRow = !(dirichlet[k] || contactLine[k] || cloud.kinds()[k] == PointKind::wall);
         rhs_[k] = sourceRow ? -divergenceSource : 0.0;
     }
-    return solveWithFreshSetupOnFailure(separateDynamic_ ? dynamicSolver : pressureSolver, pDyn);
+    return solveWithFreshSetupOnFailure(pressureSolver, pDyn);
 }
 
 template <int D>
@@ -219,8 +219,7 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
     for (std::size_t k = 0; k < n; ++k)
         rhs_[k] = dirichlet[k] || contactLine[k] || cloud.kinds()[k] == PointKind::wall ? 0.0 : e[k];
     std::vector<double> q(n, 0.0);
-    const SolveResult r =
-        solveWithFreshSetupOnFailure(separateDynamic_ ? dynamicSolver : pressureSolver, q, DirectFallback::no);
+    const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, q, DirectFallback::no);
     std::vector<Vec<D>> gradient = stencils.gradient(q);
     surfaceGradients(q, gradient);
     displacement.resize(n);
@@ -228,8 +227,9 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
     return r;
 }
 
-// A hierarchy re-used from earlier steps (reuseSetup > 1) can fail when the free surface or the wetted
-// walls changed a lot: then solve once more with a fresh one (matrix_ still holds this system).
+// A hierarchy re-used from earlier steps or from the hydrostatic system (reuseSetup > 1) can fail when the
+// free surface or the wetted walls changed a lot: then solve once more with a fresh one (matrix_ and
+// rowKeys_ still hold this system).
 // The last resort on one rank: a sparse LU of the same system. A wall point at a corner of the water can
 // get an embedded Neumann row with a non-negative diagonal, and GMRES and BiCGSTAB both diverged on such
 // systems in the dam break; about one pressure solve in a 3 s run needs the LU (damBreakStudy logs count
@@ -242,10 +242,10 @@ SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, 
     const std::vector<double> start = x;
     SolveResult r = solver.trySolve(rhs_, x);
     if (r.converged) return r;
-    if (solver.settings().reuseSetup > 1) {
+    if (solver.usesReusedHierarchy()) {
         x = start;
         solver.requestSetup();
-        solver.setMatrix(matrix_);
+        solver.setMatrix(matrix_, rowKeys_);
         ++freshSetups;
         r = solver.trySolve(rhs_, x);
         if (r.converged) return r;
@@ -265,6 +265,18 @@ SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, 
     } catch (const RuntimeError&) { // singular: report the Krylov failure
         return r;
     }
+}
+
+// The key of each row of the pressure system in conditions_: the point's stable id and the kind of its row.
+// A point whose row changed kind is a new row to a hierarchy built before: a Dirichlet row (1 on the
+// diagonal) and a Laplacian row (~1/h²) of the same point are different equations, and the hierarchy's
+// V-cycle on the one would be a correction of the wrong scale for the other.
+template <int D>
+void ActiveSystem<D>::keyPressureRows() {
+    constexpr int kinds = 4; // Condition::Type: pde, dirichlet, neumann, robin
+    rowKeys_.resize(conditions_.size());
+    for (std::size_t k = 0; k < conditions_.size(); ++k)
+        rowKeys_[k] = static_cast<RowKey>(cloud.ids()[k]) * kinds + static_cast<RowKey>(conditions_[k].type);
 }
 
 template <int D>

@@ -15,8 +15,11 @@
 // except p_dyn = 0 at the wall points on the water line (contactLine, METHOD §6.2 item 4). Velocity:
 // noSlip v = 0; slip dv/dn = 0 for each component, then the normal component removed (METHOD §4.3
 // Step B, the simpler variant); points without a Laplacian get the explicit update. The two pressure
-// systems share one matrix (one AMG set-up) unless a wall point is on the water line. The systems are
-// solved as -Δp = -f (positive diagonals).
+// systems share one matrix (one AMG set-up) unless a wall point is on the water line; then, with
+// reuseSetup > 1, the projection is preconditioned by the hydrostatic system's hierarchy (its contact-line
+// rows, Dirichlet there, through LinearSolver's row map). Pressure rows are keyed by the point's id and the
+// kind of row, so that a hierarchy of an earlier step serves this step's points. The systems are solved as
+// -Δp = -f (positive diagonals).
 #pragma once
 
 #include "cloud/FluidComplex.hpp"
@@ -75,9 +78,8 @@ struct ActiveSystem {
     std::vector<Vec<D>> pressureGradient; ///< grad p_hyd of the last hydrostatic solve
     NeighbourSearch<D> search;
     Stencils<D> stencils;
-    /// The hydrostatic solve, and the projection's when AMG hierarchies are re-used (reuseSetup > 1): then
-    /// each of the two pressure systems keeps its own hierarchy; otherwise they share pressureSolver.
-    LinearSolver pressureSolver, dynamicSolver, velocitySolver;
+    /// The pressure systems (hydrostatic, projection, artificial displacement) share pressureSolver.
+    LinearSolver pressureSolver, velocitySolver;
 
 private:
     void imposeWalls(std::vector<Vec<D>>& v) const;
@@ -100,9 +102,10 @@ public:
     double aboveWaterHeight = 0.25;
 
 private:
+    void keyPressureRows();
 
-    bool separateDynamic_ = false;
-    CsrMatrix matrix_;
+    CsrMatrix matrix_;            ///< the last pressure system
+    std::vector<RowKey> rowKeys_; ///< its rows' keys (keyPressureRows)
     std::vector<Condition> conditions_;
     std::vector<double> f_, rhs_, x_;
 };

@@ -582,10 +582,12 @@ std::string FlowSolver<D>::logLine() const {
     where << "(" << cloud_.positions()[f].transpose() << ") " << toString(cloud_.kinds()[f]);
     std::snprintf(line, sizeof line,
                   "Time = %-10.6g deltaT = %.3e  points %zu (surface %zu, isolated %zu, +%zu -%zu)  "
-                  "p %d it %.1e  U %d it  |v|max %.3g at %s  div %.2e  linear stencils %zu  walls left out %d  capped %zu",
+                  "p %d it %.1e (hydrostatic %d it)  U %d it  |v|max %.3g at %s  div %.2e  linear stencils %zu  "
+                  "walls left out %d  capped %zu",
                   time_.time(), time_.deltaT(), report_.points, report_.freeSurface, report_.isolated, report_.added,
                   report_.removed, report_.pressure.iterations, report_.pressure.finalRelativeResidual,
-                  report_.velocity.iterations, report_.maxVelocity, where.str().c_str(), report_.divergenceError,
+                  report_.hydrostatic.iterations, report_.velocity.iterations, report_.maxVelocity,
+                  where.str().c_str(), report_.divergenceError,
                   active_->stencils.report().linear + active_->stencils.report().isolated, report_.stencilPasses,
                   active_->limited);
     std::string text = line;
@@ -608,6 +610,23 @@ std::string FlowSolver<D>::logLine() const {
         text += line;
     }
     return text;
+}
+
+template <int D>
+std::string FlowSolver<D>::pressureSolverSummary() const {
+    const LinearSolver& s = active_->pressureSolver;
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "Pressure solver: %d matrices, %d AMG set-ups (reuseSetup %d), %d preconditioned through a row "
+                  "map, %zu retried with a fresh set-up, %zu LU fallbacks",
+                  s.matrixAssemblies() + s.valueUpdates(), s.setupsDone(), s.settings().reuseSetup,
+                  s.mappedMatrices(), active_->freshSetups, active_->directSolves);
+    return line;
+}
+
+template <int D>
+const ActiveSystem<D>& FlowSolver<D>::activeSystem() const {
+    return *active_;
 }
 
 template class FlowSolver<2>;

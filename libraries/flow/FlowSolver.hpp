@@ -103,6 +103,10 @@ public:
     double initialVolume() const { return initialVolume_; }
     /// The log line of the last step.
     std::string logLine() const;
+    /// The pressure solver's work so far: matrices, AMG set-ups, re-uses through a row map, retries.
+    std::string pressureSolverSummary() const;
+    /// This step's points, stencils and linear solvers.
+    const ActiveSystem<D>& activeSystem() const;
 
 private:
     struct Snapshot;

@@ -42,6 +42,7 @@ int run(const Case& theCase, TimeControl& time) {
         progress.update(time.time());
     }
     progress.finish();
+    Log::info(solver.pressureSolverSummary());
     Log::info("End at t = " + Case::timeName(time.time()) + " after " + std::to_string(time.timeIndex()) +
               " steps. Cost per point-step:\n" + solver.timers().table());
     return 0;
