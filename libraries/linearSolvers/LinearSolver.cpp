@@ -346,8 +346,11 @@ const Keys& linearSolverKeys() {
             .defaultValue("4")
             .min(0);
         // Performance-notes B6: a stale hierarchy costs at most an iteration or two while points move
-        // by less than ~0.1 h between rebuilds, and the AMG setup is 2-3x the solve.
-        k.integer("reuseSetup", "rebuild the AMG hierarchy on every k-th matrix only (1: always)")
+        // by less than ~0.1 h between rebuilds, and the AMG setup is 2-3x the solve. In the dam-break surge
+        // (points move up to 0.2 h per step) each step of age added about 3 iterations to the hydrostatic
+        // solve (9 with a fresh hierarchy, 38 with one 9 steps old): tutorials/damBreak re-uses it for 2.
+        k.integer("reuseSetup", "rebuild the AMG hierarchy on every k-th matrix only (1: always; meshfreeFoam's "
+                                "pressure: every k-th step, its projection sharing the step's hierarchy)")
             .defaultValue("1")
             .min(1);
         // benchmarkAmgReuse (GFDM Poisson, 2e4 points, a share of the points replaced, fresh: 8-9 iterations):
