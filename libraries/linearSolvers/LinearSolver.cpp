@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <type_traits>
 
 namespace conflux {
@@ -407,7 +408,7 @@ struct LinearSolver::Hypre {
     AmgPreconditioner preconditioner;
     // The hierarchy's rows: their partition, their keys (hierarchyKeyed: it was built from a keyed matrix)
     // matched against the current matrix's, the two vectors the mapped V-cycle works on, and the current
-    // matrix's inverse diagonal for its new rows.
+    // matrix's rows that are new to it.
     GlobalIndex hierarchyGlobalRows = -1, hierarchyFirstRow = -1;
     LocalIndex hierarchyRows = -1;
     bool hierarchyKeyed = false;
@@ -476,7 +477,7 @@ struct LinearSolver::Hypre {
     void mapSlots(const CsrMatrix& A);
     void updateValues(const CsrMatrix& A);
     void createAmg(const LinearSolverSettings& s);
-    void setUpAmg(const CsrMatrix& A, std::span<const RowKey> rowKeys, const LinearSolverSettings& s);
+    void setUpAmg(const CsrMatrix& A, std::optional<std::span<const RowKey>> rowKeys, const LinearSolverSettings& s);
     void precondition(const CsrMatrix& A, bool throughRowMap);
 };
 
@@ -611,7 +612,8 @@ void LinearSolver::Hypre::createAmg(const LinearSolverSettings& s) {
 // A fresh hierarchy for the current matrix (A, already in hypre), on vectors of its own: the mapped
 // V-cycle runs on them while later matrices have other rows. (Made anew every time, on all ranks alike:
 // two vectors cost nothing beside the setup.)
-void LinearSolver::Hypre::setUpAmg(const CsrMatrix& A, std::span<const RowKey> rowKeys, const LinearSolverSettings& s) {
+void LinearSolver::Hypre::setUpAmg(const CsrMatrix& A, std::optional<std::span<const RowKey>> rowKeys,
+                                   const LinearSolverSettings& s) {
     createAmg(s);
     const auto first = static_cast<HYPRE_BigInt>(A.firstRow());
     const auto last = static_cast<HYPRE_BigInt>(A.firstRow() + A.rows() - 1);
@@ -621,8 +623,8 @@ void LinearSolver::Hypre::setUpAmg(const CsrMatrix& A, std::span<const RowKey> r
     checkHypre(HYPRE_BoomerAMGSetup(amg, matrix->parcsr(), hierarchyResidual->par(), hierarchyCorrection->par()),
                "HYPRE_BoomerAMGSetup");
     amgMatrix = matrix;
-    hierarchyKeyed = !rowKeys.empty();
-    if (hierarchyKeyed) rowMap.setReference(rowKeys);
+    hierarchyKeyed = rowKeys.has_value();
+    if (hierarchyKeyed) rowMap.setReference(*rowKeys);
     preconditioner = {amg, matrix->parcsr()};
 }
 
@@ -693,7 +695,7 @@ std::string LinearSolver::description() const {
 }
 
 void LinearSolver::setMatrix(const CsrMatrix& A) {
-    load(A, {}, Schedule::counted);
+    load(A, std::nullopt, Schedule::counted);
 }
 
 void LinearSolver::setMatrix(const CsrMatrix& A, std::span<const RowKey> rowKeys) {
@@ -722,7 +724,9 @@ bool LinearSolver::tooManyNewRows(const CsrMatrix& A) {
     return newRowShare_ > settings_.maxNewRowShare || vanishedShare > settings_.maxNewRowShare;
 }
 
-void LinearSolver::load(const CsrMatrix& A, std::span<const RowKey> rowKeys, Schedule schedule) {
+// rowKeys: std::nullopt when the caller gives none (an empty span is a rank's keys for its zero rows: every
+// rank must take the same branches below, since they hold collective calls).
+void LinearSolver::load(const CsrMatrix& A, std::optional<std::span<const RowKey>> rowKeys, Schedule schedule) {
     Hypre& h = *hypre_;
     if (!A.complete())
         throw RuntimeError("LinearSolver::setMatrix: " + std::to_string(A.filledRows()) + " of " +
@@ -731,8 +735,8 @@ void LinearSolver::load(const CsrMatrix& A, std::span<const RowKey> rowKeys, Sch
     if (A.globalRows() > std::numeric_limits<HYPRE_BigInt>::max())
         throw RuntimeError("LinearSolver::setMatrix: " + std::to_string(A.globalRows()) +
                            " rows exceed this hypre build's index range");
-    if (!rowKeys.empty() && rowKeys.size() != static_cast<std::size_t>(A.rows()))
-        throw RuntimeError("LinearSolver::setMatrix: " + std::to_string(rowKeys.size()) + " row keys for " +
+    if (rowKeys && rowKeys->size() != static_cast<std::size_t>(A.rows()))
+        throw RuntimeError("LinearSolver::setMatrix: " + std::to_string(rowKeys->size()) + " row keys for " +
                            std::to_string(A.rows()) + " rows");
 
     auto start = std::chrono::steady_clock::now();
@@ -742,8 +746,8 @@ void LinearSolver::load(const CsrMatrix& A, std::span<const RowKey> rowKeys, Sch
     newRowShare_ = 0;
     if (settings_.usesAmg()) {
         rebuild = hierarchyDue(schedule);
-        if (!rebuild && h.hierarchyKeyed && !rowKeys.empty()) {
-            h.rowMap.match(rowKeys);
+        if (!rebuild && h.hierarchyKeyed && rowKeys) {
+            h.rowMap.match(*rowKeys);
             rebuild = tooManyNewRows(A);
             // The same keys on another partition (other ranks' rows changed) still go through the map: the
             // V-cycle needs vectors of the hierarchy's partition.

@@ -59,6 +59,7 @@
 #include "linearSolvers/SparseSolver.hpp"
 
 #include <memory>
+#include <optional>
 #include <span>
 
 namespace conflux {
@@ -154,7 +155,7 @@ private:
     struct Hypre; // the hypre objects, kept out of this header
     /// Whether a matrix counts towards reuseSetup (setMatrix) or belongs to the last one's step (setVariantMatrix).
     enum class Schedule { counted, sameStep };
-    void load(const CsrMatrix& A, std::span<const RowKey> rowKeys, Schedule schedule);
+    void load(const CsrMatrix& A, std::optional<std::span<const RowKey>> rowKeys, Schedule schedule);
     bool hierarchyDue(Schedule schedule) const;
     bool tooManyNewRows(const CsrMatrix& A);
 

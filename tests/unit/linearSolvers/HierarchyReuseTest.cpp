@@ -285,15 +285,19 @@ TEST(HierarchyReuse, RejectsAWrongNumberOfRowKeys) {
 }
 
 // Distributed rows (run by ctest on 2 ranks as linearSolversParallel; on one rank it is the serial case):
-// each rank maps its own rows, whose partition changes with the row set.
+// each rank maps its own rows, whose partition changes with the row set; in the last matrix the first rank
+// holds every row (the others none, with an empty list of keys: the collective decisions must still match).
 TEST(HierarchyReuse, MappedReuseGivesTheKnownSolutionOnAnyNumberOfRanks) {
     const Communicator world = Communicator::world();
     const PointSet before(11);
     LinearSolver solver(pressureDict("solver gmres; reuseSetup 10;"));
-    for (const PointSet& set : {before, before.changed(10, 10), before.changed(20, 5)}) {
+    int matrix = 0;
+    for (const PointSet& set : {before, before.changed(10, 10), before.changed(20, 5), before.changed(5, 5)}) {
         const Problem whole = problem(set.points);
         const GlobalIndex N = whole.A.globalRows();
-        const GlobalIndex first = N * world.rank() / world.size(), end = N * (world.rank() + 1) / world.size();
+        const bool allOnFirst = matrix++ == 3;
+        const GlobalIndex first = allOnFirst ? (world.rank() == 0 ? 0 : N) : N * world.rank() / world.size();
+        const GlobalIndex end = allOnFirst ? N : N * (world.rank() + 1) / world.size();
         CsrMatrix A(N, first, LocalIndex(end - first));
         for (GlobalIndex p = first; p < end; ++p) {
             const CsrMatrix::ConstRow row = whole.A.row(LocalIndex(p));
@@ -310,6 +314,9 @@ TEST(HierarchyReuse, MappedReuseGivesTheKnownSolutionOnAnyNumberOfRanks) {
         EXPECT_TRUE(r.converged);
         EXPECT_LT(world.max(error), 1e-5);
     }
-    EXPECT_EQ(solver.setupsDone(), 1);
-    EXPECT_EQ(world.min(solver.mappedMatrices()), 2); // every rank's rows changed
+    // Every rank's rows changed in each matrix. On several ranks the rows that moved to the first rank in the
+    // last one are new there (each rank maps its own): far more than maxNewRowShare, so it was rebuilt.
+    const bool moved = world.size() > 1;
+    EXPECT_EQ(solver.setupsDone(), moved ? 2 : 1);
+    EXPECT_EQ(world.min(solver.mappedMatrices()), moved ? 2 : 3);
 }
