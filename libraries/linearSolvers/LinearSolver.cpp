@@ -356,9 +356,11 @@ const Keys& linearSolverKeys() {
             .min(1);
         // benchmarkAmgReuse (GFDM Poisson, 2e4 points, a share of the points replaced, fresh: 8-9 iterations):
         // the re-used hierarchy needs 10, 11, 12, 20 and 30 iterations with 0.5, 1, 2, 5 and 10 % of the rows
-        // new. A setup costs about as much as 15 iterations, and a step has three solves on one hierarchy, so
-        // beyond ~2 % a fresh hierarchy is cheaper (at 10 % even one re-used solve costs more than setup and
-        // solve afresh). The dam-break surge brings 0.05-0.2 % new rows per step.
+        // new. A setup costs as much as 15-20 iterations and a step has three solves on one hierarchy, so the
+        // re-use stops paying between 2 and 5 % (at 10 % a single re-used solve costs more than a fresh setup
+        // and solve). The dam break brings 0.05-0.2 % new rows per step in the surge, more in the splash; its
+        // study (reuseSetup 3, 10 runs) with 0.05 instead of 0.02 halved the set-ups but gained nothing: 4.9
+        // against 5.0 us per point-step in the pressure solves, 1.7 against 1.3 in the volume correction.
         k.scalar("maxNewRowShare", "with keyed rows (meshfreeFoam's pressure): rebuild the AMG hierarchy when "
                                    "more than this share of the rows are new since it was built, or of its rows gone")
             .defaultValue("0.02")
