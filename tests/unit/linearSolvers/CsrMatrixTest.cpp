@@ -1,25 +1,12 @@
 #include "linearSolvers/CsrMatrix.hpp"
 
+#include "LinearSolversTestSupport.hpp"
 #include "TestMatrices.hpp"
 #include "core/Error.hpp"
 
 #include <gtest/gtest.h>
 
 using namespace conflux;
-
-namespace {
-
-std::string runtimeError(auto&& f) {
-    try {
-        f();
-    } catch (const RuntimeError& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "expected a RuntimeError";
-    return "";
-}
-
-} // namespace
 
 TEST(CsrMatrix, FillsRowsInAnyOrderAfterSettingRowSizes) {
     CsrMatrix A(3);

@@ -1,6 +1,6 @@
 #include "linearSolvers/RowMap.hpp"
 
-#include "core/Error.hpp"
+#include "LinearSolversTestSupport.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,20 +9,6 @@
 #include <random>
 
 using namespace conflux;
-
-namespace {
-
-std::string runtimeError(auto&& f) {
-    try {
-        f();
-    } catch (const RuntimeError& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "expected a RuntimeError";
-    return "";
-}
-
-} // namespace
 
 TEST(RowMap, MatchesRowsByKeyWhateverTheirOrder) {
     RowMap map;
