@@ -1,5 +1,6 @@
 #include "linearSolvers/LinearSolver.hpp"
 
+#include "LinearSolversTestSupport.hpp"
 #include "TestMatrices.hpp"
 #include "core/Dictionary.hpp"
 #include "linearSolvers/CallCheck.hpp"
@@ -21,16 +22,6 @@ namespace {
 
 bool contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
-}
-
-template <class E, class F> std::string messageOf(F&& f) {
-    try {
-        f();
-    } catch (const E& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "expected an exception";
-    return "";
 }
 
 Dictionary pressureDict(const std::string& body) {

@@ -6,18 +6,22 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 
 namespace conflux {
 
-/// The message of the RuntimeError that f throws; a test failure when it throws none.
-template <class F> std::string runtimeError(F&& f) {
+/// The message of the exception of type E that f throws; a test failure when it throws none.
+template <class E, class F> std::string messageOf(F&& f) {
     try {
         f();
-    } catch (const RuntimeError& e) {
+    } catch (const E& e) {
         return e.what();
     }
-    ADD_FAILURE() << "expected a RuntimeError";
+    ADD_FAILURE() << "expected an exception";
     return "";
 }
+
+/// The message of the RuntimeError that f throws.
+template <class F> std::string runtimeError(F&& f) { return messageOf<RuntimeError>(std::forward<F>(f)); }
 
 } // namespace conflux
