@@ -81,6 +81,10 @@ const Keys& gfdmSolutionKeys() {
                                   "pressure untouched); pressure: add the artificial divergence to the projection")
             .defaultValue("displacement")
             .oneOf({"displacement", "pressure"});
+        correction.scalar("maxDisplacement", "a step whose artificial displacement would move a point further than "
+                                             "this many h is skipped (a near-null mode of the pressure matrix)")
+            .defaultValue("0.5")
+            .positive();
         k.dict("representativeMass", "representative masses (libraries/masses)", representativeMassKeys())
             .defaultValue("{}");
         k.dict("volumeCorrection", "volume correction", correction).defaultValue("{}");
@@ -146,6 +150,7 @@ FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::str
     const Dictionary& correction = solution.subDict("volumeCorrection");
     s.correction.enabled = correction.get<bool>("enabled");
     s.correction.gamma = correction.get<double>("gamma");
+    s.correction.maxDisplacement = correction.get<double>("maxDisplacement");
     s.correction.method = correction.get<std::string>("method") == "pressure" ? CorrectionMethod::pressure
                                                                                 : CorrectionMethod::displacement;
     if (s.correction.enabled && !s.masses.enabled)

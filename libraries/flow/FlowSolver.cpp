@@ -507,12 +507,25 @@ void FlowSolver<D>::correctVolume() {
         ++report_.correctionsSkipped;
         return;
     }
+    // A converged solve can carry the same mode: the dam break at h = 0.008 asks at most 0.15 h in 99.9 % of
+    // its steps, but 14 steps of 20 runs (seeds 1-10, both movements) asked 0.3-20 h, each where the
+    // projection of that step had to cap the corrections of dozens of points (a wall point at the column's
+    // water line had p_dyn = -1.1 MPa against 1 kPa around). Moving points by 20 h threw the column up the
+    // wall. No volume error asks that much of one step (gamma bounds it), so the step is skipped.
+    double largest = 0;
+    for (std::size_t k = 0; k < dx.size(); ++k) {
+        const std::size_t i = active_->toFull[k];
+        if (isFluidKind(cloud_.kinds()[i])) largest = std::max(largest, dx[k].norm() / cloud_.h()[i]);
+    }
+    if (largest > settings_.correction.maxDisplacement) {
+        ++report_.correctionsSkipped;
+        return;
+    }
+    report_.maxDisplacement = largest;
     auto& x = cloud_.positions();
     for (std::size_t k = 0; k < dx.size(); ++k) {
         const std::size_t i = active_->toFull[k];
-        if (!isFluidKind(cloud_.kinds()[i])) continue;
-        x[i] += dx[k];
-        report_.maxDisplacement = std::max(report_.maxDisplacement, dx[k].norm() / cloud_.h()[i]);
+        if (isFluidKind(cloud_.kinds()[i])) x[i] += dx[k];
     }
 }
 

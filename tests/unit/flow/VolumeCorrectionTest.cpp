@@ -63,4 +63,43 @@ void recovers(double area) {
 TEST(VolumeCorrection, SqueezedDropExpandsBackToItsVolume) { recovers(0.99); }
 TEST(VolumeCorrection, StretchedDropContractsBackToItsVolume) { recovers(1.01); }
 
+// A step whose displacement would move a point further than maxDisplacement h is skipped whole (the
+// dam break's near-null projection modes asked up to 20 h); below the bound the correction acts as before.
+TEST(VolumeCorrection, StepAskingMoreThanMaxDisplacementIsSkipped) {
+    std::string bounded = corrected;
+    bounded.replace(bounded.find("volumeCorrection { enabled yes; }"), std::string("volumeCorrection { enabled yes; }").size(),
+                    "volumeCorrection { enabled yes; maxDisplacement 1e-6; }");
+    TestCase c(dropCloud, control(0.05, 1), bounded, "rho 1000; nu 1e-6;", "value (0 0);");
+    squeeze(c, 0.99);
+    SolverRun<2> run(c);
+    const double v0 = run.solver().initialVolume();
+    for (int k = 0; k < 5; ++k) run.step();
+    EXPECT_EQ(run.solver().report().correctionsSkipped, 5u);
+    EXPECT_EQ(run.solver().report().maxDisplacement, 0.0);
+    EXPECT_GT(std::abs(run.functions().conservation().volume() / v0 - 1), 0.005) << "nothing restored the volume";
+
+    TestCase free(dropCloud, control(0.05, 1), corrected, "rho 1000; nu 1e-6;", "value (0 0);");
+    squeeze(free, 0.99);
+    SolverRun<2> unbounded(free);
+    unbounded.step();
+    EXPECT_EQ(unbounded.solver().report().correctionsSkipped, 0u);
+    EXPECT_GT(unbounded.solver().report().maxDisplacement, 1e-6) << "the bound above must be below what is asked";
+    EXPECT_LT(unbounded.solver().report().maxDisplacement, 0.5);
+}
+
+TEST(VolumeCorrection, NonPositiveMaxDisplacementIsRejectedWithFileLine) {
+    std::string bad = corrected;
+    bad.replace(bad.find("volumeCorrection { enabled yes; }"), std::string("volumeCorrection { enabled yes; }").size(),
+                "volumeCorrection { enabled yes; maxDisplacement 0; }");
+    TestCase c(dropCloud, control(0.05, 1), bad, "rho 1000; nu 1e-6;", "value (0 0);");
+    try {
+        SolverRun<2> run(c);
+        FAIL() << "maxDisplacement 0 was accepted";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("gfdmSolution"), std::string::npos) << what;
+        EXPECT_NE(what.find("maxDisplacement"), std::string::npos) << what;
+    }
+}
+
 } // namespace conflux::test
