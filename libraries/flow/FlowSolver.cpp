@@ -617,10 +617,10 @@ std::string FlowSolver<D>::pressureSolverSummary() const {
     const LinearSolver& s = active_->pressureSolver;
     char line[320];
     std::snprintf(line, sizeof line,
-                  "Pressure solver: %d matrices, %d AMG set-ups (reuseSetup %d), %d preconditioned through a row "
-                  "map, %zu retried with a fresh set-up, %zu LU fallbacks",
+                  "Pressure solver: %d matrices, %d AMG set-ups (reuseSetup %d; %d after iteration growth), %d "
+                  "preconditioned through a row map, %zu retried with a fresh set-up, %zu LU fallbacks",
                   s.matrixAssemblies() + s.valueUpdates(), s.setupsDone(), s.settings().reuseSetup,
-                  s.mappedMatrices(), active_->freshSetups, active_->directSolves);
+                  s.setupsAfterIterationGrowth(), s.mappedMatrices(), active_->freshSetups, active_->directSolves);
     return line;
 }
 

@@ -18,6 +18,7 @@
 #include <limits>
 #include <optional>
 #include <type_traits>
+#include <utility>
 
 namespace conflux {
 
@@ -366,6 +367,17 @@ const Keys& linearSolverKeys() {
             .defaultValue("0.02")
             .min(0)
             .max(1);
+        // The dam-break surge: a fresh hierarchy takes 9-10 iterations for the hydrostatic system and each step
+        // of age adds 3-5, while in still water a hierarchy serves for many steps (its warm-started hydrostatic
+        // solve takes no iterations at all, so this never fires there). tests/benchmark/solverCost, the surge to
+        // t = 0.04 at h = 0.0021, us per point-step (best of the runs; a shared, noisy machine): reuseSetup 2
+        // alone 17.7, 5 alone 14.6; 10 with growth 1.2, 1.5, 2: 14.6, 13.9, 15.5 (0.38, 0.27, 0.17 set-ups per
+        // step); 10 and 20 without: 16.2 and 18.8 (one run, in which 5 took 14.6 and 10 with 1.5 13.9).
+        k.scalar("maxIterationGrowth", "rebuild the AMG hierarchy at the next matrix once the first solve on a matrix "
+                                       "with the re-used one took more than this times the iterations of the last "
+                                       "such solve with a fresh one, plus 2 (0: off)")
+            .defaultValue("1.5")
+            .min(0);
         k.boolean("directFallback", "on one rank, solve a system the Krylov solver failed on once more by sparse LU "
                                     "(up to 2e5 rows; where the application offers it: meshfreeFoam's pressure)")
             .defaultValue("yes");
@@ -390,6 +402,7 @@ LinearSolverSettings readLinearSolverSettings(const Dictionary& dictionary) {
     s.pMaxElements = d.get<int>("pMaxElements");
     s.reuseSetup = d.get<int>("reuseSetup");
     s.maxNewRowShare = d.get<double>("maxNewRowShare");
+    s.maxIterationGrowth = d.get<double>("maxIterationGrowth");
     s.directFallback = d.get<bool>("directFallback");
     return s;
 }
@@ -683,6 +696,7 @@ LinearSolver::LinearSolver(const LinearSolverSettings& settings, const Communica
     : settings_(settings), comm_(comm), hypre_(std::make_unique<Hypre>()) {
     if (!(settings.tolerance > 0) || settings.maxIter < 1 || settings.reuseSetup < 1 || settings.gmresRestart < 1)
         throw RuntimeError("LinearSolver: tolerance, maxIter, gmresRestart and reuseSetup must be positive");
+    if (!(settings.maxIterationGrowth >= 0)) throw RuntimeError("LinearSolver: maxIterationGrowth must be >= 0");
     hypre_->comm = MPI_Comm_f2c(comm.fortranHandle());
     hypre_->functions = solverEntry(settings.solver).krylov;
 }
@@ -713,6 +727,21 @@ void LinearSolver::setVariantMatrix(const CsrMatrix& A, std::span<const RowKey> 
 bool LinearSolver::hierarchyDue(Schedule schedule) const {
     if (!hypre_->amg || setupRequested_) return true;
     return schedule == Schedule::counted ? matricesSinceSetup_ >= settings_.reuseSetup : settings_.reuseSetup == 1;
+}
+
+// The first solve after a counted setMatrix (watch_.next set by load): with a fresh hierarchy it gives the
+// reference, with a re-used one it is held against it. The iterations are global (hypre's counts and the
+// true-residual test use global norms), so every rank comes to the same verdict; load() still decides for all.
+void LinearSolver::watchIterations(int iterations) {
+    constexpr int slack = 2; // iterations beyond growth x reference that never count (2 -> 4 is no ageing)
+    const IterationWatch::Next next = std::exchange(watch_.next, IterationWatch::Next::none);
+    if (iterations == 0) return; // an exact start or b = 0 tells nothing about the hierarchy
+    if (next == IterationWatch::Next::fresh) {
+        watch_.freshIterations = iterations;
+    } else if (next == IterationWatch::Next::reused && watch_.freshIterations > 0) {
+        const double limit = settings_.maxIterationGrowth * watch_.freshIterations + slack;
+        if (settings_.maxIterationGrowth > 0 && iterations > limit) watch_.grown = true;
+    }
 }
 
 // Whether the current rows (matched into the row map) differ too much from the hierarchy's; sets newRowShare_.
@@ -748,6 +777,10 @@ void LinearSolver::load(const CsrMatrix& A, std::optional<std::span<const RowKey
     newRowShare_ = 0;
     if (settings_.usesAmg()) {
         rebuild = hierarchyDue(schedule);
+        // A re-used hierarchy that aged too much (watchIterations) is rebuilt by the next counted matrix only.
+        const bool aged = schedule == Schedule::counted && comm_.max(int(watch_.grown)) > 0;
+        if (aged && !rebuild) ++growthSetups_;
+        rebuild = rebuild || aged;
         if (!rebuild && h.hierarchyKeyed && rowKeys) {
             h.rowMap.match(*rowKeys);
             rebuild = tooManyNewRows(A);
@@ -792,6 +825,10 @@ void LinearSolver::load(const CsrMatrix& A, std::optional<std::span<const RowKey
         if (throughRowMap) ++mappedMatrices_;
     }
     reusedHierarchy_ = settings_.usesAmg() && !rebuild;
+    if (rebuild) watch_.grown = false;
+    using Next = IterationWatch::Next;
+    watch_.next =
+        schedule == Schedule::counted && settings_.usesAmg() ? (rebuild ? Next::fresh : Next::reused) : Next::none;
     // A hierarchy built for a matrix of the same step has served a matrix too: with reuseSetup 1 the next
     // setMatrix rebuilds.
     if (settings_.usesAmg() && (schedule == Schedule::counted || rebuild)) ++matricesSinceSetup_;
@@ -840,6 +877,7 @@ SolveResult LinearSolver::trySolve(std::span<const double> b, std::span<double> 
     if (bNorm == 0) {
         std::fill(x.begin(), x.end(), 0.0);
         result.converged = true;
+        watchIterations(0);
         timings_.solve = secondsSince(start);
         return result;
     }
@@ -869,6 +907,7 @@ SolveResult LinearSolver::trySolve(std::span<const double> b, std::span<double> 
         if (result.converged || iterations == 0) break;
     }
     result.finalRelativeResidual = rNorm / bNorm;
+    watchIterations(result.iterations);
     const double* solution = h.x->data();
     std::copy(solution, solution + n, x.begin());
     timings_.solve = secondsSince(start);

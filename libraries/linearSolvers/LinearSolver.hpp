@@ -17,6 +17,7 @@
 //         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
 //         reuseSetup      1;              // rebuild the AMG hierarchy every k-th setMatrix
 //         maxNewRowShare  0.02;           // ... or when more of the rows than this are new (keyed rows)
+//         maxIterationGrowth 1.5;         // ... or once a re-used one took > 1.5 x fresh + 2 iterations (0: off)
 //         directFallback  yes;            // a failed solve is retried by sparse LU (one rank; if the caller offers it)
 //     }
 //
@@ -41,10 +42,17 @@
 // matrix, and the result is moved back; a row with a new key then gets what its own equation asks given its
 // neighbours' values (a local Gauss-Seidel solve; plain r / diagonal took several times the iterations). The
 // hierarchy is then rebuilt on schedule (reuseSetup), when more than maxNewRowShare of the current rows (all
-// ranks) are new or of the hierarchy's rows have no current row, and on requestSetup(). setVariantMatrix(A,
-// rowKeys) is for a second matrix of the same step (the projection's after the hydrostatic one): with
-// reuseSetup > 1 it is preconditioned by the current hierarchy the same way and does not count towards
-// reuseSetup; with reuseSetup 1 it gets its own. The Krylov method always iterates on the matrix given.
+// ranks) are new or of the hierarchy's rows have no current row, on requestSetup(), and once it has aged
+// (maxIterationGrowth g > 0): the first solve after each setMatrix is watched; with a fresh hierarchy its
+// iterations n0 become the reference, and when one with the re-used hierarchy takes more than g n0 + 2 (the
+// slack keeps 2 -> 4 from counting), the next setMatrix rebuilds. Only that first solve counts: it is the same
+// kind of system from one setMatrix to the next (meshfreeFoam: the hydrostatic one), while a variant
+// matrix's solves and later solves of the same matrix have other right-hand sides and starts and never get
+// a fresh hierarchy of their own to compare with; a solve that took no iterations (b = 0, an exact start)
+// tells nothing. setVariantMatrix(A, rowKeys) is for a second matrix of the same step (the projection's
+// after the hydrostatic one): with reuseSetup > 1 it is preconditioned by the current hierarchy the same way
+// and does not count towards reuseSetup (nor rebuilds for growth); with reuseSetup 1 it gets its own. The
+// Krylov method always iterates on the matrix given.
 // Solver boomerAMG cycles on the new matrix itself, with the stale coarse levels and smoother weights: reuse
 // suits it only for small changes, and only with the same rows (any other row set rebuilds). The convergence
 // test is on the true residual ‖b − A x‖/‖b‖ of the returned x, recomputed after hypre stops. setupsDone()
@@ -93,6 +101,7 @@ struct LinearSolverSettings {
     int pMaxElements = 4;
     int reuseSetup = 1;
     double maxNewRowShare = 0.02;
+    double maxIterationGrowth = 1.5;
     bool directFallback = true; ///< read by callers that offer the LU retry (LinearSolver itself does not)
 
     /// Whether a BoomerAMG hierarchy is built (as the solver or as its preconditioner).
@@ -144,6 +153,8 @@ public:
     double newRowShare() const { return newRowShare_; }
     /// AMG hierarchies built so far (BoomerAMG setups).
     int setupsDone() const { return setupsDone_; }
+    /// Of these, the ones built because a solve with the re-used hierarchy took too many iterations.
+    int setupsAfterIterationGrowth() const { return growthSetups_; }
     /// Matrices preconditioned by a hierarchy of another row set, through the row keys, so far.
     int mappedMatrices() const { return mappedMatrices_; }
     /// Fresh hypre assemblies (new pattern) and in-place value updates (same pattern) so far.
@@ -158,6 +169,14 @@ private:
     void load(const CsrMatrix& A, std::optional<std::span<const RowKey>> rowKeys, Schedule schedule);
     bool hierarchyDue(Schedule schedule) const;
     bool tooManyNewRows(const CsrMatrix& A);
+    void watchIterations(int iterations);
+
+    /// The first solve after a counted setMatrix, watched for maxIterationGrowth.
+    struct IterationWatch {
+        enum class Next { none, fresh, reused } next = Next::none; ///< the hierarchy the next solve uses, if watched
+        int freshIterations = 0; ///< of the last watched solve with a fresh hierarchy (0: none yet)
+        bool grown = false;      ///< a watched solve with the re-used hierarchy took too many: rebuild next
+    };
 
     LinearSolverSettings settings_;
     Communicator comm_;
@@ -167,6 +186,8 @@ private:
     int assemblies_ = 0;
     int valueUpdates_ = 0;
     int matricesSinceSetup_ = 0;
+    int growthSetups_ = 0;
+    IterationWatch watch_;
     bool setupRequested_ = false;
     bool reusedHierarchy_ = false;
     double newRowShare_ = 0;

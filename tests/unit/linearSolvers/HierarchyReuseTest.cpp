@@ -183,7 +183,8 @@ TEST(HierarchyReuse, RebuildsWhenTooLargeAShareOfTheRowsIsNewOrGone) {
 
 TEST(HierarchyReuse, ReuseSetupStillRebuildsEveryKthMatrixWhenTheRowsChange) {
     PointSet set(5);
-    LinearSolver solver(pressureDict("solver gmres; reuseSetup 3;"));
+    // The growing convection would rebuild it earlier through maxIterationGrowth (tested on its own below).
+    LinearSolver solver(pressureDict("solver gmres; reuseSetup 3; maxIterationGrowth 0;"));
     for (int step = 0; step < 7; ++step) {
         const Solved s = solve(solver, problem(set.points, 0.5 * step));
         EXPECT_TRUE(s.result.converged) << "step " << step;
@@ -248,6 +249,84 @@ TEST(HierarchyReuse, AFailedReusedSolveConvergesWithTheRequestedFreshSetup) {
     EXPECT_LT(test::maxDifference(retried.x, convective.u), 1e-5);
 }
 
+// ---------------------------------------------------------------------------------------------
+// maxIterationGrowth: the first solve after each setMatrix, held against the last one with a fresh hierarchy
+
+namespace {
+
+// Steps of a cloud that deforms fast: the operator grows more convective each step (the Poisson hierarchy
+// serves it worse and worse) while 0.2 % of the points leave and join. Returns, per step, whether the
+// step's matrix used a re-used hierarchy and the iterations of its solve.
+struct Step {
+    bool reused;
+    int iterations;
+};
+std::vector<Step> deformingSteps(LinearSolver& solver, int steps, double convectionPerStep) {
+    PointSet set(12);
+    std::vector<Step> history;
+    for (int step = 0; step < steps; ++step) {
+        const Solved s = solve(solver, problem(set.points, convectionPerStep * step));
+        EXPECT_TRUE(s.result.converged) << "step " << step;
+        history.push_back({solver.usesReusedHierarchy(), s.result.iterations});
+        set = set.changed(3, 3);
+    }
+    return history;
+}
+
+} // namespace
+
+TEST(HierarchyReuse, IterationGrowthRebuildsAnAgedHierarchyThatReuseSetupWouldKeep) {
+    const int steps = 10;
+    const double convection = 8;
+    LinearSolver off(pressureDict("solver gmres; reuseSetup 100; maxIterationGrowth 0;"));
+    const std::vector<Step> kept = deformingSteps(off, steps, convection);
+    EXPECT_EQ(off.setupsDone(), 1);
+    EXPECT_EQ(off.setupsAfterIterationGrowth(), 0);
+    // Without rebuilds the iterations grow well beyond 1.5 x the fresh ones + 2 (else this test shows nothing).
+    ASSERT_GT(kept.back().iterations, 1.5 * kept.front().iterations + 2);
+
+    LinearSolver on(pressureDict("solver gmres; reuseSetup 100; maxIterationGrowth 1.5;"));
+    const std::vector<Step> adaptive = deformingSteps(on, steps, convection);
+    EXPECT_GE(on.setupsDone(), 2);
+    EXPECT_EQ(on.setupsAfterIterationGrowth(), on.setupsDone() - 1);
+    // The rule, step by step: a fresh hierarchy exactly after each re-used solve that took more than
+    // 1.5 x the last fresh one's iterations + 2, and never otherwise.
+    int reference = adaptive.front().iterations;
+    for (int step = 1; step < steps; ++step) {
+        const Step& last = adaptive[std::size_t(step - 1)];
+        const bool grown = last.reused && last.iterations > 1.5 * reference + 2;
+        EXPECT_EQ(adaptive[std::size_t(step)].reused, !grown) << "step " << step;
+        if (!adaptive[std::size_t(step)].reused) reference = adaptive[std::size_t(step)].iterations;
+    }
+    // The aged hierarchy cost more iterations than the rebuilt ones.
+    int total = 0, totalKept = 0;
+    for (int step = 0; step < steps; ++step)
+        total += adaptive[std::size_t(step)].iterations, totalKept += kept[std::size_t(step)].iterations;
+    EXPECT_LT(total, totalKept);
+}
+
+TEST(HierarchyReuse, IterationsWithinTheSlackOrOfAVariantMatrixDoNotRebuild) {
+    // The same matrix every step (the iterations stay those of the fresh hierarchy, give or take one): kept for
+    // all of reuseSetup even with a growth limit of 1.
+    const PointSet set(13);
+    const Problem still = problem(set.points);
+    LinearSolver solver(pressureDict("solver gmres; reuseSetup 100; maxIterationGrowth 1;"));
+    for (int step = 0; step < 5; ++step) {
+        EXPECT_TRUE(solve(solver, still).result.converged);
+        // A variant matrix of each step, strongly convective: its re-used solve takes far more iterations than
+        // the fresh one of the first step, and later solves of a matrix are not watched either.
+        const Problem convective = problem(set.points, 400.0);
+        solver.setVariantMatrix(convective.A, convective.keys);
+        std::vector<double> x(convective.b.size(), 0.0);
+        const SolveResult r = solver.trySolve(convective.b, x);
+        EXPECT_TRUE(r.converged);
+        std::fill(x.begin(), x.end(), 0.0);
+        EXPECT_TRUE(solver.trySolve(convective.b, x).converged);
+    }
+    EXPECT_EQ(solver.setupsDone(), 1);
+    EXPECT_EQ(solver.setupsAfterIterationGrowth(), 0);
+}
+
 TEST(HierarchyReuse, BoomerAmgAloneRebuildsForAnotherRowSet) {
     // It cycles on the matrix itself, so only the hierarchy's own rows can use the hierarchy.
     const PointSet set(8);
@@ -290,7 +369,9 @@ TEST(HierarchyReuse, RejectsAWrongNumberOfRowKeys) {
 TEST(HierarchyReuse, MappedReuseGivesTheKnownSolutionOnAnyNumberOfRanks) {
     const Communicator world = Communicator::world();
     const PointSet before(11);
-    LinearSolver solver(pressureDict("solver gmres; reuseSetup 10;"));
+    // The counts below are those of the row rules (the mapped solves' iterations would rebuild through
+    // maxIterationGrowth as well).
+    LinearSolver solver(pressureDict("solver gmres; reuseSetup 10; maxIterationGrowth 0;"));
     int matrix = 0;
     for (const PointSet& set : {before, before.changed(10, 10), before.changed(20, 5), before.changed(5, 5)}) {
         const Problem whole = problem(set.points);
@@ -319,4 +400,30 @@ TEST(HierarchyReuse, MappedReuseGivesTheKnownSolutionOnAnyNumberOfRanks) {
     const bool moved = world.size() > 1;
     EXPECT_EQ(solver.setupsDone(), moved ? 2 : 1);
     EXPECT_EQ(world.min(solver.mappedMatrices()), moved ? 2 : 3);
+}
+
+// The growth rule on distributed rows (linearSolversParallel runs it on 2 ranks): the iterations are global,
+// and the rebuild decision must be the same on every rank (a rank that set up alone would hang in hypre).
+TEST(HierarchyReuse, IterationGrowthRebuildsTogetherOnAnyNumberOfRanks) {
+    const Communicator world = Communicator::world();
+    LinearSolver solver(pressureDict("solver gmres; reuseSetup 100; maxIterationGrowth 1.5;"));
+    PointSet set(14);
+    for (int step = 0; step < 8; ++step) {
+        const Problem whole = problem(set.points, 40.0 * step);
+        const GlobalIndex N = whole.A.globalRows();
+        const GlobalIndex first = N * world.rank() / world.size(), end = N * (world.rank() + 1) / world.size();
+        CsrMatrix A(N, first, LocalIndex(end - first));
+        for (GlobalIndex p = first; p < end; ++p) {
+            const CsrMatrix::ConstRow row = whole.A.row(LocalIndex(p));
+            A.appendRow(row.columns, row.values);
+        }
+        const auto from = whole.keys.begin() + std::ptrdiff_t(first), to = whole.keys.begin() + std::ptrdiff_t(end);
+        solver.setMatrix(A, std::vector<RowKey>(from, to));
+        const std::vector<double> b(whole.b.begin() + std::ptrdiff_t(first), whole.b.begin() + std::ptrdiff_t(end));
+        std::vector<double> x(b.size(), 0.0);
+        EXPECT_TRUE(solver.trySolve(b, x).converged) << "step " << step;
+        EXPECT_EQ(world.min(solver.setupsDone()), world.max(solver.setupsDone())) << "step " << step;
+        set = set.changed(3, 3);
+    }
+    EXPECT_GE(solver.setupsAfterIterationGrowth(), 1);
 }

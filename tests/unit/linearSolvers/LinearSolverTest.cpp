@@ -337,6 +337,7 @@ TEST(LinearSolverSettings, ParsesTheUsageSnippetOfTheHeader) {
         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
         reuseSetup      1;              // rebuild the AMG hierarchy every k-th setMatrix
         maxNewRowShare  0.02;           // ... or when more of the rows than this are new (keyed rows)
+        maxIterationGrowth 1.5;         // ... or once a re-used one took > 1.5 x fresh + 2 iterations (0: off)
         directFallback  yes;            // a failed solve is retried by sparse LU (one rank; if the caller offers it)
     }
     )",
@@ -356,6 +357,7 @@ TEST(LinearSolverSettings, ParsesTheUsageSnippetOfTheHeader) {
     EXPECT_EQ(s.pMaxElements, defaults.pMaxElements);
     EXPECT_EQ(s.reuseSetup, defaults.reuseSetup);
     EXPECT_EQ(s.maxNewRowShare, defaults.maxNewRowShare);
+    EXPECT_EQ(s.maxIterationGrowth, defaults.maxIterationGrowth);
     EXPECT_EQ(s.directFallback, defaults.directFallback);
 }
 
@@ -415,6 +417,19 @@ TEST(LinearSolverSettings, MissingSolverAndBadReuseSetupAreRejected) {
     EXPECT_TRUE(
         contains(messageOf<InputError>([] { readLinearSolverSettings(pressureDict("solver gmres; reuseSetup 0;")); }),
                  "keyword 'reuseSetup'"));
+}
+
+TEST(LinearSolverSettings, NegativeOrNonNumericMaxIterationGrowthIsRejectedWithFileLine) {
+    for (const std::string value : {"-1", "-0.5", "fast"}) {
+        const std::string message = messageOf<InputError>(
+            [&] { readLinearSolverSettings(pressureDict("solver gmres;\nmaxIterationGrowth " + value + ";")); });
+        EXPECT_TRUE(contains(message, "system/gfdmSolution:4")) << message;
+        EXPECT_TRUE(contains(message, "keyword 'maxIterationGrowth'")) << message;
+    }
+    EXPECT_EQ(readLinearSolverSettings(pressureDict("solver gmres; maxIterationGrowth 0;")).maxIterationGrowth, 0);
+    LinearSolverSettings negative;
+    negative.maxIterationGrowth = -1;
+    EXPECT_THROW(LinearSolver{negative}, RuntimeError);
 }
 
 // ---------------------------------------------------------------------------------------------
