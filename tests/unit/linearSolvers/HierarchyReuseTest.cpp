@@ -97,6 +97,24 @@ Solved solveFresh(const Problem& p) {
     return solve(fresh, p);
 }
 
+// This rank's rows [first, end) of a problem assembled whole: its share of the matrix, the row keys and b.
+struct RankRows {
+    CsrMatrix A;
+    std::vector<RowKey> keys;
+    std::vector<double> b;
+};
+
+RankRows rankRows(const Problem& whole, GlobalIndex first, GlobalIndex end) {
+    RankRows r{CsrMatrix(whole.A.globalRows(), first, LocalIndex(end - first)), {}, {}};
+    for (GlobalIndex p = first; p < end; ++p) {
+        const CsrMatrix::ConstRow row = whole.A.row(LocalIndex(p));
+        r.A.appendRow(row.columns, row.values);
+    }
+    r.keys.assign(whole.keys.begin() + std::ptrdiff_t(first), whole.keys.begin() + std::ptrdiff_t(end));
+    r.b.assign(whole.b.begin() + std::ptrdiff_t(first), whole.b.begin() + std::ptrdiff_t(end));
+    return r;
+}
+
 } // namespace
 
 TEST(HierarchyReuse, MappedSolveOverAChangedRowSetReachesTheToleranceAndTheFreshSolution) {
@@ -379,14 +397,9 @@ TEST(HierarchyReuse, MappedReuseGivesTheKnownSolutionOnAnyNumberOfRanks) {
         const bool allOnFirst = matrix++ == 3;
         const GlobalIndex first = allOnFirst ? (world.rank() == 0 ? 0 : N) : N * world.rank() / world.size();
         const GlobalIndex end = allOnFirst ? N : N * (world.rank() + 1) / world.size();
-        CsrMatrix A(N, first, LocalIndex(end - first));
-        for (GlobalIndex p = first; p < end; ++p) {
-            const CsrMatrix::ConstRow row = whole.A.row(LocalIndex(p));
-            A.appendRow(row.columns, row.values);
-        }
-        const auto from = whole.keys.begin() + std::ptrdiff_t(first), to = whole.keys.begin() + std::ptrdiff_t(end);
-        solver.setMatrix(A, std::vector<RowKey>(from, to));
-        const std::vector<double> b(whole.b.begin() + std::ptrdiff_t(first), whole.b.begin() + std::ptrdiff_t(end));
+        const RankRows mine = rankRows(whole, first, end);
+        solver.setMatrix(mine.A, mine.keys);
+        const std::vector<double>& b = mine.b;
         std::vector<double> x(b.size(), 0.0);
         const SolveResult r = solver.trySolve(b, x);
         double error = 0;
@@ -412,14 +425,9 @@ TEST(HierarchyReuse, IterationGrowthRebuildsTogetherOnAnyNumberOfRanks) {
         const Problem whole = problem(set.points, 40.0 * step);
         const GlobalIndex N = whole.A.globalRows();
         const GlobalIndex first = N * world.rank() / world.size(), end = N * (world.rank() + 1) / world.size();
-        CsrMatrix A(N, first, LocalIndex(end - first));
-        for (GlobalIndex p = first; p < end; ++p) {
-            const CsrMatrix::ConstRow row = whole.A.row(LocalIndex(p));
-            A.appendRow(row.columns, row.values);
-        }
-        const auto from = whole.keys.begin() + std::ptrdiff_t(first), to = whole.keys.begin() + std::ptrdiff_t(end);
-        solver.setMatrix(A, std::vector<RowKey>(from, to));
-        const std::vector<double> b(whole.b.begin() + std::ptrdiff_t(first), whole.b.begin() + std::ptrdiff_t(end));
+        const RankRows mine = rankRows(whole, first, end);
+        solver.setMatrix(mine.A, mine.keys);
+        const std::vector<double>& b = mine.b;
         std::vector<double> x(b.size(), 0.0);
         EXPECT_TRUE(solver.trySolve(b, x).converged) << "step " << step;
         EXPECT_EQ(world.min(solver.setupsDone()), world.max(solver.setupsDone())) << "step " << step;
