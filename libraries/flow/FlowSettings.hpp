@@ -9,8 +9,8 @@
 //     pointManagement     { enabled yes; rMin 0.2; rMax 0.45; }   // METHOD §7
 //     volume              { type delaunayDual; }          // the point volume (libraries/volumes)
 //     representativeMass  { enabled no; alphaK 2; smoothing yes; }    // the paper's §5 (libraries/masses)
-//     volumeCorrection    { enabled no; gamma 0.01; method displacement; maxDisplacement 0.5; }   // §6 (needs
-//                                                                         // representativeMass)
+//     volumeCorrection    { enabled no; gamma 0.01; method displacement; maxDisplacement 0.5; }
+//                                        // §6 (needs representativeMass); maxDisplacement in h (skip beyond)
 //     walls               { tank { type slip; } }         // one entry per wall patch: slip | noSlip
 //     pressure            { solver gmres; preconditioner boomerAMG; tolerance 1e-8; }
 //     velocity            { solver bicgstab; preconditioner jacobi; tolerance 1e-10; }
