@@ -9,6 +9,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <utility>
 
 namespace conflux::test {
 
@@ -46,16 +47,19 @@ inline bool contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
 
-/// The message of the InputError that f throws; a test failure when it throws none.
-template <class F> std::string inputError(F&& f) {
+/// The message of the exception of type E that f throws; a test failure when it throws none.
+template <class E, class F> std::string messageOf(F&& f) {
     try {
         f();
-    } catch (const InputError& e) {
+    } catch (const E& e) {
         return e.what();
     }
-    ADD_FAILURE() << "expected an InputError";
+    ADD_FAILURE() << "expected an exception";
     return "";
 }
+
+/// The message of the InputError that f throws.
+template <class F> std::string inputError(F&& f) { return messageOf<InputError>(std::forward<F>(f)); }
 
 inline std::string readText(const std::filesystem::path& file) {
     std::ifstream in(file);
