@@ -205,8 +205,7 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
         // divergence there is no measure of the flow's (it reached |div v| dt = 0.9 at a slip wall in the dam
         // break, p_dyn 18 kPa, and kicked the fluid points next to it to several m/s). The interior rows next
         // to the wall carry the divergence constraint; the wall row keeps Δp and the Neumann condition.
-        const bool sourceRow = !(dirichlet[k] || contactLine[k] || cloud.kinds()[k] == PointKind::wall);
-        rhs_[k] = sourceRow ? -divergenceSource : 0.0;
+        rhs_[k] = enforcesDivergence(k) ? -divergenceSource : 0.0;
     }
     return solveWithFreshSetupOnFailure(pressureSolver, pDyn);
 }
@@ -217,7 +216,7 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
     rhs_.resize(n);
     // Rows are -Δq; no source at wall points (as in the projection; their Neumann data is 0).
     for (std::size_t k = 0; k < n; ++k)
-        rhs_[k] = dirichlet[k] || contactLine[k] || cloud.kinds()[k] == PointKind::wall ? 0.0 : e[k];
+        rhs_[k] = enforcesDivergence(k) ? e[k] : 0.0;
     std::vector<double> q(n, 0.0);
     const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, q, DirectFallback::no);
     std::vector<Vec<D>> gradient = stencils.gradient(q);

@@ -73,6 +73,11 @@ struct ActiveSystem {
     /// wall points with no interior fluid point in their simplices that lie more than aboveWaterHeight h
     /// beyond the free surface next to them: p_hyd = 0 there as well
     std::vector<char> aboveWater;
+    /// Whether the projection's row k carries the divergence constraint (the PDE with its source): not at
+    /// free-surface, contact-line or wall points, whose rows hold a pressure value or a Neumann condition.
+    bool enforcesDivergence(std::size_t k) const {
+        return !(dirichlet[k] || contactLine[k] || cloud.kinds()[k] == PointKind::wall);
+    }
     std::vector<VelocityRow> velocityRows;
     std::vector<double> pHyd, pDyn;
     std::vector<Vec<D>> pressureGradient; ///< grad p_hyd of the last hydrostatic solve

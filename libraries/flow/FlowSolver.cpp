@@ -435,8 +435,9 @@ void FlowSolver<D>::solveFlow() {
         pd[i] = active_->pDyn[k];
         divergence[i] = div[k];
         if (v[i].norm() > maxV) maxV = v[i].norm(), report_.fastest = i;
-        // The projection enforces div v = 0 where the pressure row is the PDE, not at free-surface points.
-        if (!active_->dirichlet[k]) maxDiv = std::max(maxDiv, std::abs(div[k]) * cloud_.h()[i]);
+        // Measured where the projection enforces div v = 0. At wall points the velocity is imposed and its
+        // one-sided divergence is no measure of the flow: counting them made this figure |v|/h and more.
+        if (active_->enforcesDivergence(k)) maxDiv = std::max(maxDiv, std::abs(div[k]) * cloud_.h()[i]);
     }
     report_.isolated = 0;
     for (std::size_t i = 0; i < cloud_.size(); ++i) {

@@ -65,7 +65,7 @@ struct StepReport {
     SolveResult hydrostatic, velocity, pressure;
     double maxVelocity = 0;       ///< m/s
     std::size_t fastest = 0;      ///< the cloud index of the fastest point
-    double divergenceError = 0;   ///< max |div v| h / max |v| after the projection
+    double divergenceError = 0;   ///< max |div v| h / max |v| after the projection, where it enforces div v = 0
     std::size_t massUnmatched = 0; ///< points that needed mass but had no neighbour with mass
     double massLost = 0;          ///< kg of deleted points that had no neighbour to take their mass
     SolveResult artificial;       ///< the artificial-pressure solve of the volume correction

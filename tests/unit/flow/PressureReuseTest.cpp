@@ -1,6 +1,7 @@
 // The pressure systems' AMG hierarchies re-used across steps whose points changed (LinearSolver's row keys)
 // and shared by the projection within a step, on the start of tutorials/damBreak (coarser): the flow must be
-// the one of fresh hierarchies to the solver tolerance, and the rebuild rules must hold in the time loop.
+// the one of fresh hierarchies to the solver tolerance, and the rebuild rules must hold in the time loop. The
+// same run checks the projection's divergence figure.
 #include "FlowTestSupport.hpp"
 
 #include "flow/ActiveSystem.hpp"
@@ -30,6 +31,7 @@ struct DamBreakRun {
     Cloud<2> cloud;
     int steps = 0, setups = 0, mapped = 0;
     std::size_t freshSetups = 0, directSolves = 0, added = 0, removed = 0;
+    double divergenceError = 0; ///< the largest of the log's "div" over the steps
 };
 
 DamBreakRun damBreak(const std::string& pressure) {
@@ -41,6 +43,7 @@ DamBreakRun damBreak(const std::string& pressure) {
         ++r.steps;
         r.added += run.solver().report().added;
         r.removed += run.solver().report().removed;
+        r.divergenceError = std::max(r.divergenceError, run.solver().report().divergenceError);
     }
     const ActiveSystem<2>& active = run.solver().activeSystem();
     r.cloud = run.solver().cloud();
@@ -75,6 +78,15 @@ TEST(PressureReuse, HierarchiesReusedAcrossChangingPointsGiveTheFlowOfFreshOnes)
     }
     EXPECT_LT(dx, 1e-8 * 0.01);
     EXPECT_LT(dv, 1e-8 * vmax);
+}
+
+// The log's "div" (max |div v| h / max |v|) counts the rows where the projection enforces div v = 0. Measured
+// over these 74 steps: median 0.16, largest 0.32, at interior points next to the bottom wall under the
+// column's toe. Counting the wall points too, whose velocity is imposed, gave 0.54 and 2.3.
+TEST(Projection, LoggedDivergenceIsTheInteriorsAndSmall) {
+    const DamBreakRun r = damBreak("tolerance 1e-8;");
+    EXPECT_GT(r.divergenceError, 0.0);
+    EXPECT_LE(r.divergenceError, 0.5);
 }
 
 TEST(PressureReuse, AFailedSolveWithAReusedHierarchyIsRetriedWithAFreshOne) {
