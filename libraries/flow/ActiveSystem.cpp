@@ -103,6 +103,8 @@ std::vector<std::uint32_t> ActiveSystem<D>::computeStencils(const std::vector<Wa
 template <int D>
 SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     const std::size_t n = cloud.size();
+    pressureGradient.resize(n);
+    if (n == 0) return nothingToSolve();
     conditions_.resize(n);
     f_.assign(n, 0.0);
     // A wall point above or ahead of the water (aboveWater) gets p = 0 like the surface it lies beyond. With a
@@ -180,6 +182,7 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
     // surface would be wrong for still water), so the projection then needs its own matrix; it differs
     // only in those rows, so (with reuseSetup > 1) the hydrostatic hierarchy preconditions it.
     const std::size_t n = cloud.size();
+    if (n == 0) return nothingToSolve();
     const std::vector<double> div = stencils.divergence(predicted);
     if (std::find(contactLine.begin(), contactLine.end(), 1) != contactLine.end()) {
         conditions_.resize(n);
@@ -213,6 +216,8 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
 template <int D>
 SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<double>& e, std::vector<Vec<D>>& displacement) {
     const std::size_t n = cloud.size();
+    displacement.resize(n);
+    if (n == 0) return nothingToSolve();
     rhs_.resize(n);
     // Rows are -Δq; no source at wall points (as in the projection; their Neumann data is 0).
     for (std::size_t k = 0; k < n; ++k)
@@ -223,6 +228,14 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
     surfaceGradients(q, gradient);
     displacement.resize(n);
     for (std::size_t k = 0; k < n; ++k) displacement[k] = -gradient[k];
+    return r;
+}
+
+// No point takes part (the fluid is all spray, or gone): the empty system is solved.
+template <int D>
+SolveResult ActiveSystem<D>::nothingToSolve() {
+    SolveResult r;
+    r.converged = true;
     return r;
 }
 

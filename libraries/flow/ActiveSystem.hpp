@@ -91,6 +91,7 @@ private:
     void filterSurface(std::vector<Vec<D>>& v) const;
     void surfaceGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const;
     void limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const;
+    static SolveResult nothingToSolve();
     enum class DirectFallback { yes, no };
     SolveResult solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x,
                                              DirectFallback direct = DirectFallback::yes);

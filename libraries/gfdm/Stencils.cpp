@@ -298,7 +298,7 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
     }
     // Too few neighbours everywhere is a cloud/h mismatch (h too small for the spacing), not a local
     // defect: no operator could be built, so stop with what to change.
-    if (n > 0 && report_.linear + report_.isolated == n)
+    if (spacingCheck_ && n > 0 && report_.linear + report_.isolated == n)
         throw RuntimeError("gfdm: none of the " + std::to_string(n) + " points has the " +
                            std::to_string(D == 2 ? 6 : 10) + " neighbours a quadratic stencil needs within " +
                            std::to_string(settings_.widenFactor) +

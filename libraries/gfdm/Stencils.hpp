@@ -100,6 +100,10 @@ public:
     /// Whether compute() logs a warning when points fall back to linear or isolated stencils (default yes;
     /// a time loop that reports report() itself turns it off).
     void setFallbackWarnings(bool on) { fallbackWarnings_ = on; }
+    /// Whether compute() throws when no point at all gets a quadratic stencil (default yes: on a cloud as
+    /// generated that means h is too small for the spacing). A time loop turns it off after its first step:
+    /// there a fluid that dwindled to a few points is not an input error, its points are isolated.
+    void setSpacingCheck(bool on) { spacingCheck_ = on; }
     const StencilReport& report() const { return report_; }
 
     /// The support of point i: i itself first, then its neighbours (unsorted).
@@ -161,6 +165,7 @@ private:
     StencilSettings settings_;
     StencilReport report_;
     bool fallbackWarnings_ = true;
+    bool spacingCheck_ = true;
     Rows rows_;
     Rows spare_;              // storage reused when fallback rows are spliced in (no fresh page faults)
     NeighbourLists supports_; // scratch of compute(cloud, search)

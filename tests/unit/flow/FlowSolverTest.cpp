@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace conflux::test {
 namespace {
@@ -121,6 +123,62 @@ TEST(Restart, FromTheLatestTimeGivesTheUninterruptedResult) {
     for (std::size_t i = 0; i < a.size(); ++i) worstV = std::max(worstV, (va[i] - vb[i]).norm());
     EXPECT_LE(worstV, 1e-9);
     EXPECT_EQ(a.ids(), b.ids());
+}
+
+// A written state whose fluid dwindled to three points (first-order movement without correction leaves the
+// dam break so), at rest: the fluid point nearest to each of `near`, or with `together` the one nearest to
+// near[0] and its two nearest fluid neighbours. Returns how many points took part in the flow at the restart,
+// and checks that the three fall freely to t = 0.03 (p = 0, v = g t).
+std::size_t restartFromThreePoints(const std::array<Vec<2>, 3>& near, bool together) {
+    TestCase c(stillWaterCloud(0.04), control(0.01, 0.01), solution("secondOrder"));
+    {
+        SolverRun<2> run(c);
+        run.toEnd();
+    }
+    const auto file = c.path() / "0.01" / "cloud.vtp";
+    Cloud<2> cloud = readCloud<2>(file);
+    std::vector<bool> remove(cloud.size(), false);
+    for (std::size_t i = 0; i < cloud.size(); ++i) remove[i] = cloud.kinds()[i] != PointKind::wall;
+    const auto keepNearest = [&](const Vec<2>& x) {
+        std::size_t nearest = 0;
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < cloud.size(); ++i)
+            if (remove[i] && (cloud.positions()[i] - x).norm() < best) best = (cloud.positions()[i] - x).norm(), nearest = i;
+        remove[nearest] = false;
+        return nearest;
+    };
+    const std::size_t first = keepNearest(near[0]);
+    for (int k = 1; k < 3; ++k) keepNearest(together ? cloud.positions()[first] : near[k]);
+    cloud.remove(remove);
+    for (auto& v : cloud.vectorField("velocity")) v.setZero();
+    writeCloud(cloud, file, 0.01);
+    c.setControl(control(0.03, 0.01));
+    SolverRun<2> run(c);
+    const std::size_t taking = run.solver().report().points;
+    run.toEnd();
+    const Cloud<2>& after = run.solver().cloud();
+    std::size_t drops = 0;
+    for (std::size_t i = 0; i < after.size(); ++i) {
+        if (after.kinds()[i] == PointKind::wall) continue;
+        ++drops;
+        const Vec<2> v = after.vectorField("velocity")[i];
+        EXPECT_NEAR(v.x(), 0.0, 1e-12);
+        EXPECT_NEAR(v.y(), -gravity * 0.02, 1e-9);
+        EXPECT_EQ(after.scalarField("pressure")[i], 0.0);
+    }
+    EXPECT_EQ(drops, 3u);
+    return taking;
+}
+
+// Three neighbours form an admissible triangle and take part, but none has a quadratic stencil: a fresh
+// start would stop there (h too small for the spacing), a restart runs on.
+TEST(Restart, FromAFluidTooSmallForAStencilFallsFreely) {
+    EXPECT_EQ(restartFromThreePoints({Vec<2>(0.25, 0.15)}, true), 3u);
+}
+
+// Three lone points are spray: nothing takes part, and the empty systems are not solved.
+TEST(Restart, FromSprayAloneFallsFreely) {
+    EXPECT_EQ(restartFromThreePoints({Vec<2>(0.1, 0.15), Vec<2>(0.25, 0.15), Vec<2>(0.4, 0.15)}, false), 0u);
 }
 
 // A free-surface point raised above still water must be pulled back down (gravity waves, not growth),

@@ -199,4 +199,9 @@ TEST(StencilFallback, TooFewNeighboursEverywhereIsAClearError) {
         EXPECT_NE(std::string(e.what()).find("h is too small for the point spacing"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("none of the 25 points"), std::string::npos) << e.what();
     }
+    // Without the spacing check (a time loop after its first step) the same cloud is all isolated points.
+    stencils.setSpacingCheck(false);
+    stencils.compute(cloud, search);
+    EXPECT_EQ(stencils.report().isolated, 25u);
+    for (std::size_t i = 0; i < cloud.size(); ++i) EXPECT_FALSE(stencils.hasLaplacian(i));
 }
