@@ -92,6 +92,7 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
         }
     }
     if (!restarted) initialVolume_ = complex_.volume();
+    volumeChanges_.volume = complex_.volume();
     if (settings_.masses.enabled) {
         if (!restarted || !cloud_.hasScalarField(massName)) initialiseMasses();
         updateMasses();
@@ -190,6 +191,8 @@ void FlowSolver<D>::updateFluid() {
     ScopedPhase phase(timers_, "triangulation");
     complex_.build(cloud_, settings_.alphaFS);
     classifyFreeSurface(cloud_, complex_);
+    volumeChanges_.movement = complex_.volume() - volumeChanges_.volume; // volume: where the last step ended
+    volumeChanges_.management = volumeChanges_.correction = 0;
 }
 
 // 5. Point management (METHOD §7): new points get interpolated fields, then flagged points go.
@@ -322,6 +325,7 @@ void FlowSolver<D>::giveToNearest(const NeighbourSearch<D>& search, std::size_t 
 template <int D>
 void FlowSolver<D>::updateVolumes() {
     ScopedPhase phase(timers_, "volumes");
+    volumeChanges_.management = complex_.volume() - volumeChanges_.volume - volumeChanges_.movement;
     volumes_->compute(cloud_, complex_, cloud_.scalarField(volumeName));
     inFluid_.assign(cloud_.size(), 0);
     isolated_.assign(cloud_.size(), 0);
@@ -505,9 +509,21 @@ std::vector<double> FlowSolver<D>::volumeChangeAsked() const {
 // the flow step without touching velocity or pressure; wall points stay where they are.
 template <int D>
 void FlowSolver<D>::correctVolume() {
+    const bool moved = displaceForVolume();
+    volumeChanges_.volume = complex_.volume();
+    if (moved && measureVolumeChanges_) {
+        ScopedPhase phase(timers_, "triangulation");
+        displacedComplex_.build(cloud_, settings_.alphaFS);
+        volumeChanges_.correction = displacedComplex_.volume() - complex_.volume();
+        volumeChanges_.volume = displacedComplex_.volume();
+    }
+}
+
+template <int D>
+bool FlowSolver<D>::displaceForVolume() {
     report_.maxDisplacement = 0;
     report_.artificial = SolveResult{};
-    if (!settings_.correction.enabled || settings_.correction.method != CorrectionMethod::displacement) return;
+    if (!settings_.correction.enabled || settings_.correction.method != CorrectionMethod::displacement) return false;
     ScopedPhase phase(timers_, "volume correction");
     std::vector<Vec<D>> dx;
     report_.artificial = active_->solveArtificialDisplacement(volumeChangeAsked(), dx);
@@ -516,7 +532,7 @@ void FlowSolver<D>::correctVolume() {
     // moved points by 26 h. The correction is only asked of this step, so it waits for the next one.
     if (!report_.artificial.converged) {
         ++report_.correctionsSkipped;
-        return;
+        return false;
     }
     // A converged solve can carry the same mode: the dam break at h = 0.008 asks at most 0.15 h in 99.9 % of
     // its steps, but 14 steps of 20 runs (seeds 1-10, both movements) asked 0.3-20 h, each where the
@@ -530,7 +546,7 @@ void FlowSolver<D>::correctVolume() {
     }
     if (largest > settings_.correction.maxDisplacement) {
         ++report_.correctionsSkipped;
-        return;
+        return false;
     }
     report_.maxDisplacement = largest;
     auto& x = cloud_.positions();
@@ -538,6 +554,7 @@ void FlowSolver<D>::correctVolume() {
         const std::size_t i = active_->toFull[k];
         if (isFluidKind(cloud_.kinds()[i])) x[i] += dx[k];
     }
+    return true;
 }
 
 template <int D>
@@ -595,7 +612,7 @@ FlowFields<D> FlowSolver<D>::fields() const {
     return FlowFields<D>{cloud_,         inFluid_,  time_.time(),
                          time_.deltaT(), time_.timeIndex(), settings_.rho,
                          &isolated_,     settings_.masses.enabled ? &cloud_.scalarField(massName) : nullptr,
-                         settings_.g};
+                         settings_.g,    measureVolumeChanges_ ? &volumeChanges_ : nullptr};
 }
 
 template <int D>

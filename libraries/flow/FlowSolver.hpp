@@ -93,6 +93,9 @@ public:
     /// Write <time>/cloud.vtp, <time>/uniform/time and cloud.pvd (atomically).
     void write();
 
+    /// Measure how each phase changes the fluid complex's volume (the volumeBudget function object; one more
+    /// Delaunay complex per corrected step). Off by default; fields() then carries the last step's changes.
+    void measureVolumeChanges(bool on) { measureVolumeChanges_ = on; }
     FlowFields<D> fields() const;
     const Cloud<D>& cloud() const { return cloud_; }
     const FluidComplex<D>& complex() const { return complex_; }
@@ -126,6 +129,7 @@ private:
     template <class Takes>
     void giveToNearest(const NeighbourSearch<D>& search, std::size_t i, Takes&& takes);
     std::vector<double> volumeChangeAsked() const;
+    bool displaceForVolume(); ///< the artificial displacement of correctVolume; whether it moved points
 
     const Case& case_;
     TimeControl& time_;
@@ -138,6 +142,9 @@ private:
     std::unique_ptr<Snapshot> lastGood_;   ///< the state at the start of the step, written on failure
     std::vector<char> inFluid_, isolated_;
     double initialVolume_ = 0;
+    bool measureVolumeChanges_ = false;
+    VolumeChanges volumeChanges_;    ///< this step's, when measured (volume: after the last completed step)
+    FluidComplex<D> displacedComplex_; ///< the complex after the correction's displacement, when measured
     StepReport report_;
     PhaseTimers timers_;
 };

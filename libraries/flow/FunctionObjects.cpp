@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -58,6 +59,11 @@ template <int D> Keys energyKeys() {
     return Keys("energy", "kinetic and potential energy of the fluid (is a dam break nearly at rest?)");
 }
 
+template <int D> Keys volumeBudgetKeys() {
+    return Keys("volumeBudget", "where the fluid's volume goes: its changes by the movement, the point management and "
+                                "the volume correction (one more Delaunay complex per corrected step)");
+}
+
 template <int D> Keys probesKeys() {
     Keys k("probes", "field values at fixed locations, by GFDM interpolation over the fluid points");
     k.vectorList("locations", "where to sample [m]").required().dimensioned();
@@ -85,6 +91,12 @@ std::unique_ptr<FunctionObject<D>> makeExtent(const Dictionary& d, const CheckCo
 template <int D>
 std::unique_ptr<FunctionObject<D>> makeEnergy(const Dictionary&, const CheckContext&, const FunctionObjectSetup& setup) {
     return std::make_unique<Energy<D>>(setup);
+}
+
+template <int D>
+std::unique_ptr<FunctionObject<D>> makeVolumeBudget(const Dictionary&, const CheckContext&,
+                                                    const FunctionObjectSetup& setup) {
+    return std::make_unique<VolumeBudget<D>>(setup);
 }
 
 template <int D>
@@ -120,6 +132,7 @@ template <int D> const Selector<FunctionObject<D>, const FunctionObjectSetup&>& 
         t.add("extent", extentKeys<D>(), makeExtent<D>);
         t.add("energy", energyKeys<D>(), makeEnergy<D>);
         t.add("probes", probesKeys<D>(), makeProbes<D>);
+        t.add("volumeBudget", volumeBudgetKeys<D>(), makeVolumeBudget<D>);
         t.add("regionMass", RegionMasses<D>::keys(), makeRegionMass<D>);
         return t;
     }();
@@ -225,6 +238,33 @@ template <int D> void Energy<D>::execute(const FlowFields<D>& f) {
         potential_ -= m * f.g.dot(x[i]);
     }
     this->writeRow(f.time, {kinetic_, potential_});
+}
+
+// ---------------------------------------------------------------------------------------------
+// volumeBudget
+
+template <int D> VolumeBudget<D>::VolumeBudget(const FunctionObjectSetup& setup) : FunctionObject<D>(setup) {}
+
+template <int D> void VolumeBudget<D>::execute(const FlowFields<D>& f) {
+    if (!f.volumeChanges)
+        throw RuntimeError("function object " + this->name() + ": the solver does not measure its volume changes "
+                           "(FlowSolver::measureVolumeChanges)");
+    const VolumeChanges& c = *f.volumeChanges;
+    if (!started_) {
+        started_ = true;
+        const double start = c.volume - c.movement - c.management - c.correction;
+        std::ostringstream first;
+        first << std::setprecision(9) << start;
+        this->setHeader({"volume", "movement", "management", "correction"},
+                        {"the fluid complex's volume after each step and the sums since the start of its changes by the "
+                         "movement, the point management and the volume correction [m^3] (m^2 in 2D): volume = " +
+                         first.str() + " + movement + management + correction"});
+    }
+    sums_.volume = c.volume;
+    sums_.movement += c.movement;
+    sums_.management += c.management;
+    sums_.correction += c.correction;
+    this->writeRow(f.time, {sums_.volume, sums_.movement, sums_.management, sums_.correction});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -463,6 +503,12 @@ template <int D> void FunctionObjects<D>::execute(const FlowFields<D>& fields) {
         object->execute(fields);
 }
 
+template <int D> bool FunctionObjects<D>::needVolumeChanges() const {
+    for (const auto& object : objects_)
+        if (dynamic_cast<const VolumeBudget<D>*>(object.get())) return true;
+    return false;
+}
+
 template <int D> const FunctionObject<D>* FunctionObjects<D>::find(const std::string& name) const {
     for (const auto& object : objects_)
         if (object->name() == name) return object.get();
@@ -479,6 +525,8 @@ template class Energy<2>;
 template class Energy<3>;
 template class Probes<2>;
 template class Probes<3>;
+template class VolumeBudget<2>;
+template class VolumeBudget<3>;
 template class RegionMass<2>;
 template class RegionMass<3>;
 template class FunctionObjects<2>;

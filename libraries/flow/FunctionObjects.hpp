@@ -51,6 +51,14 @@
 //    execute of this run (a restart starts a new ledger with its new file); inflow and outflow are 0
 //    (no inflow/outflow boundaries yet). Needs representative masses (RuntimeError at the first
 //    execute otherwise).
+//  * volumeBudget: `time volume movement management correction`: where the fluid's volume goes. volume is
+//    the fluid complex's volume (its admissible simplices: fluid and wetted wall points, spray left out; with
+//    the default delaunayDual definition and no spray it is conservation's volume) after each step; the
+//    other columns sum since the start of this run how the step's phases changed it: the movement (with
+//    keepInsideWalls and the new h), the point management (merges, near-wall deletions, added points) and
+//    the volume correction's displacement, so that volume = volume(t0) + movement + management +
+//    correction (the second header line gives volume(t0)). The solver measures these only when this
+//    function object is listed, at the cost of one more Delaunay complex per corrected step.
 //
 // Notes: units SI (m, m³, kg, s). Bad input throws InputError with file:line (unknown type listing the
 // valid ones, an axis not of the dimension, a location with the wrong number of components, a field
@@ -75,6 +83,14 @@ namespace conflux {
 
 template <int D> class NeighbourSearch;
 
+/// How one time step changed the volume of the fluid complex (volumeBudget), phase by phase [m³; m² in 2D].
+struct VolumeChanges {
+    double volume = 0;     ///< after the step (after the correction's displacement)
+    double movement = 0;   ///< the points' move, keepInsideWalls and the new h
+    double management = 0; ///< merges, near-wall deletions and added points
+    double correction = 0; ///< the volume correction's displacement
+};
+
 /// What a function object sees after a completed time step.
 template <int D> struct FlowFields {
     const Cloud<D>& cloud;            ///< all points; named fields "velocity" (vector), "pressure", "volume"
@@ -88,6 +104,8 @@ template <int D> struct FlowFields {
     /// The representative masses m̂ [kg] (field "mass"), or null when the case does not carry them
     const std::vector<double>* mass = nullptr;
     Vec<D> g = Vec<D>::Zero(); ///< constant/g [m/s²]
+    /// The step's volume changes, or null when the solver was not asked to measure them
+    const VolumeChanges* volumeChanges = nullptr;
 };
 
 /// What every function object is built with besides its dictionary.
@@ -179,6 +197,19 @@ private:
     double kinetic_ = 0, potential_ = 0;
 };
 
+template <int D> class VolumeBudget : public FunctionObject<D> {
+public:
+    explicit VolumeBudget(const FunctionObjectSetup& setup);
+    void execute(const FlowFields<D>& fields) override;
+
+    /// The sums since the start of the run (volume: the last step's).
+    const VolumeChanges& sums() const { return sums_; }
+
+private:
+    VolumeChanges sums_;
+    bool started_ = false;
+};
+
 template <int D> class RegionMass : public FunctionObject<D> {
 public:
     RegionMass(const FunctionObjectSetup& setup, RegionMasses<D> regions);
@@ -238,6 +269,8 @@ public:
     const FunctionObject<D>* find(const std::string& name) const;
     /// The volume and mass balance (the default one, or the first listed of type conservation).
     const Conservation<D>& conservation() const { return *conservation_; }
+    /// Whether a listed function object needs the solver's volume changes (FlowSolver::measureVolumeChanges).
+    bool needVolumeChanges() const;
 
 private:
     std::vector<std::unique_ptr<FunctionObject<D>>> objects_;
@@ -252,6 +285,8 @@ extern template class Extent<2>;
 extern template class Extent<3>;
 extern template class Energy<2>;
 extern template class Energy<3>;
+extern template class VolumeBudget<2>;
+extern template class VolumeBudget<3>;
 extern template class RegionMass<2>;
 extern template class RegionMass<3>;
 extern template class Probes<2>;

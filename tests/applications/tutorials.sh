@@ -75,6 +75,17 @@ if [ "$case" = damBreak ]; then
     below "${dv:-1}" 0.02 || { echo "FAILED: volume error at 3 s $dv > 0.02"; failures=$((failures + 1)); }
     below "${dm:-1}" 1e-10 || { echo "FAILED: mass error at 3 s $dm > 1e-10"; failures=$((failures + 1)); }
     echo "damBreak: front $front, column $column, kinetic energy $ke, volume error $dv, mass error $dm"
+    # The volume budget closes: volume(3 s) = volume(0) + movement + management + correction (the file's 9
+    # digits), in both runs; the standard run has no correction.
+    for run in . standard; do
+        checks=$((checks + 1))
+        read -r closure correction < <(awk 'NR == 2 { split($0, a, "volume = "); split(a[2], b, " "); v0 = b[1] }
+            !/^#/ { r = $2 - v0 - $3 - $4 - $5; c = $5 } END { print (r < 0 ? -r : r) / v0, c }' \
+            "$run"/postProcessing/budget/0/budget.dat)
+        below "${closure:-1}" 1e-7 || { echo "FAILED: the volume budget of $run does not close ($closure)"; failures=$((failures + 1)); }
+        [ "$run" = standard ] && { below "${correction:-1}" 0 && below 0 "${correction:--1}" ||
+            { echo "FAILED: the standard run's budget has a correction ($correction)"; failures=$((failures + 1)); }; }
+    done
 fi
 if [ "$case" = damBreak3D ]; then
     # Issue 4: the 3D dam break runs past the far-wall impact (t = 0.21 s; the generic check above: it reached

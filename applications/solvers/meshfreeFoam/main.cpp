@@ -22,6 +22,7 @@ template <int D>
 int run(const Case& theCase, TimeControl& time) {
     FlowSolver<D> solver(theCase, time);
     FunctionObjects<D> functions(theCase, time.functions(), time.startTime(), solver.initialVolume());
+    solver.measureVolumeChanges(functions.needVolumeChanges());
     Progress progress(time.startTime(), time.endTime(), Progress::terminal());
     Log::info("Starting time loop at t = " + Case::timeName(time.time()) + " with " +
               std::to_string(solver.cloud().size()) + " points");

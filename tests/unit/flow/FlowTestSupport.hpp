@@ -51,7 +51,9 @@ class SolverRun {
 public:
     explicit SolverRun(const TestCase& c)
         : case_(c.path()), time_(case_, case_.readSystem("controlDict")), solver_(case_, time_),
-          functions_(case_, time_.functions(), time_.startTime(), solver_.initialVolume()) {}
+          functions_(case_, time_.functions(), time_.startTime(), solver_.initialVolume()) {
+        solver_.measureVolumeChanges(functions_.needVolumeChanges());
+    }
 
     /// One time step of meshfreeFoam's loop.
     void step() {

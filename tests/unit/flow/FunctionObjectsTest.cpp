@@ -230,6 +230,39 @@ TEST(FunctionObjects, EnergyOfTheFluidPointsWithoutTheWalls) {
     EXPECT_NEAR(row[1], kinetic, 1e-8 * kinetic);
 }
 
+TEST(FunctionObjects, VolumeBudgetSumsTheStepsChangesAndNeedsThem) {
+    CaseDir dir;
+    const Rectangle r;
+    const Dictionary d = functionsDict("f { budget { type volumeBudget; } }");
+    FunctionObjects<2> functions(Case(dir.path()), &d.subDict("f"), 0, 0.02);
+    EXPECT_TRUE(functions.needVolumeChanges());
+    try {
+        functions.execute(r.fields(0.001));
+        FAIL() << "no error without the solver's volume changes";
+    } catch (const RuntimeError& e) {
+        EXPECT_TRUE(contains(e.what(), "budget")) << e.what();
+    }
+    VolumeChanges step{0.0201, -0.0002, 0.0001, 0.0002}; // from 0.02
+    FlowFields<2> f = r.fields(0.001);
+    f.volumeChanges = &step;
+    functions.execute(f);
+    step = {0.0198, -0.0004, 0.0001, 0.0}; // from 0.0201
+    f.time = 0.002;
+    functions.execute(f);
+    const std::vector<std::string> text = lines(datFile(dir, "budget", "0"));
+    ASSERT_EQ(text.size(), 4u);
+    EXPECT_EQ(text[0], "# time volume movement management correction");
+    EXPECT_TRUE(contains(text[1], "volume = 0.02 + movement + management + correction")) << text[1];
+    const std::vector<double> row = numbers(text[3]);
+    ASSERT_EQ(row.size(), 5u);
+    EXPECT_DOUBLE_EQ(row[0], 0.002);
+    EXPECT_DOUBLE_EQ(row[1], 0.0198);
+    EXPECT_NEAR(row[2], -0.0006, 1e-15);
+    EXPECT_NEAR(row[3], 0.0002, 1e-15);
+    EXPECT_NEAR(row[4], 0.0002, 1e-15);
+    EXPECT_FALSE(FunctionObjects<2>(Case(dir.path()), nullptr, 0, 0.02).needVolumeChanges());
+}
+
 TEST(FunctionObjects, WritesOneFlushedRowPerExecute) {
     CaseDir dir;
     const Rectangle r;
@@ -399,7 +432,8 @@ TEST(FunctionObjects, RejectsBadInputWithFileAndLine) {
 TEST(FunctionObjects, ListsItsTypesForPrintDict) {
     const TypeTable& table = functionObjectSelector<3>();
     EXPECT_EQ(table.family(), "functionObject");
-    EXPECT_EQ(table.typeNames(), (std::vector<std::string>{"conservation", "energy", "extent", "probes", "regionMass"}));
+    EXPECT_EQ(table.typeNames(),
+              (std::vector<std::string>{"conservation", "energy", "extent", "probes", "regionMass", "volumeBudget"}));
     EXPECT_TRUE(contains(table.annotated(), "volumeExpected")) << table.annotated();
 }
 

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numeric>
+#include <sstream>
 
 namespace conflux::test {
 namespace {
@@ -65,6 +67,43 @@ TEST(VolumeCorrection, StretchedDropContractsBackToItsVolume) { recovers(1.01); 
 
 // A step whose displacement would move a point further than maxDisplacement h is skipped whole (the
 // dam break's near-null projection modes asked up to 20 h); below the bound the correction acts as before.
+// The volumeBudget function object on the squeezed drop: the recovery is the correction's, the drop at rest
+// hardly moves, and the columns add up to the volume. Measuring does not change the run.
+TEST(VolumeCorrection, VolumeBudgetPutsTheRecoveryInTheCorrectionColumn) {
+    const std::string budget = "functions { budget { type volumeBudget; } }\n";
+    TestCase c(dropCloud, control(0.05, 1) + budget, corrected, "rho 1000; nu 1e-6;", "value (0 0);");
+    squeeze(c, 0.99);
+    TestCase plain(dropCloud, control(0.05, 1), corrected, "rho 1000; nu 1e-6;", "value (0 0);");
+    squeeze(plain, 0.99);
+    SolverRun<2> run(c), unmeasured(plain);
+    const double squeezed = run.solver().complex().volume();
+    run.steps(10);
+    unmeasured.steps(10);
+    EXPECT_EQ(run.solver().cloud().positions(), unmeasured.solver().cloud().positions());
+
+    const auto* b = dynamic_cast<const VolumeBudget<2>*>(run.functions().find("budget"));
+    ASSERT_NE(b, nullptr);
+    const VolumeChanges& sums = b->sums();
+    const double v0 = run.solver().initialVolume(); // the unsqueezed drop's, from 0/uniform/time
+    std::printf("    squeezed by %.2e; sums: movement %.2e, management %.2e, correction %.2e (of V0)\n",
+                squeezed / v0 - 1, sums.movement / v0, sums.management / v0, sums.correction / v0);
+    EXPECT_NEAR(sums.volume, squeezed + sums.movement + sums.management + sums.correction, 1e-14 * v0);
+    EXPECT_NEAR(sums.correction / v0, 1 - squeezed / v0, 1e-3);
+    EXPECT_LE(std::abs(sums.movement) + std::abs(sums.management), 1e-3 * v0);
+    // The file: the same sums in its last row, volume(t0) in its header.
+    std::ifstream in(c.path() / "postProcessing" / "budget" / "0" / "budget.dat");
+    std::string header, comment, line, last;
+    std::getline(in, header);
+    std::getline(in, comment);
+    while (std::getline(in, line)) last = line;
+    EXPECT_EQ(header, "# time volume movement management correction");
+    std::istringstream row(last);
+    double t, volume, movement, management, correction;
+    row >> t >> volume >> movement >> management >> correction;
+    EXPECT_NEAR(correction, sums.correction, 1e-8 * std::abs(sums.correction));
+    EXPECT_NEAR(volume, sums.volume, 1e-8 * sums.volume);
+}
+
 TEST(VolumeCorrection, StepAskingMoreThanMaxDisplacementIsSkipped) {
     std::string bounded = corrected;
     bounded.replace(bounded.find("volumeCorrection { enabled yes; }"), std::string("volumeCorrection { enabled yes; }").size(),
