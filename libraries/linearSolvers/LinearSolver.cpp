@@ -334,7 +334,7 @@ const Keys& linearSolverKeys() {
             .max(1, false);
         k.scalar("absTolerance", "or stop once |b - A x| <= absTolerance (0: off)").defaultValue("0").min(0);
         k.integer("maxIter", "iterations (or AMG cycles) before the solve counts as failed").defaultValue("300").min(1);
-        k.integer("gmresRestart", "Krylov vectors kept by GMRES before it restarts").defaultValue("30").min(1);
+        k.integer("gmresRestart", "Krylov vectors kept by GMRES before it restarts").defaultValue("100").min(1);
         k.word("coarsening", "BoomerAMG coarsening").defaultValue("HMIS").oneOf(namesOf(coarseningTable));
         k.word("interpolation", "BoomerAMG interpolation").defaultValue("extendedI").oneOf(namesOf(interpolationTable));
         k.word("relaxation", "BoomerAMG smoother")

@@ -9,7 +9,7 @@
 //         tolerance       1e-8;           // ‖b − A x‖ / ‖b‖ to reach (> 0)
 //         absTolerance    0;              // or ‖b − A x‖ ≤ absTolerance (0: off)
 //         maxIter         300;
-//         gmresRestart    30;
+//         gmresRestart    100;            // Krylov vectors kept before a restart (memory: 100 vectors of the system)
 //         coarsening      HMIS;           // CLJP | RugeStuben | Falgout | PMIS | HMIS
 //         interpolation   extendedI;      // classical | direct | extendedI
 //         relaxation      l1HybridSymmetricGaussSeidel;   // | hybridSymmetricGaussSeidel | jacobi
@@ -93,7 +93,10 @@ struct LinearSolverSettings {
     double tolerance = 1e-8;
     double absTolerance = 0;
     int maxIter = 300;
-    int gmresRestart = 30;
+    /// 100, not hypre's 30: restarted every 30 iterations, GMRES stalled on the 3D pressure systems (3D still
+    /// water, 2e4 points: 140-270 iterations or 300 and the LU, 624 µs per point-step over 5 steps; with 100:
+    /// 70-100 iterations, no LU, 116 µs). 2D systems converge within 30 iterations, so nothing changes there.
+    int gmresRestart = 100;
     AmgCoarsening coarsening = AmgCoarsening::HMIS;
     AmgInterpolation interpolation = AmgInterpolation::extendedI;
     AmgRelaxation relaxation = AmgRelaxation::l1HybridSymmetricGaussSeidel;

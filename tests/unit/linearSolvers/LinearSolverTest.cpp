@@ -329,7 +329,7 @@ TEST(LinearSolverSettings, ParsesTheUsageSnippetOfTheHeader) {
         tolerance       1e-8;           // ‖b − A x‖ / ‖b‖ to reach (> 0)
         absTolerance    0;              // or ‖b − A x‖ ≤ absTolerance (0: off)
         maxIter         300;
-        gmresRestart    30;
+        gmresRestart    100;            // Krylov vectors kept before a restart (memory: 100 vectors of the system)
         coarsening      HMIS;           // CLJP | RugeStuben | Falgout | PMIS | HMIS
         interpolation   extendedI;      // classical | direct | extendedI
         relaxation      l1HybridSymmetricGaussSeidel;   // | hybridSymmetricGaussSeidel | jacobi
@@ -350,6 +350,7 @@ TEST(LinearSolverSettings, ParsesTheUsageSnippetOfTheHeader) {
     EXPECT_EQ(s.absTolerance, defaults.absTolerance);
     EXPECT_EQ(s.maxIter, defaults.maxIter);
     EXPECT_EQ(s.gmresRestart, defaults.gmresRestart);
+    EXPECT_EQ(defaults.gmresRestart, 100);
     EXPECT_EQ(s.coarsening, defaults.coarsening);
     EXPECT_EQ(s.interpolation, defaults.interpolation);
     EXPECT_EQ(s.relaxation, defaults.relaxation);
