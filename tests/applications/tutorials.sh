@@ -58,6 +58,19 @@ if [ "$case" = adaptiveRefinement ]; then
     below "${vmax:-1}" 2.62e-3 || { echo "FAILED: max |v| $vmax > 2.62e-3 m/s"; failures=$((failures + 1)); }
     echo "adaptiveRefinement: N peak $nUp x, end $nEnd x the start, volume error $ev, mass error $em, max |v| $vmax m/s"
 fi
+# budgetCloses RUN METHOD: the volumeBudget of RUN closes, volume(end) = volume(0) + movement + management +
+# correction (to the file's 9 digits), and a standard-method run has no correction.
+budgetCloses() {
+    checks=$((checks + 1))
+    local closure correction
+    read -r closure correction < <(awk 'NR == 2 { split($0, a, "volume = "); split(a[2], b, " "); v0 = b[1] }
+        !/^#/ { r = $2 - v0 - $3 - $4 - $5; c = $5 } END { print (r < 0 ? -r : r) / v0, c }' \
+        "$1"/postProcessing/budget/0/budget.dat)
+    below "${closure:-1}" 1e-7 || { echo "FAILED: the volume budget of $1 does not close ($closure)"; failures=$((failures + 1)); }
+    if [ "$2" = standard ] && ! { below "${correction:-1}" 0 && below 0 "${correction:--1}"; }; then
+        echo "FAILED: the standard run's budget in $1 has a correction ($correction)"; failures=$((failures + 1))
+    fi
+}
 if [ "$case" = damBreak ]; then
     # The volume-corrected run (issues 4 and 5): Martin & Moyce within the bounds, nearly at rest at 3 s,
     # the volume restored and the representative mass exact. Bounds: the worst of the five seeds with this
@@ -75,17 +88,8 @@ if [ "$case" = damBreak ]; then
     below "${dv:-1}" 0.02 || { echo "FAILED: volume error at 3 s $dv > 0.02"; failures=$((failures + 1)); }
     below "${dm:-1}" 1e-10 || { echo "FAILED: mass error at 3 s $dm > 1e-10"; failures=$((failures + 1)); }
     echo "damBreak: front $front, column $column, kinetic energy $ke, volume error $dv, mass error $dm"
-    # The volume budget closes: volume(3 s) = volume(0) + movement + management + correction (the file's 9
-    # digits), in both runs; the standard run has no correction.
-    for run in . standard; do
-        checks=$((checks + 1))
-        read -r closure correction < <(awk 'NR == 2 { split($0, a, "volume = "); split(a[2], b, " "); v0 = b[1] }
-            !/^#/ { r = $2 - v0 - $3 - $4 - $5; c = $5 } END { print (r < 0 ? -r : r) / v0, c }' \
-            "$run"/postProcessing/budget/0/budget.dat)
-        below "${closure:-1}" 1e-7 || { echo "FAILED: the volume budget of $run does not close ($closure)"; failures=$((failures + 1)); }
-        [ "$run" = standard ] && { below "${correction:-1}" 0 && below 0 "${correction:--1}" ||
-            { echo "FAILED: the standard run's budget has a correction ($correction)"; failures=$((failures + 1)); }; }
-    done
+    budgetCloses . corrected
+    budgetCloses standard standard
 fi
 if [ "$case" = damBreak3D ]; then
     # Issue 4: the 3D dam break runs past the far-wall impact (t = 0.21 s; the generic check above: it reached
@@ -97,6 +101,7 @@ if [ "$case" = damBreak3D ]; then
     below "${front:-1}" 0.08 || { echo "FAILED: front deviation $front > 0.08"; failures=$((failures + 1)); }
     below 0.27 "${far:-0}" || { echo "FAILED: the front reached x = $far m, not the far wall (0.286 m)"; failures=$((failures + 1)); }
     echo "damBreak3D: front $front, furthest front $far m"
+    budgetCloses . standard
 fi
 ./Allclean
 [ -e 0 ] && { echo "FAILED: Allclean left 0/"; failures=$((failures + 1)); }
