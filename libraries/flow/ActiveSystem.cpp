@@ -214,7 +214,8 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
 }
 
 template <int D>
-SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<double>& e, std::vector<Vec<D>>& displacement) {
+SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<double>& e, double tolerance,
+                                                          std::vector<Vec<D>>& displacement) {
     const std::size_t n = cloud.size();
     displacement.resize(n);
     if (n == 0) return nothingToSolve();
@@ -223,7 +224,7 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
     for (std::size_t k = 0; k < n; ++k)
         rhs_[k] = enforcesDivergence(k) ? e[k] : 0.0;
     std::vector<double> q(n, 0.0);
-    const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, q, DirectFallback::no);
+    const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, q, DirectFallback::no, tolerance);
     std::vector<Vec<D>> gradient = stencils.gradient(q);
     surfaceGradients(q, gradient);
     displacement.resize(n);
@@ -250,16 +251,17 @@ SolveResult ActiveSystem<D>::nothingToSolve() {
 // skips the LU (the volume correction: see FlowSolver::correctVolume).
 template <int D>
 SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x,
-                                                           DirectFallback fallback) {
+                                                           DirectFallback fallback, double tolerance) {
+    if (tolerance == 0) tolerance = solver.settings().tolerance;
     const std::vector<double> start = x;
-    SolveResult r = solver.trySolve(rhs_, x);
+    SolveResult r = solver.trySolve(rhs_, x, tolerance);
     if (r.converged) return r;
     if (solver.usesReusedHierarchy()) {
         x = start;
         solver.requestSetup();
         solver.setMatrix(matrix_, rowKeys_);
         ++freshSetups;
-        r = solver.trySolve(rhs_, x);
+        r = solver.trySolve(rhs_, x, tolerance);
         if (r.converged) return r;
     }
     if (fallback == DirectFallback::no || !solver.settings().directFallback || !matrix_.isSerial() ||

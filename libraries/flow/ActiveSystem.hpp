@@ -60,8 +60,10 @@ struct ActiveSystem {
     /// projection's matrix (0 at the free surface, zero normal derivative at walls) solve Δq = -e, where e is
     /// the relative volume change asked of each active point (its clamped (ρ̂ - ρ)/ρ) and q = Δt² p_art / ρ;
     /// then Δx = -∇q, so that div Δx = e. Call after solveProjection (it re-uses the projection's set-up).
-    /// A failed solve is returned as such (no LU fallback: see FlowSolver::correctVolume).
-    SolveResult solveArtificialDisplacement(const std::vector<double>& e, std::vector<Vec<D>>& displacement);
+    /// A failed solve is returned as such (no LU fallback: see FlowSolver::correctVolume). tolerance: the relative
+    /// residual to reach (the correction needs a few digits, not the projection's).
+    SolveResult solveArtificialDisplacement(const std::vector<double>& e, double tolerance,
+                                            std::vector<Vec<D>>& displacement);
     /// v = v* - dt/rho grad p_dyn, with the wall conditions re-imposed.
     std::vector<Vec<D>> correct(const std::vector<Vec<D>>& predicted, double dt, double rho) const;
 
@@ -93,8 +95,9 @@ private:
     void limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const;
     static SolveResult nothingToSolve();
     enum class DirectFallback { yes, no };
+    /// tolerance 0: the solver's own.
     SolveResult solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x,
-                                             DirectFallback direct = DirectFallback::yes);
+                                             DirectFallback direct = DirectFallback::yes, double tolerance = 0);
 
 public:
     double limitFactor = 2;   ///< corrected speed <= limitFactor x the largest predicted speed around (0: off)

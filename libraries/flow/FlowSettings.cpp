@@ -85,6 +85,12 @@ const Keys& gfdmSolutionKeys() {
                                              "this many h is skipped (a near-null mode of the pressure matrix)")
             .defaultValue("0.5")
             .positive();
+        correction.scalar("tolerance", "relative residual of the artificial-pressure solve (method displacement): "
+                                       "a point is asked at most gamma of its volume per step, so the volume needs "
+                                       "only a few digits of it")
+            .defaultValue("1e-4")
+            .min(0, false)
+            .max(0.1);
         k.dict("representativeMass", "representative masses (libraries/masses)", representativeMassKeys())
             .defaultValue("{}");
         k.dict("volumeCorrection", "volume correction", correction).defaultValue("{}");
@@ -151,6 +157,7 @@ FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::str
     s.correction.enabled = correction.get<bool>("enabled");
     s.correction.gamma = correction.get<double>("gamma");
     s.correction.maxDisplacement = correction.get<double>("maxDisplacement");
+    s.correction.tolerance = correction.get<double>("tolerance");
     s.correction.method = correction.get<std::string>("method") == "pressure" ? CorrectionMethod::pressure
                                                                                 : CorrectionMethod::displacement;
     if (s.correction.enabled && !s.masses.enabled)

@@ -9,7 +9,7 @@
 //     pointManagement     { enabled yes; rMin 0.2; rMax 0.45; }   // METHOD §7
 //     volume              { type delaunayDual; }          // the point volume (libraries/volumes)
 //     representativeMass  { enabled no; alphaK 2; smoothing yes; }    // the paper's §5 (libraries/masses)
-//     volumeCorrection    { enabled no; gamma 0.01; method displacement; maxDisplacement 0.5; }
+//     volumeCorrection    { enabled no; gamma 0.01; method displacement; maxDisplacement 0.5; tolerance 1e-4; }
 //                                        // §6 (needs representativeMass); maxDisplacement in h (skip beyond)
 //     walls               { tank { type slip; } }         // one entry per wall patch: slip | noSlip
 //     pressure            { solver gmres; preconditioner boomerAMG; tolerance 1e-8; }
@@ -52,6 +52,9 @@ struct VolumeCorrectionSettings {
     CorrectionMethod method = CorrectionMethod::displacement;
     /// a step whose displacement would move a point further than this (in h) is skipped (see correctVolume)
     double maxDisplacement = 0.5;
+    /// relative residual of the artificial-pressure solve: the displacement asks at most gamma of a point's
+    /// volume per step, so a few digits of it are all the volume needs
+    double tolerance = 1e-4;
 };
 
 template <int D>

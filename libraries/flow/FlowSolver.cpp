@@ -526,7 +526,7 @@ bool FlowSolver<D>::displaceForVolume() {
     if (!settings_.correction.enabled || settings_.correction.method != CorrectionMethod::displacement) return false;
     ScopedPhase phase(timers_, "volume correction");
     std::vector<Vec<D>> dx;
-    report_.artificial = active_->solveArtificialDisplacement(volumeChangeAsked(), dx);
+    report_.artificial = active_->solveArtificialDisplacement(volumeChangeAsked(), settings_.correction.tolerance, dx);
     // The system is the projection's; when the Krylov solver fails on it, the matrix has a near-null mode
     // (3D dam break: an odd-even mode on close pairs of points near the floor), and its exact solution
     // moved points by 26 h. The correction is only asked of this step, so it waits for the next one.

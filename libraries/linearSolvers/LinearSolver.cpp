@@ -862,6 +862,12 @@ void LinearSolver::load(const CsrMatrix& A, std::optional<std::span<const RowKey
 }
 
 SolveResult LinearSolver::trySolve(std::span<const double> b, std::span<double> x) {
+    return trySolve(b, x, settings_.tolerance);
+}
+
+SolveResult LinearSolver::trySolve(std::span<const double> b, std::span<double> x, double tolerance) {
+    if (!(tolerance > 0) || !(tolerance < 1))
+        throw RuntimeError("LinearSolver::trySolve: the tolerance " + scientific(tolerance) + " is not in (0, 1)");
     Hypre& h = *hypre_;
     if (!h.matrix) throw RuntimeError("LinearSolver::solve: no matrix (call setMatrix first)");
     const auto n = static_cast<std::size_t>(h.rows);
@@ -892,10 +898,12 @@ SolveResult LinearSolver::trySolve(std::span<const double> b, std::span<double> 
         if (f) {
             const std::string name = f->prefix;
             checkHypre(f->setMaxIter(h.krylov, budget), (name + "SetMaxIter").c_str());
+            checkHypre(f->setTol(h.krylov, tolerance), (name + "SetTol").c_str());
             checkHypre(f->solve(h.krylov, parA, h.b->par(), h.x->par()), (name + "Solve").c_str());
             checkHypre(f->numIterations(h.krylov, &iterations), (name + "GetNumIterations").c_str());
         } else {
             checkHypre(HYPRE_BoomerAMGSetMaxIter(h.amg, budget), "HYPRE_BoomerAMGSetMaxIter");
+            checkHypre(HYPRE_BoomerAMGSetTol(h.amg, tolerance), "HYPRE_BoomerAMGSetTol");
             checkHypre(HYPRE_BoomerAMGSolve(h.amg, parA, h.b->par(), h.x->par()), "HYPRE_BoomerAMGSolve");
             checkHypre(HYPRE_BoomerAMGGetNumIterations(h.amg, &iterations), "HYPRE_BoomerAMGGetNumIterations");
         }
@@ -903,7 +911,7 @@ SolveResult LinearSolver::trySolve(std::span<const double> b, std::span<double> 
         checkHypre(HYPRE_ParVectorCopy(h.b->par(), h.r->par()), "HYPRE_ParVectorCopy");
         checkHypre(HYPRE_ParCSRMatrixMatvec(-1.0, parA, h.x->par(), 1.0, h.r->par()), "HYPRE_ParCSRMatrixMatvec");
         rNorm = norm(*h.r);
-        result.converged = rNorm <= settings_.tolerance * bNorm || rNorm <= settings_.absTolerance;
+        result.converged = rNorm <= tolerance * bNorm || rNorm <= settings_.absTolerance;
         if (result.converged || iterations == 0) break;
     }
     result.finalRelativeResidual = rNorm / bNorm;

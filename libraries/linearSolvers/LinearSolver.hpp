@@ -142,6 +142,9 @@ public:
     /// hierarchy, not counted towards reuseSetup; with reuseSetup 1 it gets a fresh one, like setMatrix.
     void setVariantMatrix(const CsrMatrix& A, std::span<const RowKey> rowKeys);
     SolveResult trySolve(std::span<const double> b, std::span<double> x) override;
+    /// The same to a relative tolerance of this solve's own (e.g. a system whose solution is needed only to a
+    /// few digits: the volume correction's); the settings' tolerance applies again to the next trySolve(b, x).
+    SolveResult trySolve(std::span<const double> b, std::span<double> x, double tolerance);
     std::string description() const override;
 
     const LinearSolverSettings& settings() const { return settings_; }

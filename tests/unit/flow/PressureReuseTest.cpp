@@ -19,9 +19,11 @@ const std::string damBreakCloud = "dimension 2; spacing { h 0.01; } spacingRatio
                                   "walls ( { name tank; shape { type box; min (0 0); max (0.28575 0.2286); } "
                                   "fluidSide inside; wallPoints whole; } );\n";
 
+// The correction's solve to 1e-11 (not its default 1e-4), so that the comparisons of fresh and re-used
+// hierarchies below see what the pressure solver leaves.
 std::string damBreakSolution(const std::string& pressure) {
     return "movement secondOrder; walls { tank { type slip; } }\n"
-           "representativeMass { enabled yes; } volumeCorrection { enabled yes; gamma 0.03; }\n"
+           "representativeMass { enabled yes; } volumeCorrection { enabled yes; gamma 0.03; tolerance 1e-11; }\n"
            "pointManagement { rMin 0.25; }\n"
            "pressure { solver gmres; preconditioner boomerAMG; " +
            pressure + " }\n";

@@ -126,6 +126,52 @@ TEST(VolumeCorrection, StepAskingMoreThanMaxDisplacementIsSkipped) {
     EXPECT_LT(unbounded.solver().report().maxDisplacement, 0.5);
 }
 
+// The artificial-pressure solve stops at its own tolerance (default 1e-4), not the projection's: the drop gets
+// the same volume back as with a solve to 1e-10, in fewer iterations.
+TEST(VolumeCorrection, SolvedToItsOwnToleranceRecoversTheSameVolumeInFewerIterations) {
+    auto recovery = [](const std::string& correction) {
+        std::string settings = corrected;
+        settings.replace(settings.find("volumeCorrection { enabled yes; }"),
+                         std::string("volumeCorrection { enabled yes; }").size(), correction);
+        TestCase c(dropCloud, control(0.05, 1), settings, "rho 1000; nu 1e-6;", "value (0 0);");
+        squeeze(c, 0.99);
+        SolverRun<2> run(c);
+        const double v0 = run.solver().initialVolume();
+        std::pair<std::vector<double>, int> r{{}, 0};
+        for (int k = 0; k < 5; ++k) {
+            run.step();
+            r.first.push_back(run.functions().conservation().volume() / v0 - 1);
+            r.second += run.solver().report().artificial.iterations;
+        }
+        return r;
+    };
+    const auto [tight, tightIterations] = recovery("volumeCorrection { enabled yes; tolerance 1e-10; }");
+    const auto [loose, looseIterations] = recovery("volumeCorrection { enabled yes; }");
+    std::printf("    artificial-pressure iterations over 5 steps: %d at 1e-10, %d at the default 1e-4\n",
+                tightIterations, looseIterations);
+    EXPECT_LT(looseIterations, tightIterations);
+    for (std::size_t k = 0; k < tight.size(); ++k)
+        EXPECT_NEAR(loose[k], tight[k], 1e-6) << "step " << k + 1;
+}
+
+TEST(VolumeCorrection, SolveToleranceOutsideItsRangeIsRejectedWithFileLine) {
+    for (const std::string value : {"0", "0.5"}) {
+        std::string bad = corrected;
+        bad.replace(bad.find("volumeCorrection { enabled yes; }"),
+                    std::string("volumeCorrection { enabled yes; }").size(),
+                    "volumeCorrection { enabled yes; tolerance " + value + "; }");
+        TestCase c(dropCloud, control(0.05, 1), bad, "rho 1000; nu 1e-6;", "value (0 0);");
+        try {
+            SolverRun<2> run(c);
+            ADD_FAILURE() << "tolerance " << value << " was accepted";
+        } catch (const InputError& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("gfdmSolution:"), std::string::npos) << what;
+            EXPECT_NE(what.find("tolerance"), std::string::npos) << what;
+        }
+    }
+}
+
 TEST(VolumeCorrection, NonPositiveMaxDisplacementIsRejectedWithFileLine) {
     std::string bad = corrected;
     bad.replace(bad.find("volumeCorrection { enabled yes; }"), std::string("volumeCorrection { enabled yes; }").size(),

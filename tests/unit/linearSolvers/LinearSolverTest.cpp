@@ -150,6 +150,32 @@ TEST(LinearSolver, WarmStartFromTheExactSolutionTakesAtMostOneIteration) {
     }
 }
 
+// The volume correction solves its system to 1e-4 with the projection's solver (1e-8): a solve's own
+// tolerance stops it earlier, is what `converged` is judged by, and does not stick to the next solve.
+TEST(LinearSolver, ASolvesOwnToleranceStopsItEarlierAndDoesNotStick) {
+    const CsrMatrix A = gridOperator(2, 40, 1.0);
+    const std::vector<double> b(static_cast<std::size_t>(A.rows()), 1.0);
+    for (const std::string name : {"gmres", "bicgstab", "pcg", "boomerAMG"}) {
+        LinearSolver solver(pressureDict("solver " + name + "; tolerance 1e-10;"));
+        solver.setMatrix(A);
+        std::vector<double> loose(b.size(), 0.0), tight(b.size(), 0.0), again(b.size(), 0.0);
+        const SolveResult r1 = solver.trySolve(b, loose, 1e-3);
+        const SolveResult r2 = solver.trySolve(b, tight);
+        const SolveResult r3 = solver.trySolve(b, again, 1e-3);
+        EXPECT_TRUE(r1.converged && r2.converged && r3.converged) << name;
+        EXPECT_LE(r1.finalRelativeResidual, 1e-3) << name;
+        EXPECT_GT(r1.finalRelativeResidual, 1e-10) << name << ": the loose solve went on to the settings' tolerance";
+        EXPECT_LT(r1.iterations, r2.iterations) << name;
+        EXPECT_LE(r2.finalRelativeResidual, 1e-10) << name << ": the loose tolerance stuck";
+        EXPECT_EQ(r3.iterations, r1.iterations) << name;
+    }
+    LinearSolver solver(pressureDict("solver gmres;"));
+    solver.setMatrix(A);
+    std::vector<double> x(b.size(), 0.0);
+    for (const double bad : {0.0, -1e-4, 1.0})
+        EXPECT_TRUE(contains(messageOf<RuntimeError>([&] { solver.trySolve(b, x, bad); }), "is not in (0, 1)")) << bad;
+}
+
 TEST(LinearSolver, ReuseSetupRebuildsTheHierarchyOnlyEveryKthMatrix) {
     const std::vector<double> u = exactSolution(2, 30);
     LinearSolver reusing(pressureDict("solver gmres; reuseSetup 3;"));
