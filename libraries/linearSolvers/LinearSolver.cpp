@@ -347,6 +347,11 @@ const Keys& linearSolverKeys() {
         k.integer("pMaxElements", "largest number of interpolation entries per row (0: no limit)")
             .defaultValue("4")
             .min(0);
+        // The tutorials' pressure solves use 1 (see tutorials/damBreak/system/gfdmSolution). Not the default:
+        // PCG preconditioned so stalls at 6e-8 on the 2D model Poisson problem (LinearSolverTest).
+        k.integer("aggressiveLevels", "BoomerAMG levels coarsened aggressively, from the finest (0: none)")
+            .defaultValue("0")
+            .min(0);
         // Performance-notes B6: a stale hierarchy costs at most an iteration or two while points move
         // by less than ~0.1 h between rebuilds, and the AMG setup is 2-3x the solve. In the dam-break surge
         // (points move up to 0.2 h per step) each step of age added about 3 iterations to the hydrostatic
@@ -400,6 +405,7 @@ LinearSolverSettings readLinearSolverSettings(const Dictionary& dictionary) {
     s.relaxation = entryOf(relaxationTable, d.get<std::string>("relaxation")).value;
     s.strongThreshold = d.get<double>("strongThreshold");
     s.pMaxElements = d.get<int>("pMaxElements");
+    s.aggressiveLevels = d.get<int>("aggressiveLevels");
     s.reuseSetup = d.get<int>("reuseSetup");
     s.maxNewRowShare = d.get<double>("maxNewRowShare");
     s.maxIterationGrowth = d.get<double>("maxIterationGrowth");
@@ -618,6 +624,7 @@ void LinearSolver::Hypre::createAmg(const LinearSolverSettings& s) {
     checkHypre(HYPRE_BoomerAMGSetNumSweeps(amg, 1), "HYPRE_BoomerAMGSetNumSweeps");
     checkHypre(HYPRE_BoomerAMGSetStrongThreshold(amg, s.strongThreshold), "HYPRE_BoomerAMGSetStrongThreshold");
     checkHypre(HYPRE_BoomerAMGSetPMaxElmts(amg, s.pMaxElements), "HYPRE_BoomerAMGSetPMaxElmts");
+    checkHypre(HYPRE_BoomerAMGSetAggNumLevels(amg, s.aggressiveLevels), "HYPRE_BoomerAMGSetAggNumLevels");
     // As a preconditioner: exactly one V-cycle per application, no convergence test of its own.
     const bool alone = s.solver == SolverType::boomerAMG;
     checkHypre(HYPRE_BoomerAMGSetTol(amg, alone ? s.tolerance : 0.0), "HYPRE_BoomerAMGSetTol");

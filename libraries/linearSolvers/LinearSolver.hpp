@@ -15,6 +15,7 @@
 //         relaxation      l1HybridSymmetricGaussSeidel;   // | hybridSymmetricGaussSeidel | jacobi
 //         strongThreshold 0.25;           // AMG strength threshold θ (0.5 is often better in 3D)
 //         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
+//         aggressiveLevels 0;             // levels coarsened aggressively, from the finest (the tutorials: 1)
 //         reuseSetup      1;              // rebuild the AMG hierarchy every k-th setMatrix
 //         maxNewRowShare  0.02;           // ... or when more of the rows than this are new (keyed rows)
 //         maxIterationGrowth 1.5;         // ... or once a re-used one took > 1.5 x fresh + 2 iterations (0: off)
@@ -102,6 +103,9 @@ struct LinearSolverSettings {
     AmgRelaxation relaxation = AmgRelaxation::l1HybridSymmetricGaussSeidel;
     double strongThreshold = 0.25;
     int pMaxElements = 4;
+    /// levels coarsened aggressively (hypre's AggNumLevels, with its multipass interpolation there): a cheaper
+    /// setup and V-cycle for an iteration more with GMRES; PCG can stall with it
+    int aggressiveLevels = 0;
     int reuseSetup = 1;
     double maxNewRowShare = 0.02;
     double maxIterationGrowth = 1.5;

@@ -176,6 +176,33 @@ TEST(LinearSolver, ASolvesOwnToleranceStopsItEarlierAndDoesNotStick) {
         EXPECT_TRUE(contains(messageOf<RuntimeError>([&] { solver.trySolve(b, x, bad); }), "is not in (0, 1)")) << bad;
 }
 
+// One level coarsened aggressively (the tutorials' pressure solves): GMRES still reaches the tolerance, in more
+// iterations of cheaper cycles (measured: 8 -> 16 in 2D, 9 -> 12 in 3D here; 15.5 -> 16.6 in the dam-break
+// surge, whose GFDM systems the plain hierarchy serves less well). The counts differ: the option reaches hypre.
+TEST(LinearSolver, AggressiveCoarseningKeepsGmresConverging) {
+    for (const int dimension : {2, 3}) {
+        const CsrMatrix A = gridOperator(dimension, dimension == 2 ? 60 : 16, 1.0);
+        const std::vector<double> b(static_cast<std::size_t>(A.rows()), 1.0);
+        int iterations[2] = {0, 0};
+        for (const int levels : {0, 1}) {
+            LinearSolver solver(
+                pressureDict("solver gmres; tolerance 1e-10; aggressiveLevels " + std::to_string(levels) + ";"));
+            EXPECT_EQ(solver.settings().aggressiveLevels, levels);
+            solver.setMatrix(A);
+            std::vector<double> x(b.size(), 0.0);
+            const SolveResult r = solver.solve(b, x);
+            EXPECT_LE(r.finalRelativeResidual, 1e-10) << dimension << "D, " << levels;
+            iterations[levels] = r.iterations;
+        }
+        std::printf("    %dD: %d iterations, %d with one aggressive level\n", dimension, iterations[0], iterations[1]);
+        EXPECT_NE(iterations[1], iterations[0]) << dimension << "D: aggressiveLevels did not reach hypre";
+        EXPECT_LE(iterations[1], 2 * iterations[0] + 2) << dimension << "D";
+    }
+    EXPECT_TRUE(contains(
+        messageOf<InputError>([] { readLinearSolverSettings(pressureDict("solver gmres; aggressiveLevels -1;")); }),
+        "aggressiveLevels"));
+}
+
 TEST(LinearSolver, ReuseSetupRebuildsTheHierarchyOnlyEveryKthMatrix) {
     const std::vector<double> u = exactSolution(2, 30);
     LinearSolver reusing(pressureDict("solver gmres; reuseSetup 3;"));
@@ -361,6 +388,7 @@ TEST(LinearSolverSettings, ParsesTheUsageSnippetOfTheHeader) {
         relaxation      l1HybridSymmetricGaussSeidel;   // | hybridSymmetricGaussSeidel | jacobi
         strongThreshold 0.25;           // AMG strength threshold θ (0.5 is often better in 3D)
         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
+        aggressiveLevels 0;             // levels coarsened aggressively, from the finest (the tutorials: 1)
         reuseSetup      1;              // rebuild the AMG hierarchy every k-th setMatrix
         maxNewRowShare  0.02;           // ... or when more of the rows than this are new (keyed rows)
         maxIterationGrowth 1.5;         // ... or once a re-used one took > 1.5 x fresh + 2 iterations (0: off)
@@ -382,6 +410,7 @@ TEST(LinearSolverSettings, ParsesTheUsageSnippetOfTheHeader) {
     EXPECT_EQ(s.relaxation, defaults.relaxation);
     EXPECT_EQ(s.strongThreshold, defaults.strongThreshold);
     EXPECT_EQ(s.pMaxElements, defaults.pMaxElements);
+    EXPECT_EQ(s.aggressiveLevels, defaults.aggressiveLevels);
     EXPECT_EQ(s.reuseSetup, defaults.reuseSetup);
     EXPECT_EQ(s.maxNewRowShare, defaults.maxNewRowShare);
     EXPECT_EQ(s.maxIterationGrowth, defaults.maxIterationGrowth);
