@@ -191,8 +191,10 @@ void FlowSolver<D>::updateFluid() {
     ScopedPhase phase(timers_, "triangulation");
     complex_.build(cloud_, settings_.alphaFS);
     classifyFreeSurface(cloud_, complex_);
-    volumeChanges_.movement = complex_.volume() - volumeChanges_.volume; // volume: where the last step ended
-    volumeChanges_.management = volumeChanges_.correction = 0;
+    if (measureVolumeChanges_) { // volume: where the last step ended
+        volumeChanges_.movement = complex_.volume() - volumeChanges_.volume;
+        volumeChanges_.management = volumeChanges_.correction = 0;
+    }
 }
 
 // 5. Point management (METHOD §7): new points get interpolated fields, then flagged points go.
@@ -325,7 +327,8 @@ void FlowSolver<D>::giveToNearest(const NeighbourSearch<D>& search, std::size_t 
 template <int D>
 void FlowSolver<D>::updateVolumes() {
     ScopedPhase phase(timers_, "volumes");
-    volumeChanges_.management = complex_.volume() - volumeChanges_.volume - volumeChanges_.movement;
+    if (measureVolumeChanges_)
+        volumeChanges_.management = complex_.volume() - volumeChanges_.volume - volumeChanges_.movement;
     volumes_->compute(cloud_, complex_, cloud_.scalarField(volumeName));
     inFluid_.assign(cloud_.size(), 0);
     isolated_.assign(cloud_.size(), 0);
@@ -510,8 +513,9 @@ std::vector<double> FlowSolver<D>::volumeChangeAsked() const {
 template <int D>
 void FlowSolver<D>::correctVolume() {
     const bool moved = displaceForVolume();
+    if (!measureVolumeChanges_) return;
     volumeChanges_.volume = complex_.volume();
-    if (moved && measureVolumeChanges_) {
+    if (moved) {
         ScopedPhase phase(timers_, "triangulation");
         displacedComplex_.build(cloud_, settings_.alphaFS);
         volumeChanges_.correction = displacedComplex_.volume() - complex_.volume();

@@ -94,7 +94,8 @@ public:
     void write();
 
     /// Measure how each phase changes the fluid complex's volume (the volumeBudget function object; one more
-    /// Delaunay complex per corrected step). Off by default; fields() then carries the last step's changes.
+    /// Delaunay complex per corrected step). Off by default, and then no step spends anything on it (fields()
+    /// carries no changes). Set it before the first step: the changes start from the volume at construction.
     void measureVolumeChanges(bool on) { measureVolumeChanges_ = on; }
     FlowFields<D> fields() const;
     const Cloud<D>& cloud() const { return cloud_; }
