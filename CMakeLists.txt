@@ -21,6 +21,13 @@ set(BUILD_SHARED_LIBS ON)
 add_compile_options(-Wall -Wextra -Wpedantic -Werror)
 if(CONFLUX_NATIVE)
   add_compile_options(-march=native)
+  # GCC 12.2 (Debian 12) reports its own AVX/AVX-512 intrinsics as used uninitialised (the don't-care
+  # operand `__Y = __Y` of avx512fintrin.h) and Eigen's guarded packet loads of small fixed-size vectors
+  # as out of bounds, once they are inlined: false positives, which -Werror turned into a failed
+  # `make benchmark` on any machine with AVX-512.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized -Wno-array-bounds)
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

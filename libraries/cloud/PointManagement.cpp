@@ -168,6 +168,25 @@ bool inSimplexOrNeighbour(const Vec<D>& x, std::size_t s, const FluidComplex<D>&
     return false;
 }
 
+/// The gap an open face leaves in the free surface: the centre and radius of the smallest circle that holds
+/// its corners. In 2D that is the edge's midpoint and half its length. In 3D it is the triangle's
+/// circumcircle only when the triangle is acute; an obtuse one (a flat sliver of the surface, common where
+/// the surge stretches it) has a circumcircle much larger than the triangle, centred outside it, so the
+/// circumradius flagged slivers as gaps and put their new points outside the fluid. With it, the 3D dam break
+/// at h = 0.011 grew its volume by 24 % by t = 0.1 s, the point management adding 28 % (and only 0.04 % with
+/// this step switched off); with the smallest circle, the management adds 0.6 %.
+template <int D> std::pair<Vec<D>, double> surfaceGap(const OpenFace<D>& f, const std::vector<Vec<D>>& positions) {
+    if constexpr (D == 3) {
+        for (int k = 0; k < 3; ++k) { // the corner opposite each edge in turn
+            const Vec<D>& c = positions[f.vertices[k]];
+            const Vec<D>& a = positions[f.vertices[(k + 1) % 3]];
+            const Vec<D>& b = positions[f.vertices[(k + 2) % 3]];
+            if ((a - c).dot(b - c) <= 0) return {0.5 * (a + b), 0.5 * (a - b).norm()}; // right or obtuse at c
+        }
+    }
+    return {f.centre, f.circumradius};
+}
+
 /// One proposed new point.
 template <int D> struct Proposal {
     Vec<D> x;
@@ -413,8 +432,9 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
             for (const std::uint32_t v : f.vertices)
                 hf += h0[v];
             hf /= D;
-            if (!(f.circumradius > rMax * hf) || !onFluidSide(f.centre, walls)) continue;
-            proposals.push_back({f.centre, f.circumradius, f.normal, k});
+            const auto [centre, radius] = surfaceGap(f, x0);
+            if (!(radius > rMax * hf) || !onFluidSide(centre, walls)) continue;
+            proposals.push_back({centre, radius, f.normal, k});
         }
         acceptAll(proposals, PointKind::freeSurface, out.report.surfaceAdded);
     }

@@ -7,8 +7,12 @@
 //   setup       BoomerAMG setup                              solve     GMRES iterations
 // ratio = (setup + solve) per unknown of the GFDM matrix / the same of the anchor.
 //
-//     benchmarkGfdmPoisson            # 2D N ≈ 1e4, 1e5, 1e6; 3D N ≈ 1e4, 1e5, 3e5
-//     benchmarkGfdmPoisson -quick     # the two smallest of each
+//     benchmarkGfdmPoisson                    # 2D N ≈ 1e4, 1e5, 1e6; 3D N ≈ 1e4, 1e5, 3e5
+//     benchmarkGfdmPoisson -quick             # the two smallest of each
+//     benchmarkGfdmPoisson -weightCoeff 4     # c_W of the stencils (default: the library's, 10)
+// A solve that does not reach 1e-8 in 300 iterations is reported with its iteration count marked "*".
+// With c_W = 4 (the solver tutorials') the 3D matrices are hard for BoomerAMG: 60 iterations at 1e4 points
+// (7 with c_W = 10), not converged at 1e5; strongThreshold 0.5-0.9, PMaxElmts 0 and BiCGSTAB do not change that.
 // Writes gfdmPoisson.dat (a `#` header, one row per case) in the working directory.
 #include "BenchmarkSupport.hpp"
 #include "GridPoisson.hpp"
@@ -23,6 +27,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -57,7 +62,7 @@ struct Anchor {
     return {solver.lastTimings().setup / N, solver.lastTimings().solve / N, r.iterations};
 }
 
-template <int D> void run(double target, double strongThreshold, std::FILE* dat) {
+template <int D> void run(double target, double strongThreshold, const StencilSettings& stencilSettings, std::FILE* dat) {
     const double packing = D == 2 ? 0.885 : 0.9;
     PointCloudSpec<D> spec;
     spec.fluid = std::make_shared<Box<D>>(Vec<D>::Zero(), Vec<D>::Ones());
@@ -70,7 +75,7 @@ template <int D> void run(double target, double strongThreshold, std::FILE* dat)
     const NeighbourLists supports = search.supports(cloud.h());
     const double neighbours = now() - t;
     t = now();
-    Stencils<D> stencils;
+    Stencils<D> stencils(stencilSettings);
     stencils.compute(cloud, search, supports);
     const double stencilTime = now() - t;
 
@@ -90,19 +95,21 @@ template <int D> void run(double target, double strongThreshold, std::FILE* dat)
     settings.strongThreshold = strongThreshold;
     LinearSolver solver(settings);
     solver.setMatrix(A);
-    const SolveResult r = solver.solve(rhs, x);
+    const SolveResult r = solver.trySolve(rhs, x);
     const SolverTimings timings = solver.lastTimings();
     const Anchor a = anchor(D, n);
 
     const double k = 1e9 / static_cast<double>(n);
     const double ratio = (timings.setup + timings.solve) * k / ((a.setup + a.solve) * 1e9);
     const double nnz = static_cast<double>(A.nonzeros()) / n;
-    std::printf("%2dD %4.2f %8zu %6.1f %9.0f %9.0f %7.0f %8.0f %8.0f %8.0f %4d | %8.0f %8.0f %4d | %5.2f\n", D,
+    std::printf("%2dD %4.2f %8zu %6.1f %9.0f %9.0f %7.0f %8.0f %8.0f %8.0f %3d%s | %8.0f %8.0f %4d | %5.2f\n", D,
                 strongThreshold, n, nnz, neighbours * k, stencilTime * k, fill * k, timings.assembly * k,
-                timings.setup * k, timings.solve * k, r.iterations, a.setup * 1e9, a.solve * 1e9, a.iterations, ratio);
-    std::fprintf(dat, "%d %.2f %zu %.3g %.6g %.6g %.6g %.6g %.6g %.6g %d %.6g %.6g %d %.4g\n", D, strongThreshold, n,
-                 nnz, neighbours * k, stencilTime * k, fill * k, timings.assembly * k, timings.setup * k,
-                 timings.solve * k, r.iterations, a.setup * 1e9, a.solve * 1e9, a.iterations, ratio);
+                timings.setup * k, timings.solve * k, r.iterations, r.converged ? " " : "*", a.setup * 1e9,
+                a.solve * 1e9, a.iterations, ratio);
+    std::fprintf(dat, "%d %.2f %zu %.3g %.6g %.6g %.6g %.6g %.6g %.6g %d %d %.6g %.6g %d %.4g %.3g\n", D, strongThreshold,
+                 n, nnz, neighbours * k, stencilTime * k, fill * k, timings.assembly * k, timings.setup * k,
+                 timings.solve * k, r.iterations, r.converged ? 1 : 0, a.setup * 1e9, a.solve * 1e9, a.iterations, ratio,
+                 stencilSettings.weightCoeff);
     std::fflush(stdout);
 }
 
@@ -110,7 +117,22 @@ template <int D> void run(double target, double strongThreshold, std::FILE* dat)
 
 int main(int argc, char** argv) {
     MpiSession mpi(argc, argv);
-    const bool quick = argc > 1 && std::strcmp(argv[1], "-quick") == 0;
+    bool quick = false;
+    StencilSettings stencilSettings;
+    for (int a = 1; a < argc; ++a) {
+        char* end = nullptr;
+        if (std::strcmp(argv[a], "-quick") == 0 || std::strcmp(argv[a], "-full") == 0) { // -full: tests/benchmark/run's
+            quick = std::strcmp(argv[a], "-quick") == 0;
+        } else if (std::strcmp(argv[a], "-weightCoeff") == 0 && a + 1 < argc &&
+                   (stencilSettings.weightCoeff = std::strtod(argv[a + 1], &end), end != argv[a + 1] && *end == 0) &&
+                   stencilSettings.weightCoeff > 0) {
+            ++a;
+        } else {
+            std::fprintf(stderr, "benchmarkGfdmPoisson: unknown or incomplete argument '%s' (expected -quick, -full or "
+                                 "-weightCoeff C with C > 0)\n", argv[a]);
+            return 1;
+        }
+    }
     Log::setQuiet(true);
     std::FILE* dat = std::fopen("gfdmPoisson.dat", "w");
     if (!dat) {
@@ -118,10 +140,10 @@ int main(int argc, char** argv) {
         return 1;
     }
     std::fprintf(dat, "# dimension strongThreshold points nnzPerRow neighboursNs stencilsNs fillNs assembleNs setupNs "
-                      "solveNs iterations "
-                      "anchorSetupNs anchorSolveNs anchorIterations ratio\n");
-    std::printf("GFDM Poisson (mixed Dirichlet / embedded Neumann), ns per point, one core; load %s\n",
-                loadAverage().c_str());
+                      "solveNs iterations converged "
+                      "anchorSetupNs anchorSolveNs anchorIterations ratio weightCoeff\n");
+    std::printf("GFDM Poisson (mixed Dirichlet / embedded Neumann), c_W %g, ns per point, one core; load %s\n",
+                stencilSettings.weightCoeff, loadAverage().c_str());
     std::printf("%3s %4s %8s %6s %9s %9s %7s %8s %8s %8s %4s | %8s %8s %4s | %5s\n", "dim", "thr", "N", "nnz/r",
                 "neighbrs", "stencils", "fill", "assemble", "setup", "solve", "its", "anchorSu", "anchorSo", "its",
                 "ratio");
@@ -129,11 +151,11 @@ int main(int argc, char** argv) {
     const int count = quick ? 2 : 3;
     // 3D also with the strength threshold 0.5, which performance-notes B4 found halves the setup.
     for (int k = 0; k < count; ++k)
-        run<2>(sizes2[k], 0.25, dat);
+        run<2>(sizes2[k], 0.25, stencilSettings, dat);
     for (int k = 0; k < count; ++k)
-        run<3>(sizes3[k], 0.25, dat);
+        run<3>(sizes3[k], 0.25, stencilSettings, dat);
     for (int k = 0; k < count; ++k)
-        run<3>(sizes3[k], 0.5, dat);
+        run<3>(sizes3[k], 0.5, stencilSettings, dat);
     std::fclose(dat);
     std::printf("anchor: hypre on the 5-/7-point Poisson matrix of the same size, same run; load now %s\n",
                 loadAverage().c_str());

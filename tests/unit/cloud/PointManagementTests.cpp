@@ -302,6 +302,47 @@ TEST(PointManagement2D, AddsFreeSurfacePointsWhereTheSurfaceIsStretched) {
     }
 }
 
+// A 3D surface with gaps: a ball of water (no walls) with every second surface point removed. The new surface
+// points must lie on the ball's surface, not beyond it. The circumcentre of an obtuse open face lies outside the face (and,
+// on a curved surface, outside the fluid), and its circumradius flags a flat sliver as a gap: with it, the
+// 3D dam break at h = 0.011 grew its volume by 24 % in 0.1 s.
+TEST(PointManagement3D, PutsNewSurfacePointsOnTheSurfaceNotBeyondIt) {
+    Log::setQuiet(true);
+    const double h = 0.1, radius = 0.4;
+    const Vec<3> centre = Vec<3>::Constant(0.5);
+    PointCloudSpec<3> spec;
+    spec.fluid = std::make_shared<Sphere<3>>(centre, radius);
+    spec.spacing = SpacingField<3>(h);
+    spec.spacingRatio = 0.37;
+    Cloud<3> cloud = generatePointCloud(spec);
+    const auto surfaceDistance = [&](const Vec<3>& x) { return std::abs((x - centre).norm() - radius); };
+    std::vector<bool> drop(cloud.size(), false);
+    std::size_t surface = 0;
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+        if (cloud.kinds()[i] == PointKind::freeSurface && surfaceDistance(cloud.positions()[i]) < 1e-9)
+            drop[i] = surface++ % 2 == 1;
+    ASSERT_GT(surface, 100u);
+    cloud.remove(drop);
+    const std::size_t n = cloud.size();
+
+    FluidComplex<3> complex;
+    complex.build(cloud, alphaFS);
+    const PointChanges<3> changes = managePoints(cloud, complex, {}, spec.spacing, PointManagementSettings{});
+    Log::setQuiet(false);
+    EXPECT_GE(changes.report.surfaceAdded, 25u) << surface << " surface points, half of them removed";
+    double beyond = -radius, deepest = 0; // how far outside the ball / inside it a new point lies
+    for (std::size_t i = n; i < cloud.size(); ++i) {
+        if (cloud.kinds()[i] != PointKind::freeSurface) continue;
+        const double d = (cloud.positions()[i] - centre).norm() - radius;
+        beyond = std::max(beyond, d);
+        deepest = std::max(deepest, -d);
+    }
+    // Measured: 50 new points, all inside the ball, the outermost 0.025 h below its surface and the deepest 0.2 h
+    // (midpoints of long chords); with the circumcentres, 49 new points reaching 0.29 h beyond the surface.
+    EXPECT_LT(beyond, 0.05 * h) << changes.report.surfaceAdded << " surface points added";
+    EXPECT_LT(deepest, 0.3 * h) << changes.report.surfaceAdded << " surface points added";
+}
+
 TEST(PointManagementSettings, ParsesTheHeaderSnippet) {
     const Dictionary d = Dictionary::readString("pointManagement { rMin 0.25; wallDistance 0.2; rMax 0.45; }\n",
                                                 "system/gfdmSolution");
