@@ -107,14 +107,35 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     if (n == 0) return nothingToSolve();
     conditions_.resize(n);
     f_.assign(n, 0.0);
-    // A wall point above or ahead of the water (aboveWater) gets p = 0 like the surface it lies beyond. With a
-    // Neumann row there its value is a one-sided extrapolation that nothing pins down: in the 3D dam break
-    // GMRES stalled at relative residuals of 1e-4 to 6e-2 after 300 iterations on every step's hydrostatic
-    // system (the residual sat on the wall points of the side walls just beyond the column), and the LU took
-    // each of them over.
+    // A wall point above or ahead of the water (aboveWater) gets a Dirichlet value. With a Neumann row there
+    // its value is a one-sided extrapolation that nothing pins down: in the 3D dam break GMRES stalled at
+    // relative residuals of 1e-4 to 6e-2 after 300 iterations on every step's hydrostatic system, and the LU
+    // took each of them over. The value is the hydrostatic field of the nearest free-surface point (within
+    // 2 h) extended to it, min(0, rho g.(x_w - x_s)), not 0: a p = 0 row above the water pins a field that is
+    // not the linear one, and the Neumann rows of the wall points between it and the water line carry the
+    // error to the surface. 3D still water then moved at 0.15 m/s after 20 ms (the wall points 0.5 h above
+    // the surface need -55 to -70 Pa); with the extension, 1e-10 m/s. An earlier trial of it saw the 3D dam
+    // break's volume grow: that was point management's surface-gap points, placed outside the fluid (fixed).
+    // In 2D, still water is at rest with p = 0 there (1e-10 m/s after 1 s), and the 20 dam-break runs of
+    // tests/benchmark/damBreakStudy went worse with the extension: 3 fronts above 5 % (1 before), a run with
+    // 3.4 % of the energy left (at most 2.0 % before), written-time volume errors up to 9.7 % (8.0 %). So 2D
+    // keeps p = 0.
+    std::vector<std::uint32_t> near;
+    const auto extendedSurfacePressure = [&](std::size_t k) {
+        search.within(cloud.positions()[k], 2 * cloud.h()[k], near);
+        double nearest = std::numeric_limits<double>::infinity(), value = 0;
+        for (const std::uint32_t j : near) {
+            if (cloud.kinds()[j] != PointKind::freeSurface) continue;
+            const Vec<D> d = cloud.positions()[k] - cloud.positions()[j];
+            if (d.squaredNorm() < nearest) nearest = d.squaredNorm(), value = std::min(0.0, rho * g.dot(d));
+        }
+        return value;
+    };
     for (std::size_t k = 0; k < n; ++k) {
-        if (dirichlet[k] || aboveWater[k])
+        if (dirichlet[k])
             conditions_[k] = Condition::dirichlet(0.0);
+        else if (aboveWater[k])
+            conditions_[k] = Condition::dirichlet(D == 3 ? extendedSurfacePressure(k) : 0.0);
         else if (cloud.kinds()[k] == PointKind::wall)
             conditions_[k] = Condition::neumann(rho * g.dot(stencils.normal(k))); // dp/dn = rho g.n (static wall)
         else

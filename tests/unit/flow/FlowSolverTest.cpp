@@ -56,6 +56,31 @@ TEST(StillWater, FrozenPointsStayAtRestUnderTheExactHydrostaticPressure) {
                            << toString(cloud.kinds()[where]);
 }
 
+// 3D: the tank 0.2 x 0.1 x 0.1, water to y = 0.05. The wall points of the side walls 0.5 h and more above the
+// water line carry p_hyd = min(0, rho g.(x_w - x_s)), not 0: with 0 the water next to the side walls moved at
+// 0.023 m/s after 5 frozen steps (h = 0.01; 0.15 m/s after 20 moving ones).
+TEST(StillWater3D, FrozenPointsStayAtRestUnderTheExactHydrostaticPressure) {
+    const double depth3 = 0.05;
+    TestCase c("dimension 3; spacing { h 0.02; } spacingRatio 0.37;\n"
+               "fluid { type box; min (0 0 0); max (0.2 0.05 0.1); }\n"
+               "walls ( { name tank; shape { type box; min (0 0 0); max (0.2 0.1 0.1); } fluidSide inside; "
+               "wallPoints whole; } );\n",
+               control(0.005, 0.005), solution("frozen"), "rho 1000; nu 1e-6;", "value (0 -9.81 0);");
+    SolverRun<3> run(c);
+    run.steps(5);
+    const Cloud<3>& cloud = run.solver().cloud();
+    double fastest = 0, worst = 0;
+    const auto& v = cloud.vectorField("velocity");
+    const auto& p = cloud.scalarField("pressure");
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        fastest = std::max(fastest, v[i].norm());
+        if (!run.solver().complex().isFluid(i)) continue;
+        worst = std::max(worst, std::abs(p[i] - 1000 * gravity * (depth3 - cloud.positions()[i].y())) / (1000 * gravity * depth3));
+    }
+    EXPECT_LE(fastest, 1e-8 * std::sqrt(gravity * depth3));
+    EXPECT_LE(worst, 1e-6);
+}
+
 TEST(StillWater, MovingPointsStayAtRestAndKeepSurfaceAndVolume) {
     const double h = 0.04;
     TestCase c(stillWaterCloud(h), control(1.0, 0.25), solution("secondOrder"));
