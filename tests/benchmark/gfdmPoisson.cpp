@@ -120,18 +120,23 @@ int main(int argc, char** argv) {
     bool quick = false;
     StencilSettings stencilSettings;
     for (int a = 1; a < argc; ++a) {
-        char* end = nullptr;
-        if (std::strcmp(argv[a], "-quick") == 0 || std::strcmp(argv[a], "-full") == 0) { // -full: tests/benchmark/run's
-            quick = std::strcmp(argv[a], "-quick") == 0;
-        } else if (std::strcmp(argv[a], "-weightCoeff") == 0 && a + 1 < argc &&
-                   (stencilSettings.weightCoeff = std::strtod(argv[a + 1], &end), end != argv[a + 1] && *end == 0) &&
-                   stencilSettings.weightCoeff > 0) {
-            ++a;
-        } else {
-            std::fprintf(stderr, "benchmarkGfdmPoisson: unknown or incomplete argument '%s' (expected -quick, -full or "
-                                 "-weightCoeff C with C > 0)\n", argv[a]);
-            return 1;
+        const std::string arg = argv[a];
+        if (arg == "-quick" || arg == "-full") { // -full: what tests/benchmark/run may pass
+            quick = arg == "-quick";
+            continue;
         }
+        if (arg == "-weightCoeff" && a + 1 < argc) {
+            char* end = nullptr;
+            const double c = std::strtod(argv[a + 1], &end);
+            if (end != argv[a + 1] && *end == 0 && c > 0) {
+                stencilSettings.weightCoeff = c;
+                ++a;
+                continue;
+            }
+        }
+        std::fprintf(stderr, "benchmarkGfdmPoisson: unknown or incomplete argument '%s' (expected -quick, -full or "
+                             "-weightCoeff C with C > 0)\n", argv[a]);
+        return 1;
     }
     Log::setQuiet(true);
     std::FILE* dat = std::fopen("gfdmPoisson.dat", "w");
