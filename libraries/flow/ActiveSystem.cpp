@@ -144,6 +144,34 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     matrix_ = CsrMatrix(static_cast<GlobalIndex>(n));
     rhs_.resize(n);
     assembleScalarSystem(stencils, 0.0, -1.0, f_, conditions_, matrix_, rhs_);
+    // In 3D, a wall point on the water line whose embedded-Neumann row has lost its diagonal (the -Δ row's own
+    // coefficient <= weakRowShare of the row's absolute sum, or negative) gets the extended surface pressure
+    // too. Its neighbours are wall points in its own plane and a few surface points, so the row hardly
+    // constrains its value: in the 3D dam break at 1e4 points some 30 of 170 such rows (all on the water
+    // line, none elsewhere) made the hydrostatic system nearly singular: 30-220 GMRES iterations per step
+    // (the projection, with p_dyn = 0 on the water line, took 7-9), and a few LU fallbacks. With them pinned,
+    // 4-9 iterations. Pinning every water-line wall point instead breaks the wall-normal balance of the
+    // Neumann rows: the dam break then lost 32-43 % of its volume by t = 0.25 s (14-16 % either way here).
+    // In 2D one or two rows are affected and the solve is not slowed (13 iterations either way): 2D keeps them.
+    if (D == 3 && weakRowShare > 0) {
+        const auto offsets = matrix_.rowOffsets();
+        const auto columns = matrix_.columns();
+        const auto values = matrix_.values();
+        std::size_t weakRows = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+            if (conditions_[k].type != Condition::Type::neumann || !contactLine[k]) continue;
+            double diagonal = 0, absoluteSum = 0;
+            for (auto e = offsets[k]; e < offsets[k + 1]; ++e) {
+                absoluteSum += std::abs(values[e]);
+                if (columns[e] == matrix_.firstRow() + static_cast<GlobalIndex>(k)) diagonal = values[e];
+            }
+            if (diagonal <= weakRowShare * absoluteSum) {
+                conditions_[k] = Condition::dirichlet(extendedSurfacePressure(k));
+                ++weakRows;
+            }
+        }
+        if (weakRows > 0) assembleScalarSystem(stencils, 0.0, -1.0, f_, conditions_, matrix_, rhs_);
+    }
     keyPressureRows();
     pressureSolver.setMatrix(matrix_, rowKeys_);
     const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, pHyd);

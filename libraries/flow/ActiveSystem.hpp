@@ -109,6 +109,9 @@ public:
     /// In h. 0.1 h caught the wall point at the still-water line (StillWater.* failed: p 1 % off); 0.2-0.3
     /// pass, and the 3D dam break's hydrostatic solves converge (60-160 iterations instead of stalling).
     double aboveWaterHeight = 0.25;
+    /// 3D: a water-line wall point's hydrostatic row whose diagonal is at most this share of the row's absolute
+    /// sum gets the extended surface pressure instead of its Neumann condition (solveHydrostatic; 0: off).
+    double weakRowShare = 0.1;
 
 private:
     void keyPressureRows();

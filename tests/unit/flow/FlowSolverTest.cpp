@@ -1,9 +1,11 @@
 // The solver on small cases built in a temporary directory, stepped as meshfreeFoam's main does:
 // still water (validation-data.md §E) with frozen and with moving points, a short dam break, restart.
 #include "FlowTestSupport.hpp"
+#include "flow/ActiveSystem.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -206,26 +208,32 @@ TEST(Restart, FromSprayAloneFallsFreely) {
     EXPECT_EQ(restartFromThreePoints({Vec<2>(0.1, 0.15), Vec<2>(0.25, 0.15), Vec<2>(0.4, 0.15)}, false), 0u);
 }
 
-// A free-surface point raised above still water must be pulled back down (gravity waves, not growth),
-// at the corner with a wall as well as in the middle of the surface.
-// The column of tutorials/damBreak3D at t = 0: the wall points of the side walls beyond the column carry
-// p_hyd = 0 (aboveWater), so GMRES solves the hydrostatic system itself. With Neumann rows there it stalled
-// at a relative residual of 6e-2 after 300 iterations on every step and left the system to the LU.
-TEST(DamBreak3D, HydrostaticSolveOfTheColumnConvergesWithoutTheLU) {
+// The column of tutorials/damBreak3D over its first 10 steps. The wall points of the side walls beyond the
+// column carry p_hyd = 0 (aboveWater): with Neumann rows there GMRES stalled at a relative residual of 6e-2
+// after 300 iterations on every step and left the system to the LU. The water-line wall points whose rows have
+// lost their diagonal carry the extended surface pressure (weakRowShare): with Neumann rows there the solves
+// took up to 27 iterations in these steps (and 30-220 at 1e4 points, with LU fallbacks); with it, up to 6.
+TEST(DamBreak3D, HydrostaticSolvesOfTheSurgeConvergeInAFewIterations) {
     TestCase c("dimension 3; spacing { h 0.016; } spacingRatio 0.37;\n"
                "fluid { type box; min (0 0 0); max (0.05715 0.1143 0.05715); }\n"
                "walls ( { name tank; shape { type box; min (0 0 0); max (0.28575 0.2286 0.05715); } fluidSide inside; "
                "wallPoints whole; } );\n",
-               control(0.001, 0.001),
+               control(0.05, 0.05),
                "movement secondOrder; walls { tank { type slip; } }\n"
                "pressure { solver gmres; preconditioner boomerAMG; tolerance 1e-8; }\n",
                "rho 1000; nu 1e-6;", "value (0 -9.81 0);");
+    c.write("system/gfdmSchemes", "stencil { weightCoeff 6.25; }"); // as the tutorial
     SolverRun<3> run(c);
-    const SolveResult& r = run.solver().report().hydrostatic;
-    EXPECT_TRUE(r.converged);
-    EXPECT_GT(r.iterations, 0); // the LU reports none
-    EXPECT_LT(r.iterations, 250);
-    EXPECT_LE(r.finalRelativeResidual, 1e-8);
+    int most = 0;
+    for (int k = 0; k < 10; ++k) {
+        const SolveResult& r = run.solver().report().hydrostatic;
+        EXPECT_TRUE(r.converged) << "step " << k;
+        EXPECT_LE(r.finalRelativeResidual, 1e-8) << "step " << k;
+        most = std::max(most, r.iterations);
+        run.step();
+    }
+    EXPECT_LE(most, 12);
+    EXPECT_EQ(run.solver().activeSystem().directSolves, 0u);
 }
 
 TEST(StillWater, RaisedSurfacePointIsPulledBack) {
