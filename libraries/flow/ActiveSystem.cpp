@@ -151,7 +151,8 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     // line, none elsewhere) made the hydrostatic system nearly singular: 30-220 GMRES iterations per step
     // (the projection, with p_dyn = 0 on the water line, took 7-9), and a few LU fallbacks. With them pinned,
     // 4-9 iterations. Pinning every water-line wall point instead breaks the wall-normal balance of the
-    // Neumann rows: the dam break then lost 32-43 % of its volume by t = 0.25 s (14-16 % either way here).
+    // Neumann rows: the dam break then lost 32-43 % of its volume by t = 0.25 s (with only the weak rows
+    // pinned, 14-16 %, as before).
     // In 2D one or two rows are affected and the solve is not slowed (13 iterations either way): 2D keeps them.
     if (D == 3 && weakRowShare > 0) {
         const auto offsets = matrix_.rowOffsets();
