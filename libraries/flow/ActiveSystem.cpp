@@ -177,7 +177,7 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     pressureSolver.setMatrix(matrix_, rowKeys_);
     const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, pHyd);
     pressureGradient = stencils.gradient(pHyd);
-    surfaceGradients(pHyd, pressureGradient);
+    linearFitGradients(pHyd, pressureGradient);
     return r;
 }
 
@@ -276,7 +276,7 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
     std::vector<double> q(n, 0.0);
     const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, q, DirectFallback::no, tolerance);
     std::vector<Vec<D>> gradient = stencils.gradient(q);
-    surfaceGradients(q, gradient);
+    linearFitGradients(q, gradient);
     displacement.resize(n);
     for (std::size_t k = 0; k < n; ++k) displacement[k] = -gradient[k];
     return r;
@@ -346,7 +346,7 @@ void ActiveSystem<D>::keyPressureRows() {
 template <int D>
 std::vector<Vec<D>> ActiveSystem<D>::correct(const std::vector<Vec<D>>& predicted, double dt, double rho) const {
     std::vector<Vec<D>> gradient = stencils.gradient(pDyn);
-    surfaceGradients(pDyn, gradient);
+    linearFitGradients(pDyn, gradient);
     std::vector<Vec<D>> v(predicted.size());
     for (std::size_t k = 0; k < v.size(); ++k) v[k] = predicted[k] - dt / rho * gradient[k];
     limitCorrection(predicted, v);
@@ -419,11 +419,21 @@ void ActiveSystem<D>::filterSurface(std::vector<Vec<D>>& v) const {
 // At free-surface points the quadratic stencil is one-sided and extrapolates: in thin sheets and at a
 // front tip its pressure gradient reaches 1e5-1e6 Pa/m from noise. There the gradient is the weighted
 // linear least-squares fit instead (exact for linear fields, so still water stays exactly at rest).
+// In 3D the interior points take it too. With the quadratic stencil's gradient the projection amplified a
+// velocity at an interior point next to a tank's vertical edge below the surface, and later at one next
+// to a floor corner, by about 1.08 per step whatever the step (frozen points alike, 1.037 with no-slip
+// walls and no surface filter): 3D still water went from 1e-13 to 1e-3 m/s in 0.3 s and to 0.05 by 0.4 s.
+// With the linear fit's gradient it stays below 1e-7 m/s over 1 s (5.7e-8 in the StillWater3D test's tank,
+// 5e-10 in a 0.2 x 0.1 x 0.1 m one), and the 3D dam break's fronts and columns are as before or better
+// (seeds 1-4: fronts 2.0-3.0 % against 2.3-4.5 %, columns 0.028-0.033 against 0.034-0.042). In 2D still water is at rest either
+// way, and the 20 dam-break runs of tests/benchmark/damBreakStudy were mixed with it (3 fronts above 5 %
+// against 1, no column above 0.05 against one at 1.07): 2D keeps the quadratic gradient inside.
 template <int D>
-void ActiveSystem<D>::surfaceGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const {
+void ActiveSystem<D>::linearFitGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const {
     const double c = stencils.settings().weightCoeff;
     for (std::size_t k = 0; k < cloud.size(); ++k) {
-        if (cloud.kinds()[k] != PointKind::freeSurface) continue;
+        if (cloud.kinds()[k] != PointKind::freeSurface && !(D == 3 && cloud.kinds()[k] == PointKind::interior))
+            continue;
         Eigen::Matrix<double, D, D> m = Eigen::Matrix<double, D, D>::Zero();
         Vec<D> b = Vec<D>::Zero();
         const double h2 = cloud.h()[k] * cloud.h()[k];

@@ -91,7 +91,8 @@ struct ActiveSystem {
 private:
     void imposeWalls(std::vector<Vec<D>>& v) const;
     void filterSurface(std::vector<Vec<D>>& v) const;
-    void surfaceGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const;
+    /// The gradient of a weighted linear least-squares fit at free-surface points (and, in 3D, interior ones).
+    void linearFitGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const;
     void limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const;
     static SolveResult nothingToSolve();
     enum class DirectFallback { yes, no };

@@ -93,10 +93,11 @@ if [ "$case" = damBreak ]; then
 fi
 if [ "$case" = damBreak3D ]; then
     # Issue 4: the 3D dam break runs past the far-wall impact (t = 0.21 s; the generic check above: it reached
-    # endTime without NaN or a failed solve). Front bound: 0.045 measured (seed 1; seeds 2-4: 0.023-0.042;
-    # up to 0.073 before the water-line rows of the hydrostatic system were pinned), with a margin for other
-    # trajectories. Column: 0.034 measured (seeds 2-4: 0.034-0.042; 0.15-0.27 before the surface-gap fix below
-    # and c_W 6.25), judged against the 2D bound 0.05 with a margin.
+    # endTime without NaN or a failed solve). Front bound: 0.030 measured (seed 1; seeds 2-4: 0.020-0.022;
+    # up to 0.073 before the water-line rows of the hydrostatic system were pinned and the interior points
+    # took the linear fit's pressure gradient), with a margin for other trajectories. Column: 0.030 measured
+    # (seeds 2-4: 0.028-0.033; 0.15-0.27 before the surface-gap fix below and c_W 6.25), judged against the
+    # 2D bound 0.05 with a margin.
     checks=$((checks + 3))
     front=$(awk '/frontMaxDeviation/ { print $2; exit }' Allrun.out)
     column=$(awk '/columnMaxDeviation/ { print $2; exit }' Allrun.out)
@@ -104,9 +105,9 @@ if [ "$case" = damBreak3D ]; then
     far=$(awk '!/^#/ { if ($2 > m) m = $2 } END { print m }' postProcessing/front/0/front.dat)
     below "${front:-1}" 0.1 || { echo "FAILED: front deviation $front > 0.1"; failures=$((failures + 1)); }
     below 0.27 "${far:-0}" || { echo "FAILED: the front reached x = $far m, not the far wall (0.286 m)"; failures=$((failures + 1)); }
-    # The standard method loses volume (14-16 % by 0.25 s, seeds 1-4), but the fluid must not grow: new surface
+    # The standard method loses volume (15-17 % by 0.25 s, seeds 1-4), but the fluid must not grow: new surface
     # points at the circumcentres of obtuse open faces, outside the fluid, grew it by 19-122 % by 0.2 s. Now
-    # it exceeds its start by 2.5-4.0 % at most (seeds 1-4).
+    # it exceeds its start by 2.3-3.6 % at most (seeds 1-4).
     checks=$((checks + 1))
     growth=$(awk '!/^#/ { g = $3 / $4 - 1; if (g > m) m = g } END { print m + 0 }' postProcessing/conservation/0/conservation.dat)
     below "$growth" 0.1 || { echo "FAILED: the 3D fluid grew by $growth of its volume"; failures=$((failures + 1)); }

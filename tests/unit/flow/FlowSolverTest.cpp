@@ -83,6 +83,40 @@ TEST(StillWater3D, FrozenPointsStayAtRestUnderTheExactHydrostaticPressure) {
     EXPECT_LE(worst, 1e-6);
 }
 
+// 3D still water with moving points, the acceptance lines of the 2D test below, over 1 s at a fixed step of
+// 1 ms: a tank 0.1 x 0.08 x 0.06 m, water to y = 0.05, c_W 6.25 as the 3D tutorial. With the quadratic
+// stencil's pressure gradient at interior points the projection amplified a velocity next to the tank's
+// vertical edges by about 1.08 per step: here 0.12 m/s, the surface 1.0 mm off and 1.5 % of the volume gone
+// after 1 s. With the linear fit's gradient (ActiveSystem::linearFitGradients): 5.7e-8 m/s, 4e-11 m, 9e-10.
+TEST(StillWater3D, MovingPointsStayAtRestAndKeepSurfaceAndVolume) {
+    const double h = 0.02, depth3 = 0.05;
+    TestCase c("dimension 3; spacing { h 0.02; } spacingRatio 0.37;\n"
+               "fluid { type box; min (0 0 0); max (0.1 0.05 0.06); }\n"
+               "walls ( { name tank; shape { type box; min (0 0 0); max (0.1 0.08 0.06); } fluidSide inside; "
+               "wallPoints whole; } );\n",
+               "startFrom latestTime; endTime 1; deltaT 0.001; adjustTimeStep no; writeControl adjustableRunTime; "
+               "writeInterval 1;\n",
+               solution("secondOrder"), "rho 1000; nu 1e-6;", "value (0 -9.81 0);");
+    c.write("system/gfdmSchemes", "stencil { weightCoeff 6.25; }");
+    SolverRun<3> run(c);
+    const auto surfaceHeight = [&] {
+        const Cloud<3>& cloud = run.solver().cloud();
+        double top = -1e300;
+        for (std::size_t i = 0; i < cloud.size(); ++i)
+            if (cloud.kinds()[i] != PointKind::wall) top = std::max(top, cloud.positions()[i].y());
+        return top;
+    };
+    const double v0 = run.solver().complex().volume(), top0 = surfaceHeight();
+    run.toEnd();
+    const Cloud<3>& cloud = run.solver().cloud();
+    double fastest = 0;
+    for (const Vec<3>& v : cloud.vectorField("velocity")) fastest = std::max(fastest, v.norm());
+    EXPECT_NEAR(run.solver().fields().time, 1.0, 1e-12);
+    EXPECT_LE(fastest, 1e-3 * std::sqrt(gravity * depth3));
+    EXPECT_LE(std::abs(surfaceHeight() - top0), 0.1 * 0.37 * h);
+    EXPECT_LE(std::abs(run.solver().complex().volume() / v0 - 1), 1e-3);
+}
+
 TEST(StillWater, MovingPointsStayAtRestAndKeepSurfaceAndVolume) {
     const double h = 0.04;
     TestCase c(stillWaterCloud(h), control(1.0, 0.25), solution("secondOrder"));
