@@ -97,6 +97,7 @@ std::vector<std::uint32_t> ActiveSystem<D>::computeStencils(const std::vector<Wa
     if (n > 0 && !anyDirichlet)
         throw RuntimeError("the fluid has no free surface: a completely filled closed container makes the pressure "
                            "problem singular, which this version does not handle");
+    computeLinearFits();
     return unusableWalls;
 }
 
@@ -154,24 +155,17 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     // Neumann rows: the dam break then lost 32-43 % of its volume by t = 0.25 s (with only the weak rows
     // pinned, 14-16 %, as before).
     // In 2D one or two rows are affected and the solve is not slowed (13 iterations either way): 2D keeps them.
+    // The row is rewritten in place (a row's first entry is its diagonal, as in the stencils).
     if (D == 3 && weakRowShare > 0) {
-        const auto offsets = matrix_.rowOffsets();
-        const auto columns = matrix_.columns();
-        const auto values = matrix_.values();
-        std::size_t weakRows = 0;
         for (std::size_t k = 0; k < n; ++k) {
             if (conditions_[k].type != Condition::Type::neumann || !contactLine[k]) continue;
-            double diagonal = 0, absoluteSum = 0;
-            for (auto e = offsets[k]; e < offsets[k + 1]; ++e) {
-                absoluteSum += std::abs(values[e]);
-                if (columns[e] == matrix_.firstRow() + static_cast<GlobalIndex>(k)) diagonal = values[e];
-            }
-            if (diagonal <= weakRowShare * absoluteSum) {
-                conditions_[k] = Condition::dirichlet(extendedSurfacePressure(k));
-                ++weakRows;
-            }
+            const CsrMatrix::Row row = matrix_.row(static_cast<LocalIndex>(k));
+            double absoluteSum = 0;
+            for (const double a : row.values) absoluteSum += std::abs(a);
+            if (row.values[0] > weakRowShare * absoluteSum) continue;
+            conditions_[k] = Condition::dirichlet(extendedSurfacePressure(k));
+            rhs_[k] = stencils.laplacianRow(k, 0.0, -1.0, f_[k], conditions_[k], row.values);
         }
-        if (weakRows > 0) assembleScalarSystem(stencils, 0.0, -1.0, f_, conditions_, matrix_, rhs_);
     }
     keyPressureRows();
     pressureSolver.setMatrix(matrix_, rowKeys_);
@@ -425,27 +419,49 @@ void ActiveSystem<D>::filterSurface(std::vector<Vec<D>>& v) const {
 // walls and no surface filter): 3D still water went from 1e-13 to 1e-3 m/s in 0.3 s and to 0.05 by 0.4 s.
 // With the linear fit's gradient it stays below 1e-7 m/s over 1 s (5.7e-8 in the StillWater3D test's tank,
 // 5e-10 in a 0.2 x 0.1 x 0.1 m one), and the 3D dam break's fronts and columns are as before or better
-// (seeds 1-4: fronts 2.0-3.0 % against 2.3-4.5 %, columns 0.028-0.033 against 0.034-0.042). In 2D still water is at rest either
-// way, and the 20 dam-break runs of tests/benchmark/damBreakStudy were mixed with it (3 fronts above 5 %
+// (seeds 1-4: fronts 2.0-3.0 % against 2.3-4.5 %, columns 0.028-0.033 against 0.034-0.042). In 2D still
+// water is at rest either way, and the 20 dam-break runs of tests/benchmark/damBreakStudy were mixed with it (3 fronts above 5 %
 // against 1, no column above 0.05 against one at 1.07): 2D keeps the quadratic gradient inside.
 template <int D>
-void ActiveSystem<D>::linearFitGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const {
+void ActiveSystem<D>::computeLinearFits() {
+    // grad p(x_k) = M^-1 sum_j w_j (p_j - p_k) d_j with M = sum_j w_j d_j d_j^T: the coefficient of column j is
+    // M^-1 w_j d_j, the same for every field of the step (p_hyd, p_dyn, the artificial pressure).
     const double c = stencils.settings().weightCoeff;
-    for (std::size_t k = 0; k < cloud.size(); ++k) {
+    const std::size_t n = cloud.size();
+    linearFitOffsets_.assign(n + 1, 0);
+    linearFitCoefficients_.clear();
+    linearFitCoefficients_.reserve(stencils.size() == n && n > 0 ? n * stencils.columns(0).size() : 0);
+    std::vector<Vec<D>> weighted;
+    for (std::size_t k = 0; k < n; ++k) {
+        linearFitOffsets_[k + 1] = linearFitOffsets_[k];
         if (cloud.kinds()[k] != PointKind::freeSurface && !(D == 3 && cloud.kinds()[k] == PointKind::interior))
             continue;
         Eigen::Matrix<double, D, D> m = Eigen::Matrix<double, D, D>::Zero();
-        Vec<D> b = Vec<D>::Zero();
+        weighted.clear();
         const double h2 = cloud.h()[k] * cloud.h()[k];
         for (std::uint32_t j : stencils.columns(k)) {
-            if (j == k) continue;
             const Vec<D> d = cloud.positions()[j] - cloud.positions()[k];
-            const double w = std::exp(-c * d.squaredNorm() / h2);
+            const double w = j == k ? 0.0 : std::exp(-c * d.squaredNorm() / h2);
             m += w * d * d.transpose();
-            b += w * (p[j] - p[k]) * d;
+            weighted.push_back(w * d);
         }
         const Eigen::FullPivLU<Eigen::Matrix<double, D, D>> lu(m);
-        if (lu.rank() == D) gradient[k] = lu.solve(b);
+        if (lu.rank() < D) continue; // the quadratic stencil's gradient stays
+        const Eigen::Matrix<double, D, D> inverse = m.inverse(); // closed form for D <= 3; m has full rank
+        for (const Vec<D>& wd : weighted) linearFitCoefficients_.push_back(inverse * wd);
+        linearFitOffsets_[k + 1] = linearFitCoefficients_.size();
+    }
+}
+
+template <int D>
+void ActiveSystem<D>::linearFitGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const {
+    for (std::size_t k = 0; k + 1 < linearFitOffsets_.size(); ++k) {
+        const std::size_t first = linearFitOffsets_[k];
+        if (linearFitOffsets_[k + 1] == first) continue;
+        const auto columns = stencils.columns(k);
+        Vec<D> g = Vec<D>::Zero();
+        for (std::size_t e = 0; e < columns.size(); ++e) g += linearFitCoefficients_[first + e] * (p[columns[e]] - p[k]);
+        gradient[k] = g;
     }
 }
 
