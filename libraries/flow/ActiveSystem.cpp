@@ -23,7 +23,8 @@ template <int D>
 void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& complex, const std::vector<char>& excluded) {
     toFull.clear();
     // The water line on a wall: wetted wall points that share no simplex with an interior fluid point (their
-    // fluid neighbours are all free-surface points). With the contact-line points they get p_dyn = 0 below.
+    // fluid neighbours are all free-surface points), or that lie less than waterLineDepth h below the free
+    // surface next to them. With the contact-line points they get p_dyn = 0 below.
     // heightOverSurface: how far (in h) a wall point lies outside the free surface of the surface points it
     // shares a simplex with, along their outward normals (for aboveWater below).
     std::vector<char> touchesInterior(full.size(), 0);
@@ -65,7 +66,9 @@ void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& comple
         pHyd[k] = p[i] - pd[i]; // the last step's values start the iterations
         pDyn[k] = pd[i];
         dirichlet[k] = full.kinds()[i] == PointKind::freeSurface;
-        contactLine[k] = complex.isContactLine(i) || (full.kinds()[i] == PointKind::wall && !touchesInterior[i]);
+        contactLine[k] = complex.isContactLine(i) ||
+                         (full.kinds()[i] == PointKind::wall &&
+                          (!touchesInterior[i] || heightOverSurface[i] > -waterLineDepth));
         aboveWater[k] = full.kinds()[i] == PointKind::wall && !touchesInterior[i] &&
                         heightOverSurface[i] > aboveWaterHeight;
     }

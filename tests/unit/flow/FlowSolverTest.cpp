@@ -270,6 +270,41 @@ TEST(DamBreak3D, HydrostaticSolvesOfTheSurgeConvergeInAFewIterations) {
     EXPECT_EQ(run.solver().activeSystem().directSolves, 0u);
 }
 
+// A wall point just below the free surface is on the water line (p_dyn = 0; waterLineDepth) even when it shares a
+// simplex with an interior point. In the 2D dam break (seed 8, first-order movement) such a left-wall point 0.18 h
+// below the column's surface kept a Neumann row in the projection with 7 points in its stencil: p_dyn reached
+// -1.15 MPa and the water climbed the wall at 3.7 m/s.
+TEST(StillWater, WallPointJustBelowTheSurfaceIsOnTheWaterLine) {
+    const double h = 0.02;
+    TestCase c(stillWaterCloud(h), control(0.05, 0.05), solution("frozen"));
+    Cloud<2> cloud = readCloud<2>(c.path() / "0" / "cloud.vtp");
+    std::size_t wall = cloud.size();
+    // The next wall point down, lifted to 0.05 h below the surface. Its height over the surface point next to it,
+    // along that point's normal (tilted towards the wall at the corner), is then -0.22 h.
+    const Vec<2> target(0.0, depth - 0.05 * h);
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+        if (cloud.kinds()[i] == PointKind::wall && std::abs(cloud.positions()[i].x()) < 1e-12 &&
+            cloud.positions()[i].y() < depth - 0.2 * h && // not the wall point at the water line
+            (wall == cloud.size() || (cloud.positions()[i] - target).norm() < (cloud.positions()[wall] - target).norm()))
+            wall = i;
+    ASSERT_LT(wall, cloud.size());
+    cloud.positions()[wall] = target;
+    // The wall point at the water line goes up out of the water, so that the lifted one shares its simplices with
+    // the surface points next to the wall, as well as with interior ones.
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+        if (cloud.kinds()[i] == PointKind::wall && std::abs(cloud.positions()[i].x()) < 1e-12 &&
+            std::abs(cloud.positions()[i].y() - depth) < 1e-9)
+            cloud.positions()[i].y() = depth + 0.3 * h;
+    writeCloud(cloud, c.path() / "0" / "cloud.vtp", 0.0);
+    SolverRun<2> run(c);
+    const ActiveSystem<2>& active = run.solver().activeSystem();
+    const auto k = std::find(active.toFull.begin(), active.toFull.end(), wall);
+    ASSERT_NE(k, active.toFull.end()) << "the wall point is not wetted";
+    EXPECT_TRUE(active.contactLine[static_cast<std::size_t>(k - active.toFull.begin())]);
+    run.steps(2);
+    EXPECT_LE(maxFluidSpeed(run.solver().cloud()), 1e-8 * std::sqrt(gravity * depth));
+}
+
 TEST(StillWater, RaisedSurfacePointIsPulledBack) {
     TestCase c(stillWaterCloud(0.02), control(0.05, 0.05), solution("frozen"));
     Cloud<2> cloud = readCloud<2>(c.path() / "0" / "cloud.vtp");
