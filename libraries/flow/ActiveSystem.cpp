@@ -23,8 +23,8 @@ template <int D>
 void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& complex, const std::vector<char>& excluded) {
     toFull.clear();
     // The water line on a wall: wetted wall points that share no simplex with an interior fluid point (their
-    // fluid neighbours are all free-surface points), or that lie less than waterLineDepth h below the free
-    // surface next to them. With the contact-line points they get p_dyn = 0 below.
+    // fluid neighbours are all free-surface points), or (2D) that lie less than waterLineDepth h below the
+    // free surface next to them. With the contact-line points they get p_dyn = 0 below.
     // heightOverSurface: how far (in h) a wall point lies outside the free surface of the surface points it
     // shares a simplex with, along their outward normals (for aboveWater below).
     std::vector<char> touchesInterior(full.size(), 0);
@@ -68,7 +68,7 @@ void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& comple
         dirichlet[k] = full.kinds()[i] == PointKind::freeSurface;
         contactLine[k] = complex.isContactLine(i) ||
                          (full.kinds()[i] == PointKind::wall &&
-                          (!touchesInterior[i] || heightOverSurface[i] > -waterLineDepth));
+                          (!touchesInterior[i] || (D == 2 && heightOverSurface[i] > -waterLineDepth)));
         aboveWater[k] = full.kinds()[i] == PointKind::wall && !touchesInterior[i] &&
                         heightOverSurface[i] > aboveWaterHeight;
     }

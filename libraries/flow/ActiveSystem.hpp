@@ -113,12 +113,15 @@ public:
     /// In h. 0.1 h caught the wall point at the still-water line (StillWater.* failed: p 1 % off); 0.2-0.3
     /// pass, and the 3D dam break's hydrostatic solves converge (60-160 iterations instead of stalling).
     double aboveWaterHeight = 0.25;
-    /// In h. A wall point this close below the free surface next to it (or above it) is on the water line,
+    /// In h, 2D. A wall point this close below the free surface next to it (or above it) is on the water line,
     /// even if it shares a simplex with an interior point. In the 2D dam break (seed 8, first-order movement)
     /// a left-wall point 0.18 h below the column's surface kept its Neumann row in the projection: with 7
     /// points in its stencil, that row was a near-null mode (p_dyn -1.15 MPa, the column's water climbing the
     /// wall at 3.7 m/s, column deviation 1.26). With 0.25: 0.035, and the 20 runs of damBreakStudy keep the
-    /// kinetic energy below 1.5 % (one run had 2.6 %); 0.5 left 3.0 % in that run.
+    /// kinetic energy below 1.5 % (one run had 2.6 %); 0.5 left 3.0 % in that run. Not in 3D: there the rule
+    /// makes whole lines of wall points Dirichlet rows of the projection and Neumann rows of the hydrostatic
+    /// system, more than the pressure solver's maxNewRowShare (2 %) of the rows at 1e4 points, so each matrix
+    /// got its own AMG set-up (46 of 47 matrices, against 12); the 3D dam break's figures were the same.
     double waterLineDepth = 0.25;
     /// 3D: a water-line wall point's hydrostatic row whose diagonal is at most this share of the row's absolute
     /// sum gets the extended surface pressure instead of its Neumann condition (solveHydrostatic; 0: off).

@@ -93,10 +93,10 @@ if [ "$case" = damBreak ]; then
 fi
 if [ "$case" = damBreak3D ]; then
     # Issue 4: the 3D dam break runs past the far-wall impact (t = 0.21 s; the generic check above: it reached
-    # endTime without NaN or a failed solve). Front bound: 0.030 measured (seed 1; seeds 2-4: 0.019-0.021;
+    # endTime without NaN or a failed solve). Front bound: 0.030 measured (seed 1; seeds 2-4: 0.020-0.022;
     # up to 0.073 before the water-line rows of the hydrostatic system were pinned and the interior points
-    # took the linear fit's pressure gradient), with a margin for other trajectories. Column: 0.032 measured
-    # (seeds 2-4: 0.029-0.033; 0.15-0.27 before the surface-gap fix below and c_W 6.25), judged against the
+    # took the linear fit's pressure gradient), with a margin for other trajectories. Column: 0.030 measured
+    # (seeds 2-4: 0.028-0.033; 0.15-0.27 before the surface-gap fix below and c_W 6.25), judged against the
     # 2D bound 0.05 with a margin.
     checks=$((checks + 3))
     front=$(awk '/frontMaxDeviation/ { print $2; exit }' Allrun.out)
