@@ -17,6 +17,11 @@ ActiveSystem<D>::ActiveSystem(StencilSettings stencilSettings, const LinearSolve
                               const LinearSolverSettings& velocity)
     : search(cloud.positions()), stencils(stencilSettings), pressureSolver(pressure), velocitySolver(velocity) {
     stencils.setFallbackWarnings(false); // counted in the solver's log line instead, every step
+    // The pressure gradients of linearFitGradients (see there).
+    if constexpr (D == 3)
+        stencils.setLinearFitKinds({PointKind::freeSurface, PointKind::interior});
+    else
+        stencils.setLinearFitKinds({PointKind::freeSurface});
 }
 
 template <int D>
@@ -100,7 +105,6 @@ std::vector<std::uint32_t> ActiveSystem<D>::computeStencils(const std::vector<Wa
     if (n > 0 && !anyDirichlet)
         throw RuntimeError("the fluid has no free surface: a completely filled closed container makes the pressure "
                            "problem singular, which this version does not handle");
-    computeLinearFits();
     return unusableWalls;
 }
 
@@ -426,46 +430,9 @@ void ActiveSystem<D>::filterSurface(std::vector<Vec<D>>& v) const {
 // water is at rest either way, and the 20 dam-break runs of tests/benchmark/damBreakStudy were mixed with it (3 fronts above 5 %
 // against 1, no column above 0.05 against one at 1.07): 2D keeps the quadratic gradient inside.
 template <int D>
-void ActiveSystem<D>::computeLinearFits() {
-    // grad p(x_k) = M^-1 sum_j w_j (p_j - p_k) d_j with M = sum_j w_j d_j d_j^T: the coefficient of column j is
-    // M^-1 w_j d_j, the same for every field of the step (p_hyd, p_dyn, the artificial pressure).
-    const double c = stencils.settings().weightCoeff;
-    const std::size_t n = cloud.size();
-    linearFitOffsets_.assign(n + 1, 0);
-    linearFitCoefficients_.clear();
-    linearFitCoefficients_.reserve(stencils.size() == n && n > 0 ? n * stencils.columns(0).size() : 0);
-    std::vector<Vec<D>> weighted;
-    for (std::size_t k = 0; k < n; ++k) {
-        linearFitOffsets_[k + 1] = linearFitOffsets_[k];
-        if (cloud.kinds()[k] != PointKind::freeSurface && !(D == 3 && cloud.kinds()[k] == PointKind::interior))
-            continue;
-        Eigen::Matrix<double, D, D> m = Eigen::Matrix<double, D, D>::Zero();
-        weighted.clear();
-        const double h2 = cloud.h()[k] * cloud.h()[k];
-        for (std::uint32_t j : stencils.columns(k)) {
-            const Vec<D> d = cloud.positions()[j] - cloud.positions()[k];
-            const double w = j == k ? 0.0 : std::exp(-c * d.squaredNorm() / h2);
-            m += w * d * d.transpose();
-            weighted.push_back(w * d);
-        }
-        const Eigen::FullPivLU<Eigen::Matrix<double, D, D>> lu(m);
-        if (lu.rank() < D) continue; // the quadratic stencil's gradient stays
-        const Eigen::Matrix<double, D, D> inverse = m.inverse(); // closed form for D <= 3; m has full rank
-        for (const Vec<D>& wd : weighted) linearFitCoefficients_.push_back(inverse * wd);
-        linearFitOffsets_[k + 1] = linearFitCoefficients_.size();
-    }
-}
-
-template <int D>
 void ActiveSystem<D>::linearFitGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const {
-    for (std::size_t k = 0; k + 1 < linearFitOffsets_.size(); ++k) {
-        const std::size_t first = linearFitOffsets_[k];
-        if (linearFitOffsets_[k + 1] == first) continue;
-        const auto columns = stencils.columns(k);
-        Vec<D> g = Vec<D>::Zero();
-        for (std::size_t e = 0; e < columns.size(); ++e) g += linearFitCoefficients_[first + e] * (p[columns[e]] - p[k]);
-        gradient[k] = g;
-    }
+    for (std::size_t k = 0; k < stencils.size(); ++k)
+        if (stencils.hasLinearFitGradient(k)) gradient[k] = stencils.linearFitGradient(k, p);
 }
 
 // The projection removes the divergent part of v*; in the continuum it cannot make any point faster

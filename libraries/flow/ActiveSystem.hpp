@@ -92,10 +92,9 @@ struct ActiveSystem {
 private:
     void imposeWalls(std::vector<Vec<D>>& v) const;
     void filterSurface(std::vector<Vec<D>>& v) const;
-    /// The gradient of a weighted linear least-squares fit at free-surface points (and, in 3D, interior ones),
-    /// from the coefficients computeLinearFits found for this step's stencils.
+    /// The gradient of the weighted linear least-squares fit at free-surface points (and, in 3D, interior ones),
+    /// from the coefficients the stencils computed with their own fits (Stencils::setLinearFitKinds).
     void linearFitGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const;
-    void computeLinearFits();
     void limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const;
     static SolveResult nothingToSolve();
     enum class DirectFallback { yes, no };
@@ -135,8 +134,6 @@ private:
     std::vector<Condition> conditions_;
     std::vector<double> f_, rhs_, x_;
     /// Per point, the linear fit's gradient coefficient of each stencil column (none: no fit there).
-    std::vector<std::size_t> linearFitOffsets_;
-    std::vector<Vec<D>> linearFitCoefficients_;
 };
 
 extern template struct ActiveSystem<2>;

@@ -30,6 +30,7 @@
 #include "geometry/Shape.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
@@ -277,6 +278,54 @@ public:
                 out[static_cast<std::size_t>(k)][j] = std::sqrt(w[j]) * v(static_cast<Eigen::Index>(j), k);
     }
 
+    /// The gradient of the weighted linear least-squares fit through the centre's own value, from the weights
+    /// and scaled offsets of the last factor(): grad φ ≈ Σ_j g_j (φ_j - φ_centre) with g_j = M⁻¹ W_j d_j and
+    /// M = Σ_j W_j d_j d_jᵀ, written as out[a][j] in scaled units (divide by h, as solve()'s first
+    /// derivatives; 0 at the centre itself). Exact for linear fields. False, out untouched, when M is
+    /// singular (the neighbours span fewer than D directions). weightLength: the weight's length in units of
+    /// the fit's h, W_j = exp(-c_W |d_j / weightLength|²) (1: the fit's own weights; a widened fit asks for its
+    /// point's own h, 1 / widenFactor). Call after factor() returned ok.
+    bool linearGradient(const std::array<double*, static_cast<std::size_t>(D)>& out, double weightLength = 1) const {
+        const std::size_t n = static_cast<std::size_t>(n_);
+        // W_j d_j, component a at wd[a][j]: the fit's own products, or recomputed with the other length
+        std::array<const double*, static_cast<std::size_t>(D)> wd;
+        for (int a = 0; a < D; ++a)
+            wd[static_cast<std::size_t>(a)] = wp(1 + a);
+        if (weightLength != 1) {
+            scratch_.resize(static_cast<std::size_t>(D) * n);
+            const double c = weightCoeff_ / (weightLength * weightLength);
+            for (std::size_t j = 0; j < n; ++j) {
+                double r2 = 0;
+                for (int a = 0; a < D; ++a)
+                    r2 += p(1 + a)[j] * p(1 + a)[j];
+                const double w = std::exp(-c * r2);
+                for (int a = 0; a < D; ++a)
+                    scratch_[static_cast<std::size_t>(a) * n + j] = w * p(1 + a)[j];
+            }
+            for (int a = 0; a < D; ++a)
+                wd[static_cast<std::size_t>(a)] = scratch_.data() + static_cast<std::size_t>(a) * n;
+        }
+        Eigen::Matrix<double, D, D> m;
+        for (int a = 0; a < D; ++a)
+            for (int b = a; b < D; ++b) {
+                const Eigen::Map<const Eigen::VectorXd> wa(wd[static_cast<std::size_t>(a)], n_), pb(p(1 + b), n_);
+                m(a, b) = m(b, a) = wa.dot(pb);
+            }
+        if (Eigen::FullPivLU<Eigen::Matrix<double, D, D>>(m).rank() < D) return false;
+        const Eigen::Matrix<double, D, D> inverse = m.inverse(); // closed form for D <= 3; m has full rank
+        for (int a = 0; a < D; ++a) {
+            double* g = out[static_cast<std::size_t>(a)];
+            for (std::size_t j = 0; j < n; ++j)
+                g[j] = inverse(a, 0) * wd[0][j];
+            for (int b = 1; b < D; ++b) {
+                const double* wdb = wd[static_cast<std::size_t>(b)];
+                for (std::size_t j = 0; j < n; ++j)
+                    g[j] += inverse(a, b) * wdb[j];
+            }
+        }
+        return true;
+    }
+
     int size() const { return n_; }
     bool usedQr() const { return usedQr_; }
     /// cond(W^½PᵀS): estimated on the Cholesky route, exact on the QR route.
@@ -381,6 +430,7 @@ private:
     }
 
     double weightCoeff_;
+    mutable std::vector<double> scratch_; // linearGradient's weighted offsets for another weight length
     double maxCondition_;
     int n_ = 0;
     bool usedQr_ = false;

@@ -66,9 +66,17 @@ namespace {
 template <int D, int M>
 bool pointStencils(LocalFit<D, M>& fit, const std::vector<Vec<D>>& positions, std::span<const std::uint32_t> row,
                    const Vec<D>& centre, double h, const Vec<D>* normal, const std::array<double*, D + 1>& out,
-                   double* neumannCoefficient, bool* usedQr) {
+                   double* neumannCoefficient, bool* usedQr, const std::array<double*, D>* linearOut,
+                   char* linearOk, double weightLength = 1) {
     if (fit.factor(positions, row, centre, h) != FitStatus::ok) return false;
     *usedQr = fit.usedQr();
+    if (linearOut) {
+        *linearOk = fit.linearGradient(*linearOut, weightLength);
+        if (*linearOk)
+            for (double* g : *linearOut)
+                for (std::size_t j = 0; j < row.size(); ++j)
+                    g[j] /= h;
+    }
     const std::size_t n = row.size();
     constexpr bool quadratic = M == quadraticSize<D>;
     constexpr int K = quadratic ? D + 1 : D;
@@ -121,6 +129,12 @@ bool selfFirst(std::uint32_t* begin, std::uint32_t* end, std::uint32_t i) {
 
 template <int D> Stencils<D>::Stencils(StencilSettings settings) : settings_(settings) {}
 
+template <int D> void Stencils<D>::setLinearFitKinds(std::initializer_list<PointKind> kinds) {
+    linearFitKinds_.fill(false);
+    for (PointKind kind : kinds)
+        linearFitKinds_.at(static_cast<std::size_t>(kind)) = true;
+}
+
 template <int D> void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& search) {
     search.supports(cloud.h(), supports_);
     compute(cloud, search, supports_);
@@ -162,6 +176,7 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
             throw std::invalid_argument("Stencils::compute: h of point " + std::to_string(i) + " is not positive");
 
     status_.assign(n, StencilStatus::quadratic);
+    linearFit_.assign(n, 0);
     slot_.assign(n, -1);
     boundaryNormals_.clear();
     for (std::size_t i = 0; i < n; ++i)
@@ -188,6 +203,11 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
             for (int k = 0; k <= D; ++k)
                 out[static_cast<std::size_t>(k)] =
                     rows_.coefficients[static_cast<std::size_t>(k)].data() + rows_.offsets[i];
+            std::array<double*, D> linearOut;
+            for (int a = 0; a < D; ++a)
+                linearOut[static_cast<std::size_t>(a)] =
+                    rows_.coefficients[static_cast<std::size_t>(D + 1 + a)].data() + rows_.offsets[i];
+            const bool wantsLinear = linearFitKinds_[static_cast<std::size_t>(cloud.kinds()[i])];
             // A support of barely the basis size makes the fit an interpolation whose Laplacian row can be
             // nearly singular (an interior point with 6 neighbours in 2D made a dam-break projection matrix
             // singular to 1e-14): such points take the widened support of pass 2. There a support of exactly
@@ -202,7 +222,8 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
             bool usedQr = false;
             if (pointStencils<D, Q>(fit, x, columns(i), x[i], h[i],
                                     s < 0 ? nullptr : &boundaryNormals_[static_cast<std::size_t>(s)], out,
-                                    s < 0 ? nullptr : &neumannCoefficient_[static_cast<std::size_t>(s)], &usedQr))
+                                    s < 0 ? nullptr : &neumannCoefficient_[static_cast<std::size_t>(s)], &usedQr,
+                                    wantsLinear ? &linearOut : nullptr, &linearFit_[i]))
                 localQr += usedQr;
             else
                 localFailed.push_back(static_cast<std::uint32_t>(i));
@@ -219,10 +240,13 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
 
     // Pass 2, serial (few points): the fallback chain on the widened support.
     NeighbourLists extra; // the new rows of the failed points, in the order of `failed`
-    std::array<std::vector<double>, D + 1> extraCoefficients;
+    std::array<std::vector<double>, nDerivedOperators + D> extraCoefficients;
     {
         LocalFit<D, Q> quadraticFit(settings_.weightCoeff, settings_.maxCondition);
         LocalFit<D, D + 1> linearFit(settings_.weightCoeff, settings_.maxCondition);
+        // The linear fit's gradient keeps the point's own h in its weight on the widened support too: it needs
+        // only D directions, which the neighbours within h give where a quadratic needs more.
+        const double linearWeightLength = 1 / settings_.widenFactor;
         std::vector<std::uint32_t> row;
         for (std::uint32_t i : failed) {
             const double hw = settings_.widenFactor * h[i];
@@ -234,15 +258,25 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
             std::array<double*, D + 1> out;
             for (int k = 0; k <= D; ++k)
                 out[static_cast<std::size_t>(k)] = extraCoefficients[static_cast<std::size_t>(k)].data() + start;
+            std::array<double*, D> linearOut;
+            for (int a = 0; a < D; ++a)
+                linearOut[static_cast<std::size_t>(a)] =
+                    extraCoefficients[static_cast<std::size_t>(D + 1 + a)].data() + start;
+            const auto* linear = linearFitKinds_[static_cast<std::size_t>(cloud.kinds()[i])] ? &linearOut : nullptr;
+            linearFit_[i] = 0;
             const std::int32_t s = slot_[i];
             const Vec<D>* normal = s < 0 ? nullptr : &boundaryNormals_[static_cast<std::size_t>(s)];
             double* cN = s < 0 ? nullptr : &neumannCoefficient_[static_cast<std::size_t>(s)];
             bool usedQr = false;
-            if (row.size() > static_cast<std::size_t>(Q) && pointStencils<D, Q>(quadraticFit, x, row, x[i], hw, normal, out, cN, &usedQr)) {
+            if (row.size() > static_cast<std::size_t>(Q) &&
+                pointStencils<D, Q>(quadraticFit, x, row, x[i], hw, normal, out, cN, &usedQr, linear, &linearFit_[i],
+                                    linearWeightLength)) {
                 status_[i] = StencilStatus::widened;
-            } else if (pointStencils<D, D + 1>(linearFit, x, row, x[i], hw, normal, out, cN, &usedQr)) {
+            } else if (pointStencils<D, D + 1>(linearFit, x, row, x[i], hw, normal, out, cN, &usedQr, linear,
+                                               &linearFit_[i], linearWeightLength)) {
                 status_[i] = StencilStatus::linear;
             } else {
+                linearFit_[i] = 0;
                 status_[i] = StencilStatus::isolated;
                 usedQr = false;
                 row.assign(1, i);
@@ -277,7 +311,7 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
             const auto at = static_cast<std::ptrdiff_t>(to.offsets[i]);
             const auto& sourceColumns = replaced ? extra.indices : rows_.columns;
             std::copy_n(sourceColumns.begin() + static_cast<std::ptrdiff_t>(from), count, to.columns.begin() + at);
-            for (std::size_t k = 0; k <= D; ++k) {
+            for (std::size_t k = 0; k < rows_.coefficients.size(); ++k) {
                 const auto& source = replaced ? extraCoefficients[k] : rows_.coefficients[k];
                 std::copy_n(source.begin() + static_cast<std::ptrdiff_t>(from), count, to.coefficients[k].begin() + at);
             }

@@ -43,6 +43,7 @@
 
 #include <array>
 #include <cstdint>
+#include <initializer_list>
 #include <span>
 #include <vector>
 
@@ -100,6 +101,10 @@ public:
     /// Whether compute() logs a warning when points fall back to linear or isolated stencils (default yes;
     /// a time loop that reports report() itself turns it off).
     void setFallbackWarnings(bool on) { fallbackWarnings_ = on; }
+    /// Also compute, at the points of these kinds, the gradient of the weighted linear least-squares fit on
+    /// the point's support (linearFitGradient; LocalFit::linearGradient), from the fit's own weights (none by
+    /// default). Exact for linear fields whatever the layout, where the quadratic stencil's gradient is not.
+    void setLinearFitKinds(std::initializer_list<PointKind> kinds);
     /// Whether compute() throws when no point at all gets a quadratic stencil (default yes: on a cloud as
     /// generated that means h is too small for the spacing). A time loop turns it off after its first step:
     /// there a fluid that dwindled to a few points is not an input error, its points are isolated.
@@ -123,6 +128,20 @@ public:
         return status_[i] == StencilStatus::quadratic || status_[i] == StencilStatus::widened;
     }
     bool hasBoundaryStencils(std::size_t i) const { return slot_[i] >= 0; }
+    /// Whether point i has the linear fit's gradient (setLinearFitKinds; not where its support spans fewer
+    /// than D directions or the point is isolated).
+    bool hasLinearFitGradient(std::size_t i) const { return linearFit_[i] != 0; }
+    /// The linear fit's gradient of `field` at point i: Σ_k g_k (field[columns(i)[k]] - field[i]).
+    Vec<D> linearFitGradient(std::size_t i, std::span<const double> field) const {
+        Vec<D> g = Vec<D>::Zero();
+        const double own = field[i];
+        for (std::size_t k = rows_.offsets[i]; k < rows_.offsets[i + 1]; ++k) {
+            const double difference = field[rows_.columns[k]] - own;
+            for (int a = 0; a < D; ++a)
+                g[a] += rows_.coefficients[static_cast<std::size_t>(nDerivedOperators + a)][k] * difference;
+        }
+        return g;
+    }
     /// The unit normal the boundary stencils of point i were built with (zero without them).
     Vec<D> normal(std::size_t i) const {
         return slot_[i] < 0 ? Vec<D>::Zero() : boundaryNormals_[static_cast<std::size_t>(slot_[i])];
@@ -155,11 +174,12 @@ private:
     void copySupports(const NeighbourLists& supports);
     void fillBoundaryStencils();
 
-    /// CSR rows: the supports and the coefficients of ∂x, ∂y(, ∂z) and the Laplacian aligned with them.
+    /// CSR rows: the supports and the coefficients of ∂x, ∂y(, ∂z), the Laplacian and the linear fit's
+    /// gradient (where asked for; D arrays after the Laplacian's) aligned with them.
     struct Rows {
         std::vector<std::size_t> offsets{0};
         std::vector<std::uint32_t> columns;
-        std::array<std::vector<double>, nDerivedOperators> coefficients;
+        std::array<std::vector<double>, nDerivedOperators + D> coefficients;
     };
 
     StencilSettings settings_;
@@ -170,6 +190,8 @@ private:
     Rows spare_;              // storage reused when fallback rows are spliced in (no fresh page faults)
     NeighbourLists supports_; // scratch of compute(cloud, search)
     std::vector<StencilStatus> status_;
+    std::array<bool, 5> linearFitKinds_{};     // per PointKind: compute the linear fit's gradient
+    std::vector<char> linearFit_;              // per point: it has the linear fit's gradient
     std::vector<std::int32_t> slot_;           // index of a boundary point's stencils, -1 for none
     std::vector<Vec<D>> boundaryNormals_;      // per slot
     std::vector<std::size_t> boundaryOffsets_; // per slot, into normalDerivative_ and neumannLaplacian_

@@ -1,11 +1,15 @@
 // Every stored operator reproduces every quadratic (METHOD.md §3.1, verification ladder step 1), at
-// interior and boundary points, in 2D and 3D, also on widened supports (issue: GFDM operators, item 2).
+// interior and boundary points, in 2D and 3D, also on widened supports (issue: GFDM operators, item 2); the
+// linear fit's gradient is exact for linear fields and is the weighted least-squares fit.
 #include "GfdmTestSupport.hpp"
 
 #include "gfdm/Stencils.hpp"
 
+#include <Eigen/LU>
+
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 using namespace conflux;
@@ -142,6 +146,64 @@ TEST_F(StencilReproduction, ReproducesQuadraticsOnWidenedSupportsIn2D) {
 
 TEST_F(StencilReproduction, ReproducesQuadraticsOnWidenedSupportsIn3D) {
     expectReproductionOnWidenedSupports<3>(0.25, "3D, every 7th point widened");
+}
+
+/// The linear fit's gradient (setLinearFitKinds) at every point, also on widened supports: exact for linear
+/// fields, and for a quadratic field the weighted least-squares fit M⁻¹ Σ W_j (φ_j - φ_i) d_j computed here
+/// directly with the weight W_j = exp(-c_W |d_j / h_i|²) (the point's own h, on widened supports too).
+template <int D> void expectLinearFitGradients(double h, const char* what) {
+    Cloud<D> cloud = unitBoxCloud<D>(h, true, 5);
+    for (std::size_t i = 0; i < cloud.size(); i += 7)
+        cloud.h()[i] *= 0.4;
+    NeighbourSearch<D> search(cloud.positions());
+    StencilSettings settings;
+    settings.widenFactor = 2;
+    Stencils<D> none(settings);
+    none.compute(cloud, search);
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+        ASSERT_FALSE(none.hasLinearFitGradient(i)) << "not asked for";
+    Stencils<D> stencils(settings);
+    stencils.setLinearFitKinds({PointKind::interior, PointKind::wall});
+    stencils.compute(cloud, search);
+    const auto& x = cloud.positions();
+    Quadratic<D> linear, quadratic;
+    linear.c0 = 0.3;
+    for (int a = 0; a < D; ++a) linear.c[a] = 1.0 + 0.5 * a;
+    quadratic = linear;
+    quadratic.a = Eigen::Matrix<double, D, D>::Identity();
+    quadratic.a(0, D - 1) = quadratic.a(D - 1, 0) = 0.7;
+    const std::vector<double> phi = linear.sample(x), psi = quadratic.sample(x);
+    double worstLinear = 0, worstFit = 0;
+    std::size_t widened = 0;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        ASSERT_TRUE(stencils.hasLinearFitGradient(i)) << "point " << i;
+        worstLinear = std::max(worstLinear, (stencils.linearFitGradient(i, phi) - linear.c).norm() / linear.c.norm());
+        const double r = cloud.h()[i];
+        widened += stencils.status(i) == StencilStatus::widened;
+        Eigen::Matrix<double, D, D> m = Eigen::Matrix<double, D, D>::Zero();
+        Vec<D> b = Vec<D>::Zero();
+        for (std::uint32_t j : stencils.columns(i)) {
+            const Vec<D> d = x[j] - x[i];
+            const double w = std::exp(-settings.weightCoeff * d.squaredNorm() / (r * r));
+            m += w * d * d.transpose();
+            b += w * (psi[j] - psi[i]) * d;
+        }
+        const Vec<D> direct = m.inverse() * b;
+        worstFit = std::max(worstFit, (stencils.linearFitGradient(i, psi) - direct).norm() / direct.norm());
+    }
+    std::printf("[ measured ] %s: linear fields %.1e, against the direct fit %.1e (%zu points, %zu widened)\n", what,
+                worstLinear, worstFit, cloud.size(), widened);
+    EXPECT_GT(widened, cloud.size() / 10);
+    EXPECT_LE(worstLinear, tolerance);
+    EXPECT_LE(worstFit, tolerance);
+}
+
+TEST_F(StencilReproduction, LinearFitGradientsAreExactForLinearFieldsAndTheWeightedFitIn2D) {
+    expectLinearFitGradients<2>(0.05, "2D, every 7th point widened");
+}
+
+TEST_F(StencilReproduction, LinearFitGradientsAreExactForLinearFieldsAndTheWeightedFitIn3D) {
+    expectLinearFitGradients<3>(0.25, "3D, every 7th point widened");
 }
 
 TEST_F(StencilReproduction, SweepsDifferentiateQuadraticFieldsExactly) {
