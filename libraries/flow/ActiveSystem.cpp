@@ -429,6 +429,8 @@ void ActiveSystem<D>::filterSurface(std::vector<Vec<D>>& v) const {
 // (seeds 1-4: fronts 2.0-3.0 % against 2.3-4.5 %, columns 0.028-0.033 against 0.034-0.042). In 2D still
 // water is at rest either way, and the 20 dam-break runs of tests/benchmark/damBreakStudy were mixed with it (3 fronts above 5 %
 // against 1, no column above 0.05 against one at 1.07): 2D keeps the quadratic gradient inside.
+// The fit's coefficients come with the stencils, from their own fits' weights (Stencils::setLinearFitKinds);
+// a separate refit here, with an exp per neighbour, cost about 1.3 us per point-step in 3D.
 template <int D>
 void ActiveSystem<D>::linearFitGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const {
     for (std::size_t k = 0; k < stencils.size(); ++k)
