@@ -112,15 +112,25 @@ TEST_F(StencilReproduction, ReproducesQuadraticsAtInteriorAndWallPointsIn3D) {
 
 /// Points whose own h holds too few neighbours (h_i = 0.4 h: about 4 of them in 2D and 3D) take the
 /// widened radius; widenFactor 2 makes that 0.8 h, where the quadratic stencil exists.
-template <int D> void expectReproductionOnWidenedSupports(double h, const char* what) {
+template <int D> Cloud<D> cloudWithShrunkSupports(double h, std::size_t& shrunk) {
     Cloud<D> cloud = unitBoxCloud<D>(h, true, 5);
-    std::size_t shrunk = 0;
+    shrunk = 0;
     for (std::size_t i = 0; i < cloud.size(); i += 7, ++shrunk)
         cloud.h()[i] *= 0.4;
-    NeighbourSearch<D> search(cloud.positions());
+    return cloud;
+}
+
+StencilSettings widenedTwice() {
     StencilSettings settings;
     settings.widenFactor = 2;
-    Stencils<D> stencils(settings);
+    return settings;
+}
+
+template <int D> void expectReproductionOnWidenedSupports(double h, const char* what) {
+    std::size_t shrunk = 0;
+    const Cloud<D> cloud = cloudWithShrunkSupports<D>(h, shrunk);
+    NeighbourSearch<D> search(cloud.positions());
+    Stencils<D> stencils(widenedTwice());
     stencils.compute(cloud, search);
     std::size_t widened = 0, widenedAll = 0;
     for (std::size_t i = 0; i < cloud.size(); i += 7)
@@ -152,12 +162,10 @@ TEST_F(StencilReproduction, ReproducesQuadraticsOnWidenedSupportsIn3D) {
 /// fields, and for a quadratic field the weighted least-squares fit M⁻¹ Σ W_j (φ_j - φ_i) d_j computed here
 /// directly with the weight W_j = exp(-c_W |d_j / h_i|²) (the point's own h, on widened supports too).
 template <int D> void expectLinearFitGradients(double h, const char* what) {
-    Cloud<D> cloud = unitBoxCloud<D>(h, true, 5);
-    for (std::size_t i = 0; i < cloud.size(); i += 7)
-        cloud.h()[i] *= 0.4;
+    std::size_t shrunk = 0;
+    const Cloud<D> cloud = cloudWithShrunkSupports<D>(h, shrunk);
     NeighbourSearch<D> search(cloud.positions());
-    StencilSettings settings;
-    settings.widenFactor = 2;
+    const StencilSettings settings = widenedTwice();
     Stencils<D> none(settings);
     none.compute(cloud, search);
     for (std::size_t i = 0; i < cloud.size(); ++i)
