@@ -5,7 +5,6 @@
 #include "linearSolvers/StencilAssembly.hpp"
 
 #include <algorithm>
-#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 
