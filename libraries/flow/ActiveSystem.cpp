@@ -16,7 +16,21 @@ ActiveSystem<D>::ActiveSystem(StencilSettings stencilSettings, const LinearSolve
                               const LinearSolverSettings& velocity)
     : search(cloud.positions()), stencils(stencilSettings), pressureSolver(pressure), velocitySolver(velocity) {
     stencils.setFallbackWarnings(false); // counted in the solver's log line instead, every step
-    // The pressure gradients of linearFitGradients (see there).
+    // At free-surface points the quadratic stencil is one-sided and extrapolates: in thin sheets and at a
+    // front tip its pressure gradient reaches 1e5-1e6 Pa/m from noise. There the gradient is the weighted
+    // linear least-squares fit instead (exact for linear fields, so still water stays exactly at rest).
+    // In 3D the interior points take it too. With the quadratic stencil's gradient the projection amplified a
+    // velocity at an interior point next to a tank's vertical edge below the surface, and later at one next
+    // to a floor corner, by about 1.08 per step whatever the step (frozen points alike, 1.037 with no-slip
+    // walls and no surface filter): 3D still water went from 1e-13 to 1e-3 m/s in 0.3 s and to 0.05 by 0.4 s.
+    // With the linear fit's gradient it stays below 1e-7 m/s over 1 s (5.7e-8 in the StillWater3D test's tank,
+    // 5e-10 in a 0.2 x 0.1 x 0.1 m one), and the 3D dam break's fronts and columns are as before or better
+    // (seeds 1-4: fronts 2.0-3.0 % against 2.3-4.5 %, columns 0.028-0.033 against 0.034-0.042). In 2D still
+    // water is at rest either way, and the 20 dam-break runs of tests/benchmark/damBreakStudy were mixed with
+    // it (3 fronts above 5 % against 1, no column above 0.05 against one at 1.07): 2D keeps the quadratic
+    // gradient inside.
+    // The fit's coefficients come with the stencils, from their own fits' weights; a separate refit, with an
+    // exp per neighbour, cost about 1.3 us per point-step in 3D.
     if constexpr (D == 3)
         stencils.setLinearFitKinds({PointKind::freeSurface, PointKind::interior});
     else
@@ -176,8 +190,7 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     keyPressureRows();
     pressureSolver.setMatrix(matrix_, rowKeys_);
     const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, pHyd);
-    pressureGradient = stencils.gradient(pHyd);
-    linearFitGradients(pHyd, pressureGradient);
+    pressureGradient = stencils.gradientPreferringLinearFit(pHyd);
     return r;
 }
 
@@ -275,8 +288,7 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
         rhs_[k] = enforcesDivergence(k) ? e[k] : 0.0;
     std::vector<double> q(n, 0.0);
     const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, q, DirectFallback::no, tolerance);
-    std::vector<Vec<D>> gradient = stencils.gradient(q);
-    linearFitGradients(q, gradient);
+    const std::vector<Vec<D>> gradient = stencils.gradientPreferringLinearFit(q);
     displacement.resize(n);
     for (std::size_t k = 0; k < n; ++k) displacement[k] = -gradient[k];
     return r;
@@ -345,8 +357,7 @@ void ActiveSystem<D>::keyPressureRows() {
 
 template <int D>
 std::vector<Vec<D>> ActiveSystem<D>::correct(const std::vector<Vec<D>>& predicted, double dt, double rho) const {
-    std::vector<Vec<D>> gradient = stencils.gradient(pDyn);
-    linearFitGradients(pDyn, gradient);
+    const std::vector<Vec<D>> gradient = stencils.gradientPreferringLinearFit(pDyn);
     std::vector<Vec<D>> v(predicted.size());
     for (std::size_t k = 0; k < v.size(); ++k) v[k] = predicted[k] - dt / rho * gradient[k];
     limitCorrection(predicted, v);
@@ -414,26 +425,6 @@ void ActiveSystem<D>::filterSurface(std::vector<Vec<D>>& v) const {
         filtered.emplace_back(k, value);
     }
     for (const auto& [k, value] : filtered) v[k] = value;
-}
-
-// At free-surface points the quadratic stencil is one-sided and extrapolates: in thin sheets and at a
-// front tip its pressure gradient reaches 1e5-1e6 Pa/m from noise. There the gradient is the weighted
-// linear least-squares fit instead (exact for linear fields, so still water stays exactly at rest).
-// In 3D the interior points take it too. With the quadratic stencil's gradient the projection amplified a
-// velocity at an interior point next to a tank's vertical edge below the surface, and later at one next
-// to a floor corner, by about 1.08 per step whatever the step (frozen points alike, 1.037 with no-slip
-// walls and no surface filter): 3D still water went from 1e-13 to 1e-3 m/s in 0.3 s and to 0.05 by 0.4 s.
-// With the linear fit's gradient it stays below 1e-7 m/s over 1 s (5.7e-8 in the StillWater3D test's tank,
-// 5e-10 in a 0.2 x 0.1 x 0.1 m one), and the 3D dam break's fronts and columns are as before or better
-// (seeds 1-4: fronts 2.0-3.0 % against 2.3-4.5 %, columns 0.028-0.033 against 0.034-0.042). In 2D still
-// water is at rest either way, and the 20 dam-break runs of tests/benchmark/damBreakStudy were mixed with it (3 fronts above 5 %
-// against 1, no column above 0.05 against one at 1.07): 2D keeps the quadratic gradient inside.
-// The fit's coefficients come with the stencils, from their own fits' weights (Stencils::setLinearFitKinds);
-// a separate refit here, with an exp per neighbour, cost about 1.3 us per point-step in 3D.
-template <int D>
-void ActiveSystem<D>::linearFitGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const {
-    for (std::size_t k = 0; k < stencils.size(); ++k)
-        if (stencils.hasLinearFitGradient(k)) gradient[k] = stencils.linearFitGradient(k, p);
 }
 
 // The projection removes the divergent part of v*; in the continuum it cannot make any point faster

@@ -92,9 +92,6 @@ struct ActiveSystem {
 private:
     void imposeWalls(std::vector<Vec<D>>& v) const;
     void filterSurface(std::vector<Vec<D>>& v) const;
-    /// The gradient of the weighted linear least-squares fit at free-surface points (and, in 3D, interior ones),
-    /// from the coefficients the stencils computed with their own fits (Stencils::setLinearFitKinds).
-    void linearFitGradients(const std::vector<double>& p, std::vector<Vec<D>>& gradient) const;
     void limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const;
     static SolveResult nothingToSolve();
     enum class DirectFallback { yes, no };

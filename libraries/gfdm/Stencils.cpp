@@ -440,6 +440,29 @@ template <int D> std::vector<Vec<D>> Stencils<D>::gradient(std::span<const doubl
     return out;
 }
 
+template <int D> std::vector<Vec<D>> Stencils<D>::gradientPreferringLinearFit(std::span<const double> field) const {
+    const std::size_t n = size();
+    if (field.size() != n)
+        throw std::invalid_argument("Stencils::gradientPreferringLinearFit: field size differs from the cloud's");
+    std::vector<Vec<D>> out(n);
+    forBlocks(n, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            if (linearFit_[i]) {
+                out[i] = linearFitGradient(i, field);
+                continue;
+            }
+            Vec<D> g = Vec<D>::Zero();
+            for (std::size_t k = rows_.offsets[i]; k < rows_.offsets[i + 1]; ++k) {
+                const double f = field[rows_.columns[k]];
+                for (int a = 0; a < D; ++a)
+                    g[a] += rows_.coefficients[static_cast<std::size_t>(a)][k] * f;
+            }
+            out[i] = g;
+        }
+    });
+    return out;
+}
+
 template <int D>
 std::vector<Eigen::Matrix<double, D, D>> Stencils<D>::gradient(const std::vector<Vec<D>>& field) const {
     const std::size_t n = size();

@@ -152,6 +152,9 @@ public:
     void apply(Operator op, std::span<const double> field, std::span<double> out) const;
     std::vector<double> apply(Operator op, std::span<const double> field) const;
     std::vector<Vec<D>> gradient(std::span<const double> field) const;
+    /// The linear fit's gradient at the points that have one (setLinearFitKinds), the quadratic stencil's
+    /// elsewhere: one sweep.
+    std::vector<Vec<D>> gradientPreferringLinearFit(std::span<const double> field) const;
     /// The velocity-gradient tensor: G(a, b) = ∂u_a/∂x_b.
     std::vector<Eigen::Matrix<double, D, D>> gradient(const std::vector<Vec<D>>& field) const;
     std::vector<double> divergence(const std::vector<Vec<D>>& field) const;

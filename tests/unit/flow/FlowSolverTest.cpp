@@ -87,7 +87,7 @@ TEST(StillWater3D, FrozenPointsStayAtRestUnderTheExactHydrostaticPressure) {
 // 1 ms: a tank 0.1 x 0.08 x 0.06 m, water to y = 0.05, c_W 6.25 as the 3D tutorial. With the quadratic
 // stencil's pressure gradient at interior points the projection amplified a velocity next to the tank's
 // vertical edges by about 1.08 per step: here 0.12 m/s, the surface 1.0 mm off and 1.5 % of the volume gone
-// after 1 s. With the linear fit's gradient (ActiveSystem::linearFitGradients): 5.7e-8 m/s, 4e-11 m, 9e-10.
+// after 1 s. With the linear fit's gradient (Stencils::gradientPreferringLinearFit): 5.7e-8 m/s, 4e-11 m, 9e-10.
 TEST(StillWater3D, MovingPointsStayAtRestAndKeepSurfaceAndVolume) {
     const double h = 0.02, depth3 = 0.05;
     TestCase c("dimension 3; spacing { h 0.02; } spacingRatio 0.37;\n"
@@ -285,7 +285,8 @@ TEST(StillWater, WallPointJustBelowTheSurfaceIsOnTheWaterLine) {
     for (std::size_t i = 0; i < cloud.size(); ++i)
         if (cloud.kinds()[i] == PointKind::wall && std::abs(cloud.positions()[i].x()) < 1e-12 &&
             cloud.positions()[i].y() < depth - 0.2 * h && // not the wall point at the water line
-            (wall == cloud.size() || (cloud.positions()[i] - target).norm() < (cloud.positions()[wall] - target).norm()))
+            (wall == cloud.size() ||
+             (cloud.positions()[i] - target).norm() < (cloud.positions()[wall] - target).norm()))
             wall = i;
     ASSERT_LT(wall, cloud.size());
     cloud.positions()[wall] = target;
