@@ -162,7 +162,7 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
         else
             conditions_[k] = Condition::pde();
     }
-    matrix_ = CsrMatrix(static_cast<GlobalIndex>(n));
+    matrix_.reset(static_cast<GlobalIndex>(n));
     rhs_.resize(n);
     assembleScalarSystem(stencils, 0.0, -1.0, f_, conditions_, matrix_, rhs_);
     // In 3D, a wall point on the water line whose embedded-Neumann row has lost its diagonal (the -Δ row's own
@@ -215,9 +215,9 @@ SolveResult ActiveSystem<D>::solveViscous(const std::vector<Vec<D>>& fullVelocit
                 conditions_[k] = velocityRows[k] == VelocityRow::pde ? Condition::pde() : Condition::dirichlet(f_[k]);
             }
             if (c == 0) {
-                CsrMatrix a(static_cast<GlobalIndex>(n));
-                assembleScalarSystem(stencils, 1.0, -dt * nu, f_, conditions_, a, rhs_);
-                velocitySolver.setMatrix(a);
+                velocityMatrix_.reset(static_cast<GlobalIndex>(n));
+                assembleScalarSystem(stencils, 1.0, -dt * nu, f_, conditions_, velocityMatrix_, rhs_);
+                velocitySolver.setMatrix(velocityMatrix_);
             } else {
                 rhs_ = f_; // every row's right-hand side is its f (PDE) or its value (Dirichlet)
             }

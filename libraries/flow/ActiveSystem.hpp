@@ -127,10 +127,10 @@ private:
     void keyPressureRows();
 
     CsrMatrix matrix_;            ///< the last pressure system
+    CsrMatrix velocityMatrix_;    ///< the viscous predictor's (kept, so that its storage is reused)
     std::vector<RowKey> rowKeys_; ///< its rows' keys (keyPressureRows)
     std::vector<Condition> conditions_;
     std::vector<double> f_, rhs_, x_;
-    /// Per point, the linear fit's gradient coefficient of each stencil column (none: no fit there).
 };
 
 extern template struct ActiveSystem<2>;

@@ -141,13 +141,17 @@ template <int D> void Stencils<D>::compute(const Cloud<D>& cloud, const Neighbou
 }
 
 template <int D> void Stencils<D>::copySupports(const NeighbourLists& supports) {
-    rows_.offsets = supports.offsets;
+    const std::size_t n = supports.size();
+    rows_.begin.resize(n);
+    rows_.end.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+        rows_.begin[i] = supports.offsets[i], rows_.end[i] = supports.offsets[i + 1];
     rows_.columns = supports.indices;
     bool allHaveSelf = true;
     forBlocks(supports.size(), [&](std::size_t begin, std::size_t end) {
         bool ok = true;
         for (std::size_t i = begin; i < end; ++i)
-            ok &= selfFirst(rows_.columns.data() + rows_.offsets[i], rows_.columns.data() + rows_.offsets[i + 1],
+            ok &= selfFirst(rows_.columns.data() + rows_.begin[i], rows_.columns.data() + rows_.end[i],
                             static_cast<std::uint32_t>(i));
         if (!ok) {
 #ifdef _OPENMP
@@ -202,11 +206,11 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
             std::array<double*, D + 1> out;
             for (int k = 0; k <= D; ++k)
                 out[static_cast<std::size_t>(k)] =
-                    rows_.coefficients[static_cast<std::size_t>(k)].data() + rows_.offsets[i];
+                    rows_.coefficients[static_cast<std::size_t>(k)].data() + rows_.begin[i];
             std::array<double*, D> linearOut;
             for (int a = 0; a < D; ++a)
                 linearOut[static_cast<std::size_t>(a)] =
-                    rows_.coefficients[static_cast<std::size_t>(D + 1 + a)].data() + rows_.offsets[i];
+                    rows_.coefficients[static_cast<std::size_t>(D + 1 + a)].data() + rows_.begin[i];
             const bool wantsLinear = linearFitKinds_[static_cast<std::size_t>(cloud.kinds()[i])];
             // A support of barely the basis size makes the fit an interpolation whose Laplacian row can be
             // nearly singular (an interior point with 6 neighbours in 2D made a dam-break projection matrix
@@ -292,32 +296,19 @@ void Stencils<D>::compute(const Cloud<D>& cloud, const NeighbourSearch<D>& searc
         }
     }
 
-    // Pass 3: splice the new rows in (their lengths changed, so the CSR is rebuilt).
+    // Pass 3: the new rows go after the others and the failed points' rows point there (their first-pass
+    // rows stay behind, unused). Rebuilding the whole CSR instead copied every coefficient array each step,
+    // 1.8 % of a 3D dam break.
     if (!failed.empty()) {
-        Rows& to = spare_;
-        to.offsets.assign(n + 1, 0);
-        for (std::size_t i = 0, f = 0; i < n; ++i) {
-            const bool replaced = f < failed.size() && failed[f] == i;
-            to.offsets[i + 1] = to.offsets[i] + (replaced ? extra.count(f) : rows_.offsets[i + 1] - rows_.offsets[i]);
-            f += replaced;
+        const std::size_t tail = rows_.columns.size();
+        rows_.columns.insert(rows_.columns.end(), extra.indices.begin(), extra.indices.end());
+        for (std::size_t k = 0; k < rows_.coefficients.size(); ++k)
+            rows_.coefficients[k].insert(rows_.coefficients[k].end(), extraCoefficients[k].begin(),
+                                         extraCoefficients[k].end());
+        for (std::size_t f = 0; f < failed.size(); ++f) {
+            rows_.begin[failed[f]] = tail + extra.offsets[f];
+            rows_.end[failed[f]] = tail + extra.offsets[f + 1];
         }
-        to.columns.resize(to.offsets[n]);
-        for (auto& c : to.coefficients)
-            c.resize(to.offsets[n]);
-        for (std::size_t i = 0, f = 0; i < n; ++i) {
-            const bool replaced = f < failed.size() && failed[f] == i;
-            const std::size_t from = replaced ? extra.offsets[f] : rows_.offsets[i];
-            const auto count = static_cast<std::ptrdiff_t>(to.offsets[i + 1] - to.offsets[i]);
-            const auto at = static_cast<std::ptrdiff_t>(to.offsets[i]);
-            const auto& sourceColumns = replaced ? extra.indices : rows_.columns;
-            std::copy_n(sourceColumns.begin() + static_cast<std::ptrdiff_t>(from), count, to.columns.begin() + at);
-            for (std::size_t k = 0; k < rows_.coefficients.size(); ++k) {
-                const auto& source = replaced ? extraCoefficients[k] : rows_.coefficients[k];
-                std::copy_n(source.begin() + static_cast<std::ptrdiff_t>(from), count, to.coefficients[k].begin() + at);
-            }
-            f += replaced;
-        }
-        std::swap(rows_, spare_);
     }
 
     fillBoundaryStencils();
@@ -352,7 +343,7 @@ template <int D> void Stencils<D>::fillBoundaryStencils() {
     boundaryOffsets_.assign(1, 0);
     for (std::size_t i = 0; i < n; ++i)
         if (slot_[i] >= 0)
-            boundaryOffsets_.push_back(boundaryOffsets_.back() + (rows_.offsets[i + 1] - rows_.offsets[i]));
+            boundaryOffsets_.push_back(boundaryOffsets_.back() + (rows_.end[i] - rows_.begin[i]));
     normalDerivative_.resize(boundaryOffsets_.back());
     neumannLaplacian_.resize(boundaryOffsets_.back());
     for (std::size_t i = 0; i < n; ++i) {
@@ -360,7 +351,7 @@ template <int D> void Stencils<D>::fillBoundaryStencils() {
         const auto s = static_cast<std::size_t>(slot_[i]);
         const Vec<D>& nrm = boundaryNormals_[s];
         const double cN = neumannCoefficient_[s];
-        const std::size_t row = rows_.offsets[i], count = rows_.offsets[i + 1] - rows_.offsets[i],
+        const std::size_t row = rows_.begin[i], count = rows_.end[i] - rows_.begin[i],
                           out = boundaryOffsets_[s];
         for (std::size_t k = 0; k < count; ++k) {
             double dn = 0;
@@ -374,17 +365,17 @@ template <int D> void Stencils<D>::fillBoundaryStencils() {
 }
 
 template <int D> std::span<const double> Stencils<D>::coefficients(Operator op, std::size_t i) const {
-    const std::size_t count = rows_.offsets[i + 1] - rows_.offsets[i];
+    const std::size_t count = rows_.end[i] - rows_.begin[i];
     switch (op) {
     case Operator::dx:
     case Operator::dy:
     case Operator::dz: {
         const int axis = op == Operator::dx ? 0 : op == Operator::dy ? 1 : 2;
         if (axis >= D) throw std::invalid_argument("Stencils: dz in a 2D case");
-        return {rows_.coefficients[static_cast<std::size_t>(axis)].data() + rows_.offsets[i], count};
+        return {rows_.coefficients[static_cast<std::size_t>(axis)].data() + rows_.begin[i], count};
     }
     case Operator::laplacian:
-        return {rows_.coefficients[D].data() + rows_.offsets[i], count};
+        return {rows_.coefficients[D].data() + rows_.begin[i], count};
     case Operator::normalDerivative:
     case Operator::neumannLaplacian: {
         if (slot_[i] < 0) return {};
@@ -429,7 +420,7 @@ template <int D> std::vector<Vec<D>> Stencils<D>::gradient(std::span<const doubl
     forBlocks(n, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             Vec<D> g = Vec<D>::Zero();
-            for (std::size_t k = rows_.offsets[i]; k < rows_.offsets[i + 1]; ++k) {
+            for (std::size_t k = rows_.begin[i]; k < rows_.end[i]; ++k) {
                 const double f = field[rows_.columns[k]];
                 for (int a = 0; a < D; ++a)
                     g[a] += rows_.coefficients[static_cast<std::size_t>(a)][k] * f;
@@ -452,7 +443,7 @@ template <int D> std::vector<Vec<D>> Stencils<D>::gradientPreferringLinearFit(st
                 continue;
             }
             Vec<D> g = Vec<D>::Zero();
-            for (std::size_t k = rows_.offsets[i]; k < rows_.offsets[i + 1]; ++k) {
+            for (std::size_t k = rows_.begin[i]; k < rows_.end[i]; ++k) {
                 const double f = field[rows_.columns[k]];
                 for (int a = 0; a < D; ++a)
                     g[a] += rows_.coefficients[static_cast<std::size_t>(a)][k] * f;
@@ -471,7 +462,7 @@ std::vector<Eigen::Matrix<double, D, D>> Stencils<D>::gradient(const std::vector
     forBlocks(n, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             Eigen::Matrix<double, D, D> g = Eigen::Matrix<double, D, D>::Zero();
-            for (std::size_t k = rows_.offsets[i]; k < rows_.offsets[i + 1]; ++k) {
+            for (std::size_t k = rows_.begin[i]; k < rows_.end[i]; ++k) {
                 const Vec<D>& u = field[rows_.columns[k]];
                 for (int b = 0; b < D; ++b)
                     g.col(b) += rows_.coefficients[static_cast<std::size_t>(b)][k] * u;
@@ -489,7 +480,7 @@ template <int D> std::vector<double> Stencils<D>::divergence(const std::vector<V
     forBlocks(n, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             double div = 0;
-            for (std::size_t k = rows_.offsets[i]; k < rows_.offsets[i + 1]; ++k) {
+            for (std::size_t k = rows_.begin[i]; k < rows_.end[i]; ++k) {
                 const Vec<D>& u = field[rows_.columns[k]];
                 for (int a = 0; a < D; ++a)
                     div += rows_.coefficients[static_cast<std::size_t>(a)][k] * u[a];
@@ -511,7 +502,7 @@ template <int D> std::vector<Vec<D>> Stencils<D>::laplacian(const std::vector<Ve
     forBlocks(n, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             Vec<D> l = Vec<D>::Zero();
-            for (std::size_t k = rows_.offsets[i]; k < rows_.offsets[i + 1]; ++k)
+            for (std::size_t k = rows_.begin[i]; k < rows_.end[i]; ++k)
                 l += rows_.coefficients[D][k] * field[rows_.columns[k]];
             out[i] = l;
         }
@@ -522,7 +513,7 @@ template <int D> std::vector<Vec<D>> Stencils<D>::laplacian(const std::vector<Ve
 template <int D>
 double Stencils<D>::laplacianRow(std::size_t i, double alpha, double beta, double f, const Condition& condition,
                                  std::span<double> values) const {
-    const std::size_t count = rows_.offsets[i + 1] - rows_.offsets[i];
+    const std::size_t count = rows_.end[i] - rows_.begin[i];
     if (values.size() != count)
         throw std::invalid_argument("Stencils::laplacianRow: " + std::to_string(values.size()) +
                                     " values for a row of " + std::to_string(count) + " columns");

@@ -113,7 +113,7 @@ public:
 
     /// The support of point i: i itself first, then its neighbours (unsorted).
     std::span<const std::uint32_t> columns(std::size_t i) const {
-        return {rows_.columns.data() + rows_.offsets[i], rows_.offsets[i + 1] - rows_.offsets[i]};
+        return {rows_.columns.data() + rows_.begin[i], rows_.end[i] - rows_.begin[i]};
     }
     /// The coefficients of `op` at point i, aligned with columns(i). Boundary operators at points
     /// without boundary stencils give an empty span.
@@ -135,7 +135,7 @@ public:
     Vec<D> linearFitGradient(std::size_t i, std::span<const double> field) const {
         Vec<D> g = Vec<D>::Zero();
         const double own = field[i];
-        for (std::size_t k = rows_.offsets[i]; k < rows_.offsets[i + 1]; ++k) {
+        for (std::size_t k = rows_.begin[i]; k < rows_.end[i]; ++k) {
             const double difference = field[rows_.columns[k]] - own;
             for (int a = 0; a < D; ++a)
                 g[a] += rows_.coefficients[static_cast<std::size_t>(nDerivedOperators + a)][k] * difference;
@@ -177,10 +177,11 @@ private:
     void copySupports(const NeighbourLists& supports);
     void fillBoundaryStencils();
 
-    /// CSR rows: the supports and the coefficients of ∂x, ∂y(, ∂z), the Laplacian and the linear fit's
-    /// gradient (where asked for; D arrays after the Laplacian's) aligned with them.
+    /// Rows: the supports and the coefficients of ∂x, ∂y(, ∂z), the Laplacian and the linear fit's gradient
+    /// (where asked for; D arrays after the Laplacian's) aligned with them. Point i's row is
+    /// [begin[i], end[i]): the supports' CSR layout, except that fallback rows are appended at the end.
     struct Rows {
-        std::vector<std::size_t> offsets{0};
+        std::vector<std::size_t> begin, end;
         std::vector<std::uint32_t> columns;
         std::array<std::vector<double>, nDerivedOperators + D> coefficients;
     };
@@ -190,7 +191,6 @@ private:
     bool fallbackWarnings_ = true;
     bool spacingCheck_ = true;
     Rows rows_;
-    Rows spare_;              // storage reused when fallback rows are spliced in (no fresh page faults)
     NeighbourLists supports_; // scratch of compute(cloud, search)
     std::vector<StencilStatus> status_;
     std::array<bool, 5> linearFitKinds_{};     // per PointKind: compute the linear fit's gradient

@@ -18,15 +18,24 @@ std::string rowName(const CsrMatrix& A, LocalIndex i) {
 
 } // namespace
 
-CsrMatrix::CsrMatrix(GlobalIndex n) : CsrMatrix(n, 0, static_cast<LocalIndex>(std::min(n, maxLocal))) {
-    if (n > maxLocal) throw RuntimeError("CsrMatrix: " + std::to_string(n) + " rows exceed 2^31 - 1 on one rank");
+CsrMatrix::CsrMatrix(GlobalIndex n) { reset(n); }
+
+CsrMatrix::CsrMatrix(GlobalIndex globalRows, GlobalIndex firstRow, LocalIndex rows) {
+    reset(globalRows, firstRow, rows);
 }
 
-CsrMatrix::CsrMatrix(GlobalIndex globalRows, GlobalIndex firstRow, LocalIndex rows)
-    : globalRows_(globalRows), firstRow_(firstRow), rows_(rows) {
+void CsrMatrix::reset(GlobalIndex n) {
+    if (n > maxLocal) throw RuntimeError("CsrMatrix: " + std::to_string(n) + " rows exceed 2^31 - 1 on one rank");
+    reset(n, 0, static_cast<LocalIndex>(n));
+}
+
+void CsrMatrix::reset(GlobalIndex globalRows, GlobalIndex firstRow, LocalIndex rows) {
     if (globalRows < 0 || firstRow < 0 || rows < 0 || firstRow + rows > globalRows)
         throw RuntimeError("CsrMatrix: local rows [" + std::to_string(firstRow) + ", " + std::to_string(firstRow + rows) +
                            ") do not fit in " + std::to_string(globalRows) + " global rows");
+    globalRows_ = globalRows, firstRow_ = firstRow, rows_ = rows;
+    filled_ = 0;
+    rowOffsets_.resize(1);
     rowOffsets_.reserve(static_cast<std::size_t>(rows) + 1);
 }
 

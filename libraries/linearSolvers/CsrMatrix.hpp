@@ -49,6 +49,11 @@ public:
     /// This rank's rows [firstRow, firstRow + rows) of a square globalRows x globalRows matrix.
     CsrMatrix(GlobalIndex globalRows, GlobalIndex firstRow, LocalIndex rows);
 
+    /// Start again as a serial n x n matrix (or this rank's rows [firstRow, firstRow + rows)) with no row
+    /// filled, keeping the storage: a system assembled afresh every time step then reuses its memory.
+    void reset(GlobalIndex n);
+    void reset(GlobalIndex globalRows, GlobalIndex firstRow, LocalIndex rows);
+
     GlobalIndex globalRows() const { return globalRows_; }
     GlobalIndex firstRow() const { return firstRow_; }
     LocalIndex rows() const { return rows_; }
