@@ -54,6 +54,33 @@ TEST(CsrMatrix, RefillingKeepsCapacityAndReplacesContents) {
     EXPECT_NO_THROW(A.validate());
 }
 
+// A system assembled afresh every time step with a few rows more or fewer (meshfreeFoam's pressure and
+// viscous matrices): reset() takes the new size and the refill reuses the storage.
+TEST(CsrMatrix, ResetToAnotherSizeKeepsTheStorageAndRefillsCompletely) {
+    CsrMatrix A = test::gridOperator(2, 5);
+    const double* before = A.values().data();
+    A.reset(4);
+    EXPECT_EQ(A.rows(), 4);
+    EXPECT_EQ(A.globalRows(), 4);
+    EXPECT_EQ(A.filledRows(), 0);
+    EXPECT_FALSE(A.complete());
+    A.setRowSizes(std::vector<LocalIndex>{1, 1, 1, 1});
+    for (LocalIndex i = 0; i < 4; ++i) {
+        const CsrMatrix::Row r = A.row(i);
+        r.columns[0] = i;
+        r.values[0] = i + 1.0;
+    }
+    EXPECT_EQ(A.values().data(), before);
+    EXPECT_NO_THROW(A.validate());
+    std::vector<double> y(4);
+    A.multiply(std::vector<double>{1, 1, 1, 1}, y);
+    EXPECT_EQ(y, (std::vector<double>{1, 2, 3, 4}));
+    A.reset(10, 4, 3); // a rank's part
+    EXPECT_EQ(A.firstRow(), 4);
+    EXPECT_FALSE(A.isSerial());
+    EXPECT_THROW(A.reset(10, 8, 3), RuntimeError);
+}
+
 TEST(CsrMatrix, ValidateNamesTheRowOfEachDefect) {
     CsrMatrix missingDiagonal(2);
     missingDiagonal.appendRow(std::vector<GlobalIndex>{0}, std::vector<double>{1});
