@@ -17,12 +17,16 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <CGAL/Spatial_sort_traits_adapter_3.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
 #include <Eigen/Geometry>
 #include <nanoflann.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <string>
 
 namespace conflux {
@@ -47,7 +51,31 @@ template <int D> struct CellTable {
     std::vector<std::array<std::int32_t, D + 1>> neighbours;
 };
 
+/// Insert the points (vertex info: members[k]) along a Hilbert curve (with CGAL's biased randomised
+/// rounds), each located from the last vertex, as CGAL's range insertion does, but with the curve split at
+/// the middle of each box rather than at the median point: that spares the partial sorts (benchmarkFluidComplex,
+/// 3D: 1.60 -> 1.30-1.35 times the bare CGAL triangulation at 1.25e5 points). The 3D Delaunay triangulation
+/// is unique even for cospherical points (CGAL's symbolic perturbation), so the order changes nothing but the
+/// cells' numbering: the 3D dam-break tutorial's figures are the same to 9 digits.
+void insertAlongHilbertCurve(Triangulation3& tri, const std::vector<Kernel::Point_3>& points,
+                             const std::vector<std::uint32_t>& members) {
+    using SortTraits = CGAL::Spatial_sort_traits_adapter_3<Kernel, CGAL::Pointer_property_map<Kernel::Point_3>::const_type>;
+    std::vector<std::size_t> order(points.size());
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    CGAL::spatial_sort(order.begin(), order.end(), SortTraits(CGAL::make_property_map(points)),
+                       CGAL::Hilbert_sort_middle_policy());
+    Triangulation3::Vertex_handle v;
+    for (std::size_t k : order) {
+        v = tri.insert(points[k], v == Triangulation3::Vertex_handle() ? Triangulation3::Cell_handle() : v->cell());
+        if (v != Triangulation3::Vertex_handle()) v->info() = members[k];
+    }
+}
+
 void triangulate(const std::vector<Vec<2>>& x, const std::vector<std::uint32_t>& members, CellTable<2>& table) {
+    // CGAL's own order (a Hilbert curve split at medians). The 2D triangulation of cocircular points (wall
+    // points at equal spacing along a line, and fluid points next to them) depends on the insertion order:
+    // the 3D order below changed the 2D dam break's trajectories (damBreakStudy: one standard run then gained
+    // 117 % volume in its splash, one corrected run kept 2.0 % of its energy).
     std::vector<std::pair<Kernel::Point_2, std::uint32_t>> points;
     points.reserve(members.size());
     for (std::uint32_t i : members)
@@ -71,11 +99,12 @@ void triangulate(const std::vector<Vec<2>>& x, const std::vector<std::uint32_t>&
 }
 
 void triangulate(const std::vector<Vec<3>>& x, const std::vector<std::uint32_t>& members, CellTable<3>& table) {
-    std::vector<std::pair<Kernel::Point_3, std::uint32_t>> points;
+    std::vector<Kernel::Point_3> points;
     points.reserve(members.size());
     for (std::uint32_t i : members)
-        points.emplace_back(Kernel::Point_3(x[i].x(), x[i].y(), x[i].z()), i);
-    Triangulation3 tri(points.begin(), points.end());
+        points.emplace_back(x[i].x(), x[i].y(), x[i].z());
+    Triangulation3 tri;
+    insertAlongHilbertCurve(tri, points, members);
     table.corners.clear();
     table.neighbours.clear();
     if (tri.dimension() < 3) return;
