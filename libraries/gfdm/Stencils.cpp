@@ -141,11 +141,8 @@ template <int D> void Stencils<D>::compute(const Cloud<D>& cloud, const Neighbou
 }
 
 template <int D> void Stencils<D>::copySupports(const NeighbourLists& supports) {
-    const std::size_t n = supports.size();
-    rows_.begin.resize(n);
-    rows_.end.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-        rows_.begin[i] = supports.offsets[i], rows_.end[i] = supports.offsets[i + 1];
+    rows_.begin.assign(supports.offsets.begin(), supports.offsets.end() - 1);
+    rows_.end.assign(supports.offsets.begin() + 1, supports.offsets.end());
     rows_.columns = supports.indices;
     bool allHaveSelf = true;
     forBlocks(supports.size(), [&](std::size_t begin, std::size_t end) {
