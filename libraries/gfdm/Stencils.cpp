@@ -415,15 +415,8 @@ template <int D> std::vector<Vec<D>> Stencils<D>::gradient(std::span<const doubl
     if (field.size() != n) throw std::invalid_argument("Stencils::gradient: field size differs from the cloud's");
     std::vector<Vec<D>> out(n);
     forBlocks(n, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-            Vec<D> g = Vec<D>::Zero();
-            for (std::size_t k = rows_.begin[i]; k < rows_.end[i]; ++k) {
-                const double f = field[rows_.columns[k]];
-                for (int a = 0; a < D; ++a)
-                    g[a] += rows_.coefficients[static_cast<std::size_t>(a)][k] * f;
-            }
-            out[i] = g;
-        }
+        for (std::size_t i = begin; i < end; ++i)
+            out[i] = quadraticGradient(i, field);
     });
     return out;
 }
@@ -435,17 +428,7 @@ template <int D> std::vector<Vec<D>> Stencils<D>::gradientPreferringLinearFit(st
     std::vector<Vec<D>> out(n);
     forBlocks(n, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
-            if (linearFit_[i]) {
-                out[i] = linearFitGradient(i, field);
-                continue;
-            }
-            Vec<D> g = Vec<D>::Zero();
-            for (std::size_t k = rows_.begin[i]; k < rows_.end[i]; ++k) {
-                const double f = field[rows_.columns[k]];
-                for (int a = 0; a < D; ++a)
-                    g[a] += rows_.coefficients[static_cast<std::size_t>(a)][k] * f;
-            }
-            out[i] = g;
+            out[i] = linearFit_[i] ? linearFitGradient(i, field) : quadraticGradient(i, field);
         }
     });
     return out;

@@ -175,6 +175,16 @@ private:
     static constexpr int nDerivedOperators = D + 1; // ∂x .. ∂z, Laplacian
 
     void copySupports(const NeighbourLists& supports);
+    /// The quadratic stencil's gradient of `field` at point i.
+    Vec<D> quadraticGradient(std::size_t i, std::span<const double> field) const {
+        Vec<D> g = Vec<D>::Zero();
+        for (std::size_t k = rows_.begin[i]; k < rows_.end[i]; ++k) {
+            const double f = field[rows_.columns[k]];
+            for (int a = 0; a < D; ++a)
+                g[a] += rows_.coefficients[static_cast<std::size_t>(a)][k] * f;
+        }
+        return g;
+    }
     void fillBoundaryStencils();
 
     /// Rows: the supports and the coefficients of ∂x, ∂y(, ∂z), the Laplacian and the linear fit's gradient
