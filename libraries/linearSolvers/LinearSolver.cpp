@@ -237,12 +237,16 @@ struct NewRows {
     std::vector<double> values;
 };
 
-// The AMG preconditioner applied with the matrix its hierarchy was built from. With a reused (stale)
-// hierarchy this is AMG(A0) of performance-notes B6: a fixed, consistent preconditioner for the new
-// matrix. Handing hypre's BoomerAMGSolve the new matrix instead would smooth the finest level with the
-// new values but the old l1 row norms, which diverges once the values change much (a scaled matrix).
+// The AMG preconditioner: one V-cycle of the hierarchy, its finest level smoothed with the current
+// matrix's values (`matrix`) and its coarse levels those of the matrix it was built from. With a re-used
+// (stale) hierarchy this is a fixed, consistent preconditioner for the new matrix. The smoother must read
+// its weights from the matrix it is applied with (hybridSymmetricGaussSeidel, jacobi): the l1 variant keeps
+// the setup matrix's row norms, which diverges once the values change much (a scaled matrix), and is
+// refused with reuseSetup > 1. Applying the setup matrix's own values instead (as this did before) cost up
+// to twice the iterations once points move 0.2 h per step (mapOntoHierarchy).
 // When the current rows are another set than the hierarchy's (referenceRowOf set), the residual goes
-// through the row map: z = Pᵀ AMG(A0) P r on the rows the hierarchy knows. A new row i then gets the value
+// through the row map: z = Pᵀ AMG(Â) P r on the rows the hierarchy knows, Â the current matrix in the
+// hierarchy's rows (mapOntoHierarchy). A new row i then gets the value
 // its own equation asks given its neighbours' corrections, z_i = (r_i − Σ_j a_ij z_j) / a_ii (a forward and
 // a backward Gauss-Seidel sweep over the new rows only, for clusters of new points). Plain Jacobi there,
 // z_i = r_i / a_ii, leaves a hole in the smooth part of the correction at every new point: one outlier of
@@ -337,8 +341,12 @@ const Keys& linearSolverKeys() {
         k.integer("gmresRestart", "Krylov vectors kept by GMRES before it restarts").defaultValue("100").min(1);
         k.word("coarsening", "BoomerAMG coarsening").defaultValue("HMIS").oneOf(namesOf(coarseningTable));
         k.word("interpolation", "BoomerAMG interpolation").defaultValue("extendedI").oneOf(namesOf(interpolationTable));
-        k.word("relaxation", "BoomerAMG smoother")
-            .defaultValue("l1HybridSymmetricGaussSeidel")
+        // Not l1HybridSymmetricGaussSeidel: it keeps the l1 row norms of the matrix the hierarchy was built
+        // from, while a re-used hierarchy smooths the current matrix (applyAmg). On one rank the two are the
+        // same smoother (the peer dam break at 2e4 points to t = 0.3 s, a fresh hierarchy every second step:
+        // 16.6/13.1/13.9 against 16.5/13.2/13.7 iterations per projection/hydrostatic/correction solve).
+        k.word("relaxation", "BoomerAMG smoother (l1HybridSymmetricGaussSeidel only with reuseSetup 1)")
+            .defaultValue("hybridSymmetricGaussSeidel")
             .oneOf(namesOf(relaxationTable));
         k.scalar("strongThreshold", "BoomerAMG strength threshold theta")
             .defaultValue("0.25")
@@ -410,6 +418,11 @@ LinearSolverSettings readLinearSolverSettings(const Dictionary& dictionary) {
     s.maxNewRowShare = d.get<double>("maxNewRowShare");
     s.maxIterationGrowth = d.get<double>("maxIterationGrowth");
     s.directFallback = d.get<bool>("directFallback");
+    if (s.relaxation == AmgRelaxation::l1HybridSymmetricGaussSeidel && s.reuseSetup > 1 && s.usesAmg())
+        throw InputError(d.whereOf("relaxation"), "relaxation",
+                         "hybridSymmetricGaussSeidel or jacobi with reuseSetup > 1 (the l1 smoother keeps the row "
+                         "norms of the matrix the hierarchy was built from, a re-used hierarchy smooths the current one)",
+                         "l1HybridSymmetricGaussSeidel");
     return s;
 }
 
@@ -423,9 +436,16 @@ struct LinearSolver::Hypre {
     LocalIndex rows = -1;
     std::unique_ptr<Vector> b, x, r;
     std::shared_ptr<Matrix> matrix;
-    // The matrix the AMG hierarchy was built from: kept, values included, while the hierarchy is
-    // reused, since the preconditioner applies the hierarchy with it (applyAmg).
+    // The matrix the AMG hierarchy was built from, kept alive while the hierarchy is: hypre's finest level
+    // points at it between solves (each application hands it the matrix to smooth, applyAmg).
     std::shared_ptr<Matrix> amgMatrix;
+    // A re-used hierarchy's finest level when the current rows are another set: the current matrix's rows
+    // renumbered as the hierarchy's (mapOntoHierarchy).
+    std::shared_ptr<Matrix> mappedMatrix;
+    CsrMatrix mappedRows;
+    std::vector<LocalIndex> currentRowOf;
+    std::vector<GlobalIndex> rowColumns;
+    std::vector<double> rowValues;
     AmgPreconditioner preconditioner;
     // The hierarchy's rows: their partition, their keys (hierarchyKeyed: it was built from a keyed matrix)
     // matched against the current matrix's, the two vectors the mapped V-cycle works on, and the current
@@ -462,6 +482,7 @@ struct LinearSolver::Hypre {
         if (amg && canFree()) checkQuietly(HYPRE_BoomerAMGDestroy(amg), "HYPRE_BoomerAMGDestroy");
         amg = nullptr;
         amgMatrix.reset();
+        mappedMatrix.reset();
         preconditioner = {};
         hierarchyKeyed = false;
     }
@@ -494,7 +515,9 @@ struct LinearSolver::Hypre {
         globalRows = A.globalRows(), firstRow = A.firstRow(), rows = A.rows();
     }
 
+    std::shared_ptr<Matrix> build(const CsrMatrix& A);
     void assemble(const CsrMatrix& A);
+    void mapOntoHierarchy(const CsrMatrix& A, std::span<const LocalIndex> referenceRowOf);
     void mapSlots(const CsrMatrix& A);
     void updateValues(const CsrMatrix& A);
     void createAmg(const LinearSolverSettings& s);
@@ -502,7 +525,8 @@ struct LinearSolver::Hypre {
     void precondition(const CsrMatrix& A, bool throughRowMap);
 };
 
-void LinearSolver::Hypre::assemble(const CsrMatrix& A) {
+// A's rows as a fresh hypre matrix.
+std::shared_ptr<Matrix> LinearSolver::Hypre::build(const CsrMatrix& A) {
     const auto n = static_cast<std::size_t>(A.rows());
     const auto offsets = A.rowOffsets();
     const auto cols = A.columns();
@@ -543,7 +567,13 @@ void LinearSolver::Hypre::assemble(const CsrMatrix& A) {
                    "HYPRE_IJMatrixSetValues");
     checkHypre(HYPRE_IJMatrixAssemble(m->ij()), "HYPRE_IJMatrixAssemble");
     m->fetch();
-    matrix = std::move(m);
+    return m;
+}
+
+void LinearSolver::Hypre::assemble(const CsrMatrix& A) {
+    const auto offsets = A.rowOffsets();
+    const auto cols = A.columns();
+    matrix = build(A);
     patternOffsets.clear(); // no valid pattern until the slots are mapped
     mapSlots(A);
     patternOffsets.assign(offsets.begin(), offsets.end());
@@ -652,8 +682,9 @@ void LinearSolver::Hypre::setUpAmg(const CsrMatrix& A, std::optional<std::span<c
 
 // Point the preconditioner at the current matrix's rows: straight through when they are the hierarchy's,
 // else through the row map (which match() has filled for A), with A's inverse diagonal for its new rows.
+// Either way the finest level is smoothed with the current matrix's values.
 void LinearSolver::Hypre::precondition(const CsrMatrix& A, bool throughRowMap) {
-    preconditioner = {amg, amgMatrix->parcsr()};
+    preconditioner = {amg, matrix->parcsr()};
     if (!throughRowMap) return;
     const auto n = static_cast<std::size_t>(A.rows());
     std::span<const LocalIndex> referenceRowOf = rowMap.referenceRowsOfCurrent();
@@ -685,12 +716,51 @@ void LinearSolver::Hypre::precondition(const CsrMatrix& A, bool throughRowMap) {
         newRows.inverseDiagonal.push_back(diagonal != 0 ? 1 / diagonal : 0.0);
         newRows.offsets.push_back(static_cast<LocalIndex>(newRows.columns.size()));
     }
+    mapOntoHierarchy(A, referenceRowOf);
+    preconditioner.matrix = mappedMatrix->parcsr();
     preconditioner.referenceRowOf = referenceRowOf.data();
     preconditioner.newRows = &newRows;
     preconditioner.rows = A.rows();
     preconditioner.hierarchyRows = hierarchyRows;
     preconditioner.hierarchyResidual = hierarchyResidual->par();
     preconditioner.hierarchyCorrection = hierarchyCorrection->par();
+}
+
+// The current matrix in the hierarchy's rows, for its finest level: row j is the current row with j's key,
+// its couplings to rows the hierarchy has, renumbered; a hierarchy row without a current one is decoupled
+// (its residual is 0). Left out are the couplings to new rows (the preconditioner solves those rows after
+// the V-cycle) and to other ranks' rows (each rank maps its own; a preconditioner may drop them). Adding
+// the dropped couplings to the diagonal instead (keeping a Laplacian's row sums) was worse in the dam break:
+// 15.0/10.1/12.4 iterations against 12.2/9.6/9.9. Its new rows are mostly free-surface points (p = 0 rows),
+// whose correction is 0, which dropping honours and lumping turns into a Neumann condition.
+// Smoothing the values the hierarchy was built from instead cost the dam break's re-used steps up to twice
+// the iterations of a fresh one once points move 0.2 h per step (the peer case at 2e4 points to t = 0.3 s:
+// 16.6/13.1/13.9 iterations per projection/hydrostatic/correction solve against 12.3/9.6/10.0 now).
+void LinearSolver::Hypre::mapOntoHierarchy(const CsrMatrix& A, std::span<const LocalIndex> referenceRowOf) {
+    const auto n = static_cast<std::size_t>(A.rows());
+    const auto offsets = A.rowOffsets();
+    const auto cols = A.columns();
+    const auto values = A.values();
+    const GlobalIndex first = A.firstRow(), end = A.firstRow() + A.rows();
+    currentRowOf.assign(static_cast<std::size_t>(hierarchyRows), RowMap::none);
+    for (std::size_t i = 0; i < n; ++i)
+        if (referenceRowOf[i] != RowMap::none) currentRowOf[static_cast<std::size_t>(referenceRowOf[i])] = LocalIndex(i);
+    mappedRows.reset(hierarchyGlobalRows, hierarchyFirstRow, hierarchyRows);
+    mappedRows.reserve(values.size() + static_cast<std::size_t>(hierarchyRows));
+    for (std::size_t j = 0; j < static_cast<std::size_t>(hierarchyRows); ++j) {
+        rowColumns.clear(), rowValues.clear();
+        if (const LocalIndex i = currentRowOf[j]; i == RowMap::none) {
+            rowColumns.push_back(hierarchyFirstRow + GlobalIndex(j)), rowValues.push_back(1.0);
+        } else {
+            for (auto k = static_cast<std::size_t>(offsets[i]); k < static_cast<std::size_t>(offsets[i + 1]); ++k) {
+                if (cols[k] < first || cols[k] >= end) continue;
+                const LocalIndex m = referenceRowOf[static_cast<std::size_t>(cols[k] - first)];
+                if (m != RowMap::none) rowColumns.push_back(hierarchyFirstRow + GlobalIndex(m)), rowValues.push_back(values[k]);
+            }
+        }
+        mappedRows.appendRow(rowColumns, rowValues);
+    }
+    mappedMatrix = build(mappedRows);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -810,8 +880,8 @@ void LinearSolver::load(const CsrMatrix& A, std::optional<std::span<const RowKey
 
     start = std::chrono::steady_clock::now();
     if (partitionChanged) h.newPartition(A);
-    // In place, unless the values to be overwritten are still the reused hierarchy's own.
-    if (comm_.min(int(h.samePattern(A) && h.matrix != h.amgMatrix)) > 0) {
+    // In place: a re-used hierarchy smooths the current values, not its own (applyAmg).
+    if (comm_.min(int(h.samePattern(A))) > 0) {
         h.updateValues(A);
         ++valueUpdates_;
     } else {

@@ -12,7 +12,7 @@
 //         gmresRestart    100;            // Krylov vectors kept before a restart (memory: 100 vectors of the system)
 //         coarsening      HMIS;           // CLJP | RugeStuben | Falgout | PMIS | HMIS
 //         interpolation   extendedI;      // classical | direct | extendedI
-//         relaxation      l1HybridSymmetricGaussSeidel;   // | hybridSymmetricGaussSeidel | jacobi
+//         relaxation      hybridSymmetricGaussSeidel;     // | jacobi | l1HybridSymmetricGaussSeidel (reuseSetup 1)
 //         strongThreshold 0.25;           // AMG strength threshold θ (0.5 is often better in 3D)
 //         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
 //         aggressiveLevels 0;             // levels coarsened aggressively, from the finest (the tutorials: 1)
@@ -33,14 +33,18 @@
 // matrix (no re-assembly); a changed pattern is assembled afresh (preallocated, all rows in one call). With
 // reuseSetup k > 1 the AMG hierarchy is rebuilt only on every k-th setMatrix (and whenever the rows change
 // beyond what it can serve, below); in between, the Krylov method preconditions the new matrix with the
-// stale hierarchy applied with the matrix it was built from (kept for that purpose), which costs at most an
-// iteration or two while points move by less than ~0.1 h per rebuild (performance-notes B6). Without row
+// stale hierarchy: its coarse levels as built, its finest level smoothed with the new matrix's values (so
+// the smoother must read its weights from the matrix: not the l1 one, refused with reuseSetup > 1). In the
+// dam break, with points moving 0.2 h per step, a hierarchy 3 steps old then costs about one iteration more
+// than a fresh one (performance-notes B6 had measured the old values' V-cycle: an iteration or two at 0.1 h
+// per rebuild, twice the iterations at 0.2 h per step). Without row
 // keys, a matrix with another number or partition of rows always gets a fresh hierarchy, and one with the
 // same rows is taken to have the same unknowns in the same order. With row keys (setMatrix(A, rowKeys): one
 // stable key per row of this rank, such as a point's id and the kind of its row; see RowMap) the rows may be
 // another set than the hierarchy's: the residual of each row whose key the hierarchy's matrix had is moved
-// to that row (the hierarchy's rows without a current key get 0), one V-cycle runs on the hierarchy's own
-// matrix, and the result is moved back; a row with a new key then gets what its own equation asks given its
+// to that row (the hierarchy's rows without a current key get 0), one V-cycle runs with the current matrix
+// renumbered as the hierarchy's rows (its couplings to new rows and, on several ranks, to other ranks' rows
+// left out), and the result is moved back; a row with a new key then gets what its own equation asks given its
 // neighbours' values (a local Gauss-Seidel solve; plain r / diagonal took several times the iterations). The
 // hierarchy is then rebuilt on schedule (reuseSetup), when more than maxNewRowShare of the current rows (all
 // ranks) are new or of the hierarchy's rows have no current row, on requestSetup(), and once it has aged
@@ -100,7 +104,7 @@ struct LinearSolverSettings {
     int gmresRestart = 100;
     AmgCoarsening coarsening = AmgCoarsening::HMIS;
     AmgInterpolation interpolation = AmgInterpolation::extendedI;
-    AmgRelaxation relaxation = AmgRelaxation::l1HybridSymmetricGaussSeidel;
+    AmgRelaxation relaxation = AmgRelaxation::hybridSymmetricGaussSeidel;
     double strongThreshold = 0.25;
     int pMaxElements = 4;
     /// levels coarsened aggressively (hypre's AggNumLevels, with its multipass interpolation there): a cheaper

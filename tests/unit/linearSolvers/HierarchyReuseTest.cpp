@@ -160,8 +160,9 @@ TEST(HierarchyReuse, APermutationOfTheSameRowsTakesTheIterationsOfTheOriginalOrd
 
 TEST(HierarchyReuse, NewRowsKeepTheIterationsNearAFreshHierarchysUpToTheDefaultLimit) {
     // New rows are solved for from their neighbours' corrections; r / diagonal there (Jacobi) leaves a hole in
-    // the smooth correction at every new point. Measured with 2 % new and 2 % gone: 15 iterations against a
-    // fresh hierarchy's 6; with Jacobi 50.
+    // the smooth correction at every new point. Measured with 2 % new and 2 % gone: 19 iterations against a
+    // fresh hierarchy's 6 (15 while the V-cycle smoothed the hierarchy's own values, which still had the
+    // couplings to the new rows' neighbours that are gone now); with Jacobi 50.
     const PointSet before(3);
     const LinearSolverSettings defaults;
     const auto joining = static_cast<std::size_t>(defaults.maxNewRowShare * 1502);
@@ -171,7 +172,45 @@ TEST(HierarchyReuse, NewRowsKeepTheIterationsNearAFreshHierarchysUpToTheDefaultL
     const Solved mapped = solve(reusing, p);
     EXPECT_EQ(reusing.setupsDone(), 1);
     EXPECT_TRUE(mapped.result.converged);
-    EXPECT_LE(mapped.result.iterations, 3 * solveFresh(p).result.iterations);
+    EXPECT_LE(mapped.result.iterations, 4 * solveFresh(p).result.iterations);
+}
+
+TEST(HierarchyReuse, AMappedMatrixWhoseCouplingsChangedIsSmoothedWithItsCurrentValues) {
+    // As the GFDM Laplacian of a cloud whose points moved: every coupling changed by up to ±40 % (the diagonal
+    // keeping the row sum), and a few points left and joined. The re-used hierarchy's finest level smooths
+    // the current values. Measured: 13 iterations against a fresh hierarchy's 7; 18 while the V-cycle
+    // smoothed the hierarchy's own values.
+    const PointSet before(5);
+    Problem p = problem(before.changed(5, 5).points);
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> factor(0.6, 1.4);
+    const auto offsets = p.A.rowOffsets();
+    const auto columns = p.A.columns();
+    auto values = p.A.values();
+    for (LocalIndex i = 0; i < p.A.rows(); ++i) {
+        double rowSum = 0, offDiagonalSum = 0; // the row sum is the edge's (Dirichlet) share
+        std::size_t diagonal = 0;
+        for (auto k = static_cast<std::size_t>(offsets[i]); k < static_cast<std::size_t>(offsets[i + 1]); ++k) {
+            rowSum += values[k];
+            if (columns[k] == GlobalIndex(i)) {
+                diagonal = k;
+            } else {
+                values[k] *= factor(random);
+                offDiagonalSum += values[k];
+            }
+        }
+        values[diagonal] = rowSum - offDiagonalSum;
+    }
+    p.b = test::times(p.A, p.u);
+    LinearSolver reusing(pressureDict("solver gmres; reuseSetup 10;"));
+    solve(reusing, problem(before.points));
+    const Solved mapped = solve(reusing, p);
+    const Solved fresh = solveFresh(p);
+    EXPECT_EQ(reusing.setupsDone(), 1);
+    EXPECT_EQ(reusing.mappedMatrices(), 1);
+    ASSERT_TRUE(mapped.result.converged);
+    EXPECT_LT(test::maxDifference(mapped.x, p.u), 1e-5);
+    EXPECT_LE(mapped.result.iterations, 2 * fresh.result.iterations + 1);
 }
 
 TEST(HierarchyReuse, RebuildsWhenTooLargeAShareOfTheRowsIsNewOrGone) {

@@ -256,11 +256,12 @@ TEST(LinearSolver, UpdatesValuesInPlaceWhenOnlyTheValuesChange) {
     EXPECT_LT(test::maxDifference(x, u), 1e-6);
 }
 
-TEST(LinearSolver, StaleHierarchyKeepsItsOwnMatrixAndStillPreconditionsAScaledOne) {
-    // The reused hierarchy is applied with the values it was built from, so even a matrix scaled by 3
-    // (whose finest-level smoother would diverge with the old row norms) converges; the first
-    // same-pattern matrix is therefore assembled afresh rather than written over the hierarchy's.
-    LinearSolver solver(pressureDict("solver gmres; reuseSetup 3;"));
+TEST(LinearSolver, AReusedHierarchySmoothsTheCurrentValuesSoEvenAScaledMatrixConverges) {
+    // The reused hierarchy's finest level is smoothed with the current matrix (its coarse levels are the
+    // old ones), so a matrix scaled by 3 or 0.5 still converges, and every same-pattern matrix is written in
+    // place. Measured: 7 iterations fresh, 14 and 10 with the scaled matrices (the coarse corrections are off
+    // by the scale; the iteration-growth rebuild is off so that the hierarchy stays).
+    LinearSolver solver(pressureDict("solver gmres; reuseSetup 3; maxIterationGrowth 0;"));
     const std::vector<double> u = exactSolution(2, 30);
     int freshIterations = 0;
     for (const double scale : {1.0, 3.0, 0.5}) {
@@ -272,12 +273,12 @@ TEST(LinearSolver, StaleHierarchyKeepsItsOwnMatrixAndStillPreconditionsAScaledOn
         std::vector<double> x(b.size(), 0.0);
         const SolveResult r = solver.solve(b, x);
         if (scale == 1.0) freshIterations = r.iterations;
-        EXPECT_LE(r.iterations, freshIterations + 1) << "scale " << scale;
+        EXPECT_LE(r.iterations, 3 * freshIterations) << "scale " << scale;
         EXPECT_LT(test::maxDifference(x, u), 1e-5) << "scale " << scale;
     }
     EXPECT_EQ(solver.setupsDone(), 1);
-    EXPECT_EQ(solver.matrixAssemblies(), 2);
-    EXPECT_EQ(solver.valueUpdates(), 1);
+    EXPECT_EQ(solver.matrixAssemblies(), 1);
+    EXPECT_EQ(solver.valueUpdates(), 2);
 }
 
 TEST(LinearSolver, RequestedSetupRebuildsTheHierarchyBeforeItIsDue) {
@@ -385,7 +386,7 @@ TEST(LinearSolverSettings, ParsesTheUsageSnippetOfTheHeader) {
         gmresRestart    100;            // Krylov vectors kept before a restart (memory: 100 vectors of the system)
         coarsening      HMIS;           // CLJP | RugeStuben | Falgout | PMIS | HMIS
         interpolation   extendedI;      // classical | direct | extendedI
-        relaxation      l1HybridSymmetricGaussSeidel;   // | hybridSymmetricGaussSeidel | jacobi
+        relaxation      hybridSymmetricGaussSeidel;     // | jacobi | l1HybridSymmetricGaussSeidel (reuseSetup 1)
         strongThreshold 0.25;           // AMG strength threshold θ (0.5 is often better in 3D)
         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
         aggressiveLevels 0;             // levels coarsened aggressively, from the finest (the tutorials: 1)
@@ -465,6 +466,18 @@ TEST(LinearSolverSettings, MisspeltKeyIsRejectedWithTheNearestName) {
     EXPECT_TRUE(contains(message, "system/gfdmSolution:4")) << message;
     EXPECT_TRUE(contains(message, "keyword 'tolerence'")) << message;
     EXPECT_TRUE(contains(message, "did you mean 'tolerance'")) << message;
+}
+
+TEST(LinearSolverSettings, TheL1SmootherWithAReusedHierarchyIsRejectedWithFileLine) {
+    // It keeps the row norms of the matrix the hierarchy was built from; a re-used one smooths the current.
+    const std::string message = messageOf<InputError>([] {
+        readLinearSolverSettings(pressureDict("solver gmres;\n relaxation l1HybridSymmetricGaussSeidel;\n reuseSetup 2;"));
+    });
+    EXPECT_TRUE(contains(message, "relaxation")) << message;
+    EXPECT_TRUE(contains(message, "reuseSetup > 1")) << message;
+    EXPECT_TRUE(contains(message, ":")) << message;
+    EXPECT_NO_THROW(readLinearSolverSettings(pressureDict("solver gmres; relaxation l1HybridSymmetricGaussSeidel;")));
+    EXPECT_NO_THROW(readLinearSolverSettings(pressureDict("solver gmres; relaxation jacobi; reuseSetup 2;")));
 }
 
 TEST(LinearSolverSettings, MissingSolverAndBadReuseSetupAreRejected) {
