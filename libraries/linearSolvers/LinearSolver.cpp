@@ -440,12 +440,11 @@ struct LinearSolver::Hypre {
     // points at it between solves (each application hands it the matrix to smooth, applyAmg).
     std::shared_ptr<Matrix> amgMatrix;
     // A re-used hierarchy's finest level when the current rows are another set: the current matrix's rows
-    // renumbered as the hierarchy's (mapOntoHierarchy).
-    std::shared_ptr<Matrix> mappedMatrix;
-    CsrMatrix mappedRows;
+    // renumbered as the hierarchy's (mapOntoHierarchy), written straight into hypre's arrays, which are
+    // kept while the hierarchy is (mappedCapacity nonzeros).
+    hypre_ParCSRMatrix* mappedMatrix = nullptr;
+    std::size_t mappedCapacity = 0;
     std::vector<LocalIndex> currentRowOf;
-    std::vector<GlobalIndex> rowColumns;
-    std::vector<double> rowValues;
     AmgPreconditioner preconditioner;
     // The hierarchy's rows: their partition, their keys (hierarchyKeyed: it was built from a keyed matrix)
     // matched against the current matrix's, the two vectors the mapped V-cycle works on, and the current
@@ -482,7 +481,8 @@ struct LinearSolver::Hypre {
         if (amg && canFree()) checkQuietly(HYPRE_BoomerAMGDestroy(amg), "HYPRE_BoomerAMGDestroy");
         amg = nullptr;
         amgMatrix.reset();
-        mappedMatrix.reset();
+        if (mappedMatrix && canFree()) checkQuietly(hypre_ParCSRMatrixDestroy(mappedMatrix), "hypre_ParCSRMatrixDestroy");
+        mappedMatrix = nullptr, mappedCapacity = 0;
         preconditioner = {};
         hierarchyKeyed = false;
     }
@@ -717,7 +717,7 @@ void LinearSolver::Hypre::precondition(const CsrMatrix& A, bool throughRowMap) {
         newRows.offsets.push_back(static_cast<LocalIndex>(newRows.columns.size()));
     }
     mapOntoHierarchy(A, referenceRowOf);
-    preconditioner.matrix = mappedMatrix->parcsr();
+    preconditioner.matrix = reinterpret_cast<HYPRE_ParCSRMatrix>(mappedMatrix);
     preconditioner.referenceRowOf = referenceRowOf.data();
     preconditioner.newRows = &newRows;
     preconditioner.rows = A.rows();
@@ -738,29 +738,53 @@ void LinearSolver::Hypre::precondition(const CsrMatrix& A, bool throughRowMap) {
 // 16.6/13.1/13.9 iterations per projection/hydrostatic/correction solve against 12.3/9.6/10.0 now).
 void LinearSolver::Hypre::mapOntoHierarchy(const CsrMatrix& A, std::span<const LocalIndex> referenceRowOf) {
     const auto n = static_cast<std::size_t>(A.rows());
+    const auto rows = static_cast<std::size_t>(hierarchyRows);
     const auto offsets = A.rowOffsets();
     const auto cols = A.columns();
     const auto values = A.values();
     const GlobalIndex first = A.firstRow(), end = A.firstRow() + A.rows();
-    currentRowOf.assign(static_cast<std::size_t>(hierarchyRows), RowMap::none);
+    currentRowOf.assign(rows, RowMap::none);
     for (std::size_t i = 0; i < n; ++i)
         if (referenceRowOf[i] != RowMap::none) currentRowOf[static_cast<std::size_t>(referenceRowOf[i])] = LocalIndex(i);
-    mappedRows.reset(hierarchyGlobalRows, hierarchyFirstRow, hierarchyRows);
-    mappedRows.reserve(values.size() + static_cast<std::size_t>(hierarchyRows));
-    for (std::size_t j = 0; j < static_cast<std::size_t>(hierarchyRows); ++j) {
-        rowColumns.clear(), rowValues.clear();
-        if (const LocalIndex i = currentRowOf[j]; i == RowMap::none) {
-            rowColumns.push_back(hierarchyFirstRow + GlobalIndex(j)), rowValues.push_back(1.0);
-        } else {
-            for (auto k = static_cast<std::size_t>(offsets[i]); k < static_cast<std::size_t>(offsets[i + 1]); ++k) {
-                if (cols[k] < first || cols[k] >= end) continue;
-                const LocalIndex m = referenceRowOf[static_cast<std::size_t>(cols[k] - first)];
-                if (m != RowMap::none) rowColumns.push_back(hierarchyFirstRow + GlobalIndex(m)), rowValues.push_back(values[k]);
-            }
-        }
-        mappedRows.appendRow(rowColumns, rowValues);
+    // A's nonzeros bound the mapped ones (plus one per decoupled row). An IJ assembly of a fresh matrix every
+    // time cost 2-3 % of the 3D dam break at 9e4 points, much of it in page faults.
+    const std::size_t bound = values.size() + rows;
+    if (!mappedMatrix || bound > mappedCapacity) {
+        if (mappedMatrix) checkHypre(hypre_ParCSRMatrixDestroy(mappedMatrix), "hypre_ParCSRMatrixDestroy");
+        mappedCapacity = bound + bound / 8;
+        HYPRE_BigInt starts[2] = {static_cast<HYPRE_BigInt>(hierarchyFirstRow),
+                                  static_cast<HYPRE_BigInt>(hierarchyFirstRow + hierarchyRows)};
+        mappedMatrix = hypre_ParCSRMatrixCreate(comm, static_cast<HYPRE_BigInt>(hierarchyGlobalRows),
+                                                static_cast<HYPRE_BigInt>(hierarchyGlobalRows), starts, starts, 0,
+                                                static_cast<HYPRE_Int>(mappedCapacity), 0);
+        checkHypre(hypre_ParCSRMatrixInitialize(mappedMatrix), "hypre_ParCSRMatrixInitialize");
+        checkHypre(hypre_MatvecCommPkgCreate(mappedMatrix), "hypre_MatvecCommPkgCreate");
     }
-    mappedMatrix = build(mappedRows);
+    hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(mappedMatrix);
+    HYPRE_Int* rowStart = hypre_CSRMatrixI(diag);
+    HYPRE_Int* column = hypre_CSRMatrixJ(diag);
+    double* value = hypre_CSRMatrixData(diag);
+    HYPRE_Int e = 0;
+    for (std::size_t j = 0; j < rows; ++j) {
+        rowStart[j] = e;
+        // hypre keeps each row's diagonal first (its smoothers read it there).
+        column[e] = static_cast<HYPRE_Int>(j), value[e] = 1.0;
+        const LocalIndex i = currentRowOf[j];
+        ++e;
+        if (i == RowMap::none) continue;
+        for (auto k = static_cast<std::size_t>(offsets[i]); k < static_cast<std::size_t>(offsets[i + 1]); ++k) {
+            if (cols[k] < first || cols[k] >= end) continue;
+            if (cols[k] == first + GlobalIndex(i)) {
+                value[rowStart[j]] = values[k];
+                continue;
+            }
+            const LocalIndex m = referenceRowOf[static_cast<std::size_t>(cols[k] - first)];
+            if (m != RowMap::none) column[e] = m, value[e] = values[k], ++e;
+        }
+    }
+    rowStart[rows] = e;
+    hypre_CSRMatrixNumNonzeros(diag) = e;
+    hypre_ParCSRMatrixNumNonzeros(mappedMatrix) = e;
 }
 
 // ---------------------------------------------------------------------------------------------

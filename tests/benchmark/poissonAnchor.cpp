@@ -45,6 +45,7 @@ Phases run(int dim, int n, int rounds) {
     const GlobalIndex N = dim == 2 ? GlobalIndex(n) * n : GlobalIndex(n) * n * n;
     LinearSolverSettings settings; // GMRES(30) + BoomerAMG: HMIS, ext+i, PMaxElmts 4, l1-hybrid SGS, θ 0.25
     settings.tolerance = 1e-8;
+    settings.relaxation = AmgRelaxation::l1HybridSymmetricGaussSeidel; // the anchor's (no longer the default)
     std::vector<LocalIndex> sizes;
     std::vector<double> b(static_cast<std::size_t>(N)), x(b.size());
     for (std::size_t i = 0; i < b.size(); ++i)
