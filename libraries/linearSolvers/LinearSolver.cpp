@@ -515,7 +515,6 @@ struct LinearSolver::Hypre {
         globalRows = A.globalRows(), firstRow = A.firstRow(), rows = A.rows();
     }
 
-    std::shared_ptr<Matrix> build(const CsrMatrix& A);
     void assemble(const CsrMatrix& A);
     void mapOntoHierarchy(const CsrMatrix& A, std::span<const LocalIndex> referenceRowOf);
     void mapSlots(const CsrMatrix& A);
@@ -525,8 +524,7 @@ struct LinearSolver::Hypre {
     void precondition(const CsrMatrix& A, bool throughRowMap);
 };
 
-// A's rows as a fresh hypre matrix.
-std::shared_ptr<Matrix> LinearSolver::Hypre::build(const CsrMatrix& A) {
+void LinearSolver::Hypre::assemble(const CsrMatrix& A) {
     const auto n = static_cast<std::size_t>(A.rows());
     const auto offsets = A.rowOffsets();
     const auto cols = A.columns();
@@ -567,13 +565,7 @@ std::shared_ptr<Matrix> LinearSolver::Hypre::build(const CsrMatrix& A) {
                    "HYPRE_IJMatrixSetValues");
     checkHypre(HYPRE_IJMatrixAssemble(m->ij()), "HYPRE_IJMatrixAssemble");
     m->fetch();
-    return m;
-}
-
-void LinearSolver::Hypre::assemble(const CsrMatrix& A) {
-    const auto offsets = A.rowOffsets();
-    const auto cols = A.columns();
-    matrix = build(A);
+    matrix = std::move(m);
     patternOffsets.clear(); // no valid pattern until the slots are mapped
     mapSlots(A);
     patternOffsets.assign(offsets.begin(), offsets.end());
