@@ -475,7 +475,7 @@ TEST(LinearSolverSettings, TheL1SmootherWithAReusedHierarchyIsRejectedWithFileLi
     });
     EXPECT_TRUE(contains(message, "relaxation")) << message;
     EXPECT_TRUE(contains(message, "reuseSetup > 1")) << message;
-    EXPECT_TRUE(contains(message, ":")) << message;
+    EXPECT_TRUE(contains(message, "system/gfdmSolution:4")) << message; // the relaxation line
     EXPECT_NO_THROW(readLinearSolverSettings(pressureDict("solver gmres; relaxation l1HybridSymmetricGaussSeidel;")));
     EXPECT_NO_THROW(readLinearSolverSettings(pressureDict("solver gmres; relaxation jacobi; reuseSetup 2;")));
 }
