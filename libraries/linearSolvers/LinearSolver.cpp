@@ -242,8 +242,7 @@ struct NewRows {
 // (stale) hierarchy this is a fixed, consistent preconditioner for the new matrix. The smoother must read
 // its weights from the matrix it is applied with (hybridSymmetricGaussSeidel, jacobi): the l1 variant keeps
 // the setup matrix's row norms, which diverges once the values change much (a scaled matrix), and is
-// refused with reuseSetup > 1. Applying the setup matrix's own values instead (as this did before) cost up
-// to twice the iterations once points move 0.2 h per step (mapOntoHierarchy).
+// refused with reuseSetup > 1. (Why not the setup matrix's own values: mapOntoHierarchy.)
 // When the current rows are another set than the hierarchy's (referenceRowOf set), the residual goes
 // through the row map: z = Pᵀ AMG(Â) P r on the rows the hierarchy knows, Â the current matrix in the
 // hierarchy's rows (mapOntoHierarchy). A new row i then gets the value
