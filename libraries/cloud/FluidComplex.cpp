@@ -224,8 +224,12 @@ void addWallCandidates(const Cloud<D>& cloud, const std::vector<char>& fluid, do
 // simplices stay below 0.39 h, and holes are filled from rMax = 0.45 h on.
 constexpr double wallAlphaFS = 0.5;
 
-template <int D> void FluidComplex<D>::build(const Cloud<D>& cloud, double alphaFS) {
+template <int D> void FluidComplex<D>::build(const Cloud<D>& cloud, double alphaFS) { build(cloud, alphaFS, alphaFS); }
+
+template <int D> void FluidComplex<D>::build(const Cloud<D>& cloud, double alphaFS, double closingAlphaFS) {
     if (!(alphaFS > 0)) throw RuntimeError("FluidComplex: alphaFS must be positive, got " + std::to_string(alphaFS));
+    if (!(closingAlphaFS > 0))
+        throw RuntimeError("FluidComplex: closingAlphaFS must be positive, got " + std::to_string(closingAlphaFS));
     if (cloud.size() >= std::size_t(std::numeric_limits<std::int32_t>::max()))
         throw RuntimeError("FluidComplex: too many points for 32-bit indices");
     alphaFS_ = alphaFS;
@@ -262,6 +266,23 @@ template <int D> void FluidComplex<D>::build(const Cloud<D>& cloud, double alpha
     simplexCell.reserve(cells);
     simplices_.reserve(cells);
     std::array<Vec<D>, D + 1> p;
+    // A simplex bridges a gap of the last step if every corner was a free-surface point and the simplex lies
+    // on the outer side of each (its centroid beyond the corner along the corner's last normal): the gap
+    // between two facing surfaces, or inside an air pocket. Testing the kinds alone would also restrict the
+    // simplices of a surface layer, which then erodes layer by layer (all water lost in the 2D dam break).
+    const auto& kind = cloud.kinds();
+    const auto& normal = cloud.normals();
+    const auto bridgesAGap = [&](const Simplex<D>& s) {
+        Vec<D> centroid = Vec<D>::Zero();
+        for (int k = 0; k <= D; ++k)
+            centroid += p[k];
+        centroid /= D + 1;
+        for (int k = 0; k <= D; ++k)
+            if (kind[s.vertices[k]] != PointKind::freeSurface || (centroid - p[k]).dot(normal[s.vertices[k]]) <= 0)
+                return false;
+        return true;
+    };
+    const bool closingApplies = closingAlphaFS < alphaFS;
     const auto simplexOf = [&](std::size_t c, Simplex<D>& s) {
         s.h = 0;
         bool touchesWall = false;
@@ -273,7 +294,9 @@ template <int D> void FluidComplex<D>::build(const Cloud<D>& cloud, double alpha
         }
         s.h /= D + 1;
         simplexGeometry(p, s.size, s.circumcentre, s.circumradius);
-        const double alpha = touchesWall ? std::min(alphaFS, wallAlphaFS) : alphaFS;
+        const double alpha = touchesWall                       ? std::min(alphaFS, wallAlphaFS)
+                             : closingApplies && bridgesAGap(s) ? closingAlphaFS
+                                                                : alphaFS;
         return s.circumradius <= alpha * s.h && s.size > 1e-12 * std::pow(s.h, D);
     };
     Simplex<D> s;

@@ -73,6 +73,12 @@ class FluidComplex {
 public:
     /// Triangulate and classify as described above. alphaFS > 0 (RuntimeError otherwise).
     void build(const Cloud<D>& cloud, double alphaFS);
+    /// The same, but a simplex that bridges a gap of the last step is admissible only up to
+    /// min(alphaFS, closingAlphaFS) h_T: every corner is of kind freeSurface on input (the last
+    /// classification) and the simplex's centroid lies beyond each corner along the corner's normal on
+    /// input. Two free surfaces then merge, and a pocket of air they enclose turns into fluid, only once
+    /// they are this close.
+    void build(const Cloud<D>& cloud, double alphaFS, double closingAlphaFS);
 
     std::size_t size() const { return fluid_.size(); } ///< number of cloud points at the last build
     double alphaFS() const { return alphaFS_; }

@@ -52,6 +52,15 @@ const Keys& gfdmSolutionKeys() {
         // 0.6 rather than 0.75: with 0.75 the complex bridges gaps of the splash and of thin sheets, and
         // the 2D dam break failed with one seed in two (tests/benchmark/damBreakStudy).
         surface.scalar("alpha", "admissible simplex circumradius / h").defaultValue("0.6").min(0.3).max(2);
+        // MESHFREE's option of not admitting simplices whose corners were all free-surface points in the last
+        // step (METHOD §6.1), limited to the simplices that lie beyond those points' normals (in the gap):
+        // restricting them all eroded the dam break's film and splash layer by layer.
+        surface.scalar("closingAlpha", "admissible circumradius / h of a simplex bridging a gap of the last step (its "
+                                       "corners all free-surface points, it beyond their normals): two surfaces merge, "
+                                       "and air they enclose becomes fluid, only this close (0: off, as alpha)")
+            .defaultValue("0")
+            .min(0)
+            .max(2);
 
         Keys k("gfdmSolution", "Solution settings of meshfreeFoam (system/gfdmSolution)");
         k.word("movement", "point movement: secondOrder (M2, METHOD §5), firstOrder (M1) or frozen (Eulerian points)")
@@ -135,6 +144,12 @@ FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::str
     s.divergenceFeedback = solution.get<double>("divergenceFeedback");
     s.correctionLimit = solution.get<double>("correctionLimit");
     s.alphaFS = solution.subDict("freeSurface").get<double>("alpha");
+    const double closingAlpha = solution.subDict("freeSurface").get<double>("closingAlpha");
+    if (closingAlpha > s.alphaFS)
+        throw InputError(solution.subDict("freeSurface").whereOf("closingAlpha"), "closingAlpha",
+                         "0 (off) or a value up to freeSurface/alpha (" + std::to_string(s.alphaFS) + ")",
+                         std::to_string(closingAlpha));
+    s.closingAlphaFS = closingAlpha > 0 ? closingAlpha : s.alphaFS;
     const Dictionary& management = solution.subDict("pointManagement");
     s.managePoints = management.get<bool>("enabled");
     Dictionary managementOnly = management;

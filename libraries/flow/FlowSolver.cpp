@@ -189,7 +189,7 @@ void FlowSolver<D>::updateFluid() {
         updateSmoothingLengths();
     }
     ScopedPhase phase(timers_, "triangulation");
-    complex_.build(cloud_, settings_.alphaFS);
+    complex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
     classifyFreeSurface(cloud_, complex_);
     if (measureVolumeChanges_) { // volume: where the last step ended
         volumeChanges_.movement = complex_.volume() - volumeChanges_.volume;
@@ -215,7 +215,7 @@ void FlowSolver<D>::managePoints() {
         cloud_.remove(changes.remove);
     }
     ScopedPhase phase(timers_, "triangulation");
-    complex_.build(cloud_, settings_.alphaFS);
+    complex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
     classifyFreeSurface(cloud_, complex_);
 }
 
@@ -517,7 +517,7 @@ void FlowSolver<D>::correctVolume() {
     volumeChanges_.volume = complex_.volume();
     if (moved) {
         ScopedPhase phase(timers_, "triangulation");
-        displacedComplex_.build(cloud_, settings_.alphaFS);
+        displacedComplex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
         volumeChanges_.correction = displacedComplex_.volume() - complex_.volume();
         volumeChanges_.volume = displacedComplex_.volume();
     }

@@ -90,4 +90,11 @@ newCase badMovement
 sed -i 's/^movement .*/movement thirdOrder;/' "$work/badMovement/system/gfdmSolution"
 expectFailure badMovement "gfdmSolution:" "movement" "secondOrder"
 
+newCase closingAboveAlpha
+printf 'freeSurface\n{\n    alpha 0.6;\n    closingAlpha 0.7;\n}\n' >> "$work/closingAboveAlpha/system/gfdmSolution"
+expectFailure closingAboveAlpha "gfdmSolution:" "closingAlpha" "up to freeSurface/alpha"
+check "closingAboveAlpha names the line of closingAlpha" \
+    grep -q "gfdmSolution:$(grep -n closingAlpha "$work/closingAboveAlpha/system/gfdmSolution" | cut -d: -f1)" \
+    "$work/closingAboveAlpha.out"
+
 summary

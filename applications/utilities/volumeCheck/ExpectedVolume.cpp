@@ -10,8 +10,8 @@
 namespace conflux {
 
 template <int D>
-ExpectedVolume<D>::ExpectedVolume(const Case& theCase, TimeDirectory firstTime, double alphaFS)
-    : case_(theCase), firstTime_(std::move(firstTime)), alphaFS_(alphaFS) {
+ExpectedVolume<D>::ExpectedVolume(const Case& theCase, TimeDirectory firstTime, double alphaFS, double closingAlphaFS)
+    : case_(theCase), firstTime_(std::move(firstTime)), alphaFS_(alphaFS), closingAlphaFS_(closingAlphaFS) {
     if (!std::filesystem::exists(theCase.system("controlDict"))) return;
     const Dictionary control = theCase.readSystem("controlDict");
     if (!control.has("functions") || !control.isDict("functions")) return;
@@ -44,7 +44,7 @@ template <int D> double ExpectedVolume<D>::at(const TimeDirectory& t) {
     if (!initial_) {
         const Cloud<D> cloud = readCloud<D>(case_.root() / firstTime_.name / "cloud.vtp");
         FluidComplex<D> complex;
-        complex.build(cloud, alphaFS_);
+        complex.build(cloud, alphaFS_, closingAlphaFS_);
         initial_ = complex.volume();
     }
     used_["the Delaunay complex volume at the first time " + firstTime_.name + " (the solver's initial volume)"]

@@ -20,8 +20,9 @@ namespace conflux {
 
 template <int D> class ExpectedVolume {
 public:
-    /// firstTime: the case's first time holding cloud.vtp; alphaFS: the case's freeSurface alpha.
-    ExpectedVolume(const Case& theCase, TimeDirectory firstTime, double alphaFS);
+    /// firstTime: the case's first time holding cloud.vtp; alphaFS, closingAlphaFS: the case's freeSurface
+    /// alpha and closingAlpha.
+    ExpectedVolume(const Case& theCase, TimeDirectory firstTime, double alphaFS, double closingAlphaFS);
 
     /// The expected volume at time t [m³]; InputError for an unreadable uniform/time.
     double at(const TimeDirectory& t);
@@ -32,7 +33,7 @@ public:
 private:
     const Case& case_;
     TimeDirectory firstTime_;
-    double alphaFS_;
+    double alphaFS_, closingAlphaFS_;
     std::optional<double> constant_;
     std::string constantSource_;
     std::optional<double> initial_; // rule 3, computed once

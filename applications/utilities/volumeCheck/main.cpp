@@ -104,7 +104,7 @@ template <int D> int check(const Case& theCase, const TimeSelection& selection, 
     const auto fileOf = [&](const TimeDirectory& t) { return theCase.root() / t.name / "cloud.vtp"; };
     const Cloud<D> first = readCloud<D>(fileOf(selection.times.front()));
     const FlowSettings<D> settings = readFlowSettings<D>(theCase, first.wallPatches());
-    ExpectedVolume<D> expected(theCase, selection.all.front(), settings.alphaFS);
+    ExpectedVolume<D> expected(theCase, selection.all.front(), settings.alphaFS, settings.closingAlphaFS);
     std::optional<Tank<D>> tank;
     if (rest) tank = readTank<D>(theCase, settings.g);
 
@@ -135,7 +135,7 @@ template <int D> int check(const Case& theCase, const TimeSelection& selection, 
     for (const TimeDirectory& t : selection.times) {
         const Cloud<D> cloud = t.name == selection.times.front().name ? first : readCloud<D>(fileOf(t));
         FluidComplex<D> complex;
-        complex.build(cloud, settings.alphaFS);
+        complex.build(cloud, settings.alphaFS, settings.closingAlphaFS);
         std::size_t n = 0;
         for (std::size_t i = 0; i < cloud.size(); ++i)
             n += complex.isFluid(i) || complex.isActiveWall(i);

@@ -168,6 +168,105 @@ TEST(FluidComplex, IsolatesAFarAwayPointAndClassifyKeepsItsNormal) {
     EXPECT_EQ(c.normals()[spray], oldNormal);
 }
 
+namespace {
+
+/// Two slabs of fluid, 1 wide and 8 rows of spacing dx = 0.37 h thick, the upper one offset by dx / 2,
+/// a gap `gap` (in h) between the lower's top row and the upper's bottom row. The triangles bridging the
+/// gap have circumradius ((dx/2)^2 + gap^2) / (2 gap): 0.517 h at a gap of 1 h, 0.284 h at 0.5 h.
+Cloud<2> twoSlabs(double gap) {
+    const double h = 0.05, dx = spacingRatio * h;
+    Cloud<2> c;
+    for (int row = 0; row < 8; ++row)
+        for (int i = 0; i * dx <= 1; ++i) {
+            c.add(Vec<2>(i * dx, row * dx), PointKind::interior, Vec<2>::Zero(), h);
+            c.add(Vec<2>((i + 0.5) * dx, 7 * dx + gap * h + row * dx), PointKind::interior, Vec<2>::Zero(), h);
+        }
+    return c;
+}
+
+/// Move the upper slab (the points above y0) down by `by`.
+void lowerUpperSlab(Cloud<2>& c, double y0, double by) {
+    for (Vec<2>& x : c.positions())
+        if (x.y() > y0) x.y() -= by;
+}
+
+} // namespace
+
+TEST(FluidComplex, TwoSurfacesMergeOnlyWithinTheClosingAlpha) {
+    const double h = 0.05, dx = spacingRatio * h, slabs = 2 * 7 * dx * (std::floor(1 / dx) * dx);
+    Cloud<2> c = twoSlabs(3.0);
+    FluidComplex<2> complex;
+    complex.build(c, 0.6, 0.45);
+    EXPECT_NEAR(complex.volume(), slabs, 1e-12); // apart: the interior points' kinds do not matter
+    classifyFreeSurface(c, complex);
+    std::size_t facing = 0; // the lower's top row and the upper's bottom row
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        const double y = c.positions()[i].y();
+        if (std::abs(y - 7 * dx) < 1e-9 || std::abs(y - (7 * dx + 3 * h)) < 1e-9) {
+            EXPECT_EQ(c.kinds()[i], PointKind::freeSurface);
+            ++facing;
+        }
+    }
+    EXPECT_GT(facing, 2 * std::size_t(1 / dx));
+
+    // The surfaces come within 1 h: the bridging triangles (0.517 h) are below alpha but above the
+    // closing alpha. Without the last step's kinds the gap is fluid; with them it stays air.
+    lowerUpperSlab(c, 7 * dx + h, 2 * h);
+    const double bridged = slabs + std::floor(1 / dx) * dx * h;
+    complex.build(c, 0.6);
+    EXPECT_GT(complex.volume(), bridged - 2 * dx * h);
+    complex.build(c, 0.6, 0.6); // closingAlpha >= alpha: off
+    EXPECT_GT(complex.volume(), bridged - 2 * dx * h);
+    complex.build(c, 0.6, 0.45);
+    EXPECT_NEAR(complex.volume(), slabs, 1e-12);
+    for (std::size_t i = 0; i < c.size(); ++i)
+        if (std::abs(c.positions()[i].y() - 7 * dx) < 1e-9) {
+            EXPECT_TRUE(complex.isFreeSurface(i));
+        }
+    classifyFreeSurface(c, complex);
+
+    // Within 0.5 h (triangles of 0.284 h) they merge: the facing rows are interior points then.
+    lowerUpperSlab(c, 7 * dx + 0.75 * h, 0.5 * h);
+    complex.build(c, 0.6, 0.45);
+    EXPECT_NEAR(complex.volume(), slabs + std::floor(1 / dx) * dx * 0.5 * h, 2 * dx * h);
+    std::size_t merged = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        const Vec<2>& x = c.positions()[i];
+        if (std::abs(x.y() - 7 * dx) < 1e-9 && x.x() > 2 * dx && x.x() < 1 - 2 * dx) {
+            EXPECT_FALSE(complex.isFreeSurface(i)) << x.transpose();
+            ++merged;
+        }
+    }
+    EXPECT_GT(merged, std::size_t(1 / dx) - 5);
+}
+
+TEST(FluidComplex, TheClosingAlphaLeavesAThinSheetWhole) {
+    // A sheet two rows thick (0.4 h apart, points 1 h apart along a row, the rows offset by half of that):
+    // every point is a free-surface point and every triangle (0.5125 h) lies between the closing alpha
+    // and alpha. The triangles lie inside the sheet, not beyond their corners' normals, so they stay.
+    // Restricting every simplex of free-surface corners would break the sheet up (and, in the 2D dam
+    // break, eat its film and splash layer by layer: all the water was lost).
+    const double h = 0.05;
+    Cloud<2> c;
+    for (int i = 0; i < 20; ++i) {
+        c.add(Vec<2>(i * h, 0), PointKind::interior, Vec<2>::Zero(), h);
+        c.add(Vec<2>((i + 0.5) * h, 0.4 * h), PointKind::interior, Vec<2>::Zero(), h);
+    }
+    FluidComplex<2> complex;
+    complex.build(c, 0.6);
+    classifyFreeSurface(c, complex);
+    const std::size_t simplices = complex.simplices().size();
+    EXPECT_EQ(simplices, 38u);
+    for (std::size_t i = 0; i < c.size(); ++i)
+        EXPECT_EQ(c.kinds()[i], PointKind::freeSurface);
+    for (const Simplex<2>& t : complex.simplices())
+        EXPECT_NEAR(t.circumradius, 0.5125 * h, 1e-12);
+    const double volume = complex.volume();
+    complex.build(c, 0.6, 0.45);
+    EXPECT_EQ(complex.simplices().size(), simplices);
+    EXPECT_DOUBLE_EQ(complex.volume(), volume);
+}
+
 TEST(FluidComplex, ClassifySetsTheKindsAndNormalsOfTheFluidOnly) {
     Cloud<2> c = tankCloud<2>(0.05);
     const Cloud<2> generated = c;
