@@ -13,17 +13,20 @@
 //
 // Definitions:
 // - A fluid point is any point whose kind is interior or freeSurface (the kinds are recomputed by
-//   classifyFreeSurface, so the kind on input only separates fluid from wall). Inflow and outflow
-//   points count as fluid for the triangulation; wall points are the candidates for activation.
+//   classifyFreeSurface, so the kind on input only separates fluid from wall, and, with a closing
+//   alpha, marks the last step's free surface). Inflow and outflow points count as fluid for the
+//   triangulation; wall points are the candidates for activation.
 // - The triangulation holds every fluid point and every wall point within 2 alpha_FS h of a fluid
 //   point (dry walls far away cost nothing).
 // - A Delaunay simplex T is admissible iff circumradius(T) <= alpha_FS h_T (h_T the mean h of its
-//   corners) and size(T) > 1e-12 h_T^D. A wall point is active (wetted) iff it is a corner of an
-//   admissible simplex that has at least one fluid corner, or of an admissible all-wall simplex
-//   face-connected through admissible all-wall simplices to one (the corner point of a tank is often
-//   a corner of all-wall simplices only). simplices() are the admissible simplices with at least one
-//   fluid corner, plus the admissible all-wall simplices whose corners are all active (a wetted
-//   corner of the tank).
+//   corners) and size(T) > 1e-12 h_T^D; with a closing alpha (build's third argument), a simplex that
+//   bridges a gap of the last step (every corner of kind freeSurface on input, the simplex beyond each
+//   corner along its normal on input) needs circumradius(T) <= closingAlpha h_T.
+// - A wall point is active (wetted) iff it is a corner of an admissible simplex that has at least one
+//   fluid corner, or of an admissible all-wall simplex face-connected through admissible all-wall
+//   simplices to one (the corner point of a tank is often a corner of all-wall simplices only).
+//   simplices() are the admissible simplices with at least one fluid corner, plus the admissible
+//   all-wall simplices whose corners are all active (a wetted corner of the tank).
 // - An open face is a face (edge in 2D, triangle in 3D) of exactly one simplex of simplices().
 //   onWall: all its corners are wall points (the wetted wall itself, not void). The other open
 //   faces are the free surface.

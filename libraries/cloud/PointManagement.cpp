@@ -303,9 +303,13 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
         merged[p.i] = merged[p.j] = true;
         out.remove[p.j] = true;
         ++out.report.merged;
-        const Vec<D> mid = 0.5 * (x0[p.i] + x0[p.j]);
-        cloud.positions()[p.i] = mid;
-        cloud.h()[p.i] = spacing(mid);
+        // A surface point merged with an interior one stays where it is: the midpoint would lie up to
+        // rMin h / 2 inside the fluid and cut a notch into the surface, volume that nothing gives back
+        // in the standard method.
+        const bool si = kind[p.i] == PointKind::freeSurface, sj = kind[p.j] == PointKind::freeSurface;
+        const Vec<D> at = si == sj ? Vec<D>(0.5 * (x0[p.i] + x0[p.j])) : si ? x0[p.i] : x0[p.j];
+        cloud.positions()[p.i] = at;
+        cloud.h()[p.i] = spacing(at);
         for (const std::string& name : scalarNames) {
             auto& f = cloud.scalarField(name);
             f[p.i] = 0.5 * (f[p.i] + f[p.j]);
@@ -314,7 +318,6 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
             auto& f = cloud.vectorField(name);
             f[p.i] = 0.5 * (f[p.i] + f[p.j]);
         }
-        const bool si = kind[p.i] == PointKind::freeSurface, sj = kind[p.j] == PointKind::freeSurface;
         if (si || sj) {
             Vec<D> normal = Vec<D>::Zero();
             if (si) normal += cloud.normals()[p.i];

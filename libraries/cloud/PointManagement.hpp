@@ -25,10 +25,12 @@
 //   both faces.
 // - managePoints, in this order (a point flagged in a is not looked at in b):
 //   a. merge: fluid pairs with |x_i - x_j| < rMin h_ij, greedy by increasing distance, each point in
-//      at most one merge: the lower index i is kept and moved to the midpoint, its named scalar and
-//      vector fields become the means of the two (except the extensive "mass" and "volume": j's mass
-//      is handed over by the caller, METHOD §10.2), its h becomes spacing(midpoint), its kind
-//      freeSurface if either was (normal: normalised sum of the free-surface normals), j is flagged;
+//      at most one merge: the lower index i is kept and moved to the midpoint, or to the free-surface
+//      point's position when only one of the two is a free-surface point (the midpoint would notch the
+//      surface), its named scalar and vector fields become the means of the two (except the extensive
+//      "mass" and "volume": j's mass is handed over by the caller, METHOD §10.2), its h becomes the
+//      spacing there, its kind freeSurface if either was (normal: normalised sum of the free-surface
+//      normals), j is flagged;
 //   b. near walls: a fluid point (the kept point of a at its new position) closer than wallDistance h_ij to
 //      an active wall point (complex.isActiveWall), or closer than wallDistance h to a wall surface, is
 //      flagged. Wall points never move, merge or vanish;

@@ -54,12 +54,16 @@ const Keys& gfdmSolutionKeys() {
         surface.scalar("alpha", "admissible simplex circumradius / h").defaultValue("0.6").min(0.3).max(2);
         // MESHFREE's option of not admitting simplices whose corners were all free-surface points in the last
         // step (METHOD §6.1), limited to the simplices that lie beyond those points' normals (in the gap):
-        // restricting them all eroded the dam break's film and splash layer by layer.
+        // restricting them all eroded the dam break's film and splash layer by layer. 0.45 = rMax: a gap
+        // closed this late is no hole to fill. tests/benchmark/damBreakStudy (20 corrected and 10 standard
+        // runs) against alpha (off), with surface-keeping merges: the largest energy left at 3 s 1.7 and
+        // 0.7 % against 92 % (one corrected run broke) and 4.6 % (standard runs gained 25-45 % of volume
+        // from enclosed air); the 3D dam break is the same to the printed digits (it ends at the impact).
         surface.scalar("closingAlpha", "admissible circumradius / h of a simplex bridging a gap of the last step (its "
                                        "corners all free-surface points, it beyond their normals): two surfaces merge, "
-                                       "and air they enclose becomes fluid, only this close (0: off, as alpha)")
-            .defaultValue("0")
-            .min(0)
+                                       "and air they enclose becomes fluid, only this close (alpha: off)")
+            .defaultValue("0.45")
+            .positive()
             .max(2);
 
         Keys k("gfdmSolution", "Solution settings of meshfreeFoam (system/gfdmSolution)");
@@ -136,20 +140,23 @@ FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::str
     FlowSettings<D> s;
     const CheckContext context{D};
 
-    const Dictionary solution = gfdmSolutionKeys().check(theCase.readSystem("gfdmSolution"), context);
+    const Dictionary written = theCase.readSystem("gfdmSolution");
+    const Dictionary solution = gfdmSolutionKeys().check(written, context);
     const std::string movement = solution.get<std::string>("movement");
     s.movement = movement == "secondOrder" ? Movement::secondOrder
                  : movement == "firstOrder" ? Movement::firstOrder
                                             : Movement::frozen;
     s.divergenceFeedback = solution.get<double>("divergenceFeedback");
     s.correctionLimit = solution.get<double>("correctionLimit");
-    s.alphaFS = solution.subDict("freeSurface").get<double>("alpha");
-    const double closingAlpha = solution.subDict("freeSurface").get<double>("closingAlpha");
-    if (closingAlpha > s.alphaFS)
-        throw InputError(solution.subDict("freeSurface").whereOf("closingAlpha"), "closingAlpha",
-                         "0 (off) or a value up to freeSurface/alpha (" + std::to_string(s.alphaFS) + ")",
+    const Dictionary& surface = solution.subDict("freeSurface");
+    s.alphaFS = surface.get<double>("alpha");
+    const double closingAlpha = surface.get<double>("closingAlpha");
+    const bool closingWritten = written.has("freeSurface") && written.subDict("freeSurface").has("closingAlpha");
+    if (closingWritten && closingAlpha > s.alphaFS)
+        throw InputError(surface.whereOf("closingAlpha"), "closingAlpha",
+                         "a value up to freeSurface/alpha (" + std::to_string(s.alphaFS) + "; alpha: off)",
                          std::to_string(closingAlpha));
-    s.closingAlphaFS = closingAlpha > 0 ? closingAlpha : s.alphaFS;
+    s.closingAlphaFS = std::min(closingAlpha, s.alphaFS); // the default, with a smaller alpha: off
     const Dictionary& management = solution.subDict("pointManagement");
     s.managePoints = management.get<bool>("enabled");
     Dictionary managementOnly = management;

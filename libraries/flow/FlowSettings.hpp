@@ -63,7 +63,7 @@ struct FlowSettings {
     double divergenceFeedback = 0;
     double correctionLimit = 2; ///< corrected speed <= this x the largest predicted speed around (0: off)
     double alphaFS = 0.6;
-    double closingAlphaFS = 0.6; ///< for simplices bridging a gap of the last step (FluidComplex::build); = alphaFS: off
+    double closingAlphaFS = 0.45; ///< for simplices bridging a gap of the last step (FluidComplex::build); alphaFS: off
     bool managePoints = true;
     PointManagementSettings management;
     Dictionary volume;                      ///< the checked `volume { type ...; }` sub-dictionary

@@ -158,6 +158,42 @@ TYPED_TEST(PointManagement, MergesTwoPointsPushedTogetherAtTheirMidpointWithMean
     EXPECT_EQ(c.size(), n + changes.report.holesFilled);
 }
 
+TYPED_TEST(PointManagement, MergesAnInteriorPointIntoTheSurfacePointAtTheSurfacePointsPlace) {
+    // The midpoint would lie 0.05 h below the surface: a notch in the surface, volume lost for good in the
+    // standard method (in the 2D dam break with closingAlpha, point management then lost 35-41 % of the
+    // volume over 3 s, against 4-7 % with this rule).
+    constexpr int D = TypeParam::value;
+    Tank<D> tank(testH<D>);
+    Cloud<D>& c = tank.cloud;
+    Vec<D> top = tank.middle();
+    top[D - 1] = 0.6;
+    const std::size_t s = tank.nearestFluid(top);
+    ASSERT_EQ(c.kinds()[s], PointKind::freeSurface);
+    std::size_t b = s;
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < c.size(); ++j)
+        if (c.kinds()[j] == PointKind::interior && (c.positions()[j] - c.positions()[s]).norm() < d)
+            d = (c.positions()[j] - c.positions()[s]).norm(), b = j;
+    ASSERT_NE(b, s);
+    Vec<D> down = Vec<D>::Zero();
+    down[D - 1] = -0.1 * tank.h;
+    const Vec<D> surfacePoint = c.positions()[s];
+    c.positions()[b] = surfacePoint + down;
+    FluidComplex<D> complex;
+    complex.build(c, alphaFS);
+    const double volume = complex.volume();
+
+    const PointChanges<D> changes = tank.manage();
+    EXPECT_EQ(changes.report.merged, 1u);
+    const std::size_t kept = changes.remove[s] ? b : s;
+    EXPECT_TRUE(changes.remove[kept == s ? b : s]);
+    EXPECT_EQ(c.positions()[kept], surfacePoint);
+    EXPECT_EQ(c.kinds()[kept], PointKind::freeSurface);
+    c.remove(changes.remove);
+    complex.build(c, alphaFS);
+    EXPECT_NEAR(complex.volume(), volume, 1e-12 * volume);
+}
+
 TYPED_TEST(PointManagement, FillsAHoleInTheMiddleOfTheBlock) {
     constexpr int D = TypeParam::value;
     Tank<D> tank(testH<D>);
