@@ -294,9 +294,9 @@ template <int D> void FluidComplex<D>::build(const Cloud<D>& cloud, double alpha
         }
         s.h /= D + 1;
         simplexGeometry(p, s.size, s.circumcentre, s.circumradius);
-        const double alpha = touchesWall                       ? std::min(alphaFS, wallAlphaFS)
-                             : closingApplies && bridgesAGap(s) ? closingAlphaFS
-                                                                : alphaFS;
+        // The gap test only matters between the two bounds: most simplices skip it.
+        const bool closing = closingApplies && s.circumradius > closingAlphaFS * s.h && bridgesAGap(s);
+        const double alpha = touchesWall ? std::min(alphaFS, wallAlphaFS) : closing ? closingAlphaFS : alphaFS;
         return s.circumradius <= alpha * s.h && s.size > 1e-12 * std::pow(s.h, D);
     };
     Simplex<D> s;

@@ -39,6 +39,16 @@ template <int D> struct Tank {
         c[D - 1] = 0.3;
         return c;
     }
+    /// The interior point nearest point a (other than a).
+    std::size_t nearestInterior(std::size_t a) const {
+        std::size_t best = a;
+        double d = std::numeric_limits<double>::infinity();
+        for (std::size_t j = 0; j < cloud.size(); ++j)
+            if (j != a && cloud.kinds()[j] == PointKind::interior &&
+                (cloud.positions()[j] - cloud.positions()[a]).norm() < d)
+                d = (cloud.positions()[j] - cloud.positions()[a]).norm(), best = j;
+        return best;
+    }
     /// The fluid point nearest x.
     std::size_t nearestFluid(const Vec<D>& x) const {
         std::size_t best = 0;
@@ -124,12 +134,8 @@ TYPED_TEST(PointManagement, MergesTwoPointsPushedTogetherAtTheirMidpointWithMean
     Tank<D> tank(testH<D>);
     Cloud<D>& c = tank.cloud;
     const std::size_t a = tank.nearestFluid(tank.middle());
-    // Its nearest fluid neighbour, moved to 0.1 h from it.
-    std::size_t b = a;
-    double d = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < c.size(); ++j)
-        if (j != a && c.kinds()[j] == PointKind::interior && (c.positions()[j] - c.positions()[a]).norm() < d)
-            d = (c.positions()[j] - c.positions()[a]).norm(), b = j;
+    // Its nearest interior neighbour, moved to 0.1 h from it.
+    const std::size_t b = tank.nearestInterior(a);
     ASSERT_NE(a, b);
     Vec<D> dir = Vec<D>::Zero();
     dir[0] = 1;
@@ -169,11 +175,7 @@ TYPED_TEST(PointManagement, MergesAnInteriorPointIntoTheSurfacePointAtTheSurface
     top[D - 1] = 0.6;
     const std::size_t s = tank.nearestFluid(top);
     ASSERT_EQ(c.kinds()[s], PointKind::freeSurface);
-    std::size_t b = s;
-    double d = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < c.size(); ++j)
-        if (c.kinds()[j] == PointKind::interior && (c.positions()[j] - c.positions()[s]).norm() < d)
-            d = (c.positions()[j] - c.positions()[s]).norm(), b = j;
+    const std::size_t b = tank.nearestInterior(s);
     ASSERT_NE(b, s);
     Vec<D> down = Vec<D>::Zero();
     down[D - 1] = -0.1 * tank.h;
