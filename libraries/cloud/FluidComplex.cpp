@@ -28,6 +28,7 @@
 #include <limits>
 #include <numeric>
 #include <string>
+#include <type_traits>
 
 namespace conflux {
 
@@ -71,7 +72,7 @@ void insertAlongHilbertCurve(Triangulation3& tri, const std::vector<Kernel::Poin
     }
 }
 
-void triangulate(const std::vector<Vec<2>>& x, const std::vector<std::uint32_t>& members, CellTable<2>& table) {
+void triangulate(const std::vector<Vec<2>>& x, const std::vector<std::uint32_t>& members, Triangulation2& tri) {
     // CGAL's own order (a Hilbert curve split at medians). The 2D triangulation of cocircular points (wall
     // points at equal spacing along a line, and fluid points next to them) depends on the insertion order:
     // the 3D order below changed the 2D dam break's trajectories (damBreakStudy: one standard run then gained
@@ -80,7 +81,21 @@ void triangulate(const std::vector<Vec<2>>& x, const std::vector<std::uint32_t>&
     points.reserve(members.size());
     for (std::uint32_t i : members)
         points.emplace_back(Kernel::Point_2(x[i].x(), x[i].y()), i);
-    Triangulation2 tri(points.begin(), points.end());
+    tri.insert(points.begin(), points.end());
+}
+
+void triangulate(const std::vector<Vec<3>>& x, const std::vector<std::uint32_t>& members, Triangulation3& tri) {
+    std::vector<Kernel::Point_3> points;
+    points.reserve(members.size());
+    for (std::uint32_t i : members)
+        points.emplace_back(x[i].x(), x[i].y(), x[i].z());
+    insertAlongHilbertCurve(tri, points, members);
+}
+
+Kernel::Point_2 pointOf(const Vec<2>& x) { return {x.x(), x.y()}; }
+Kernel::Point_3 pointOf(const Vec<3>& x) { return {x.x(), x.y(), x.z()}; }
+
+void tabulate(Triangulation2& tri, CellTable<2>& table) {
     table.corners.clear();
     table.neighbours.clear();
     if (tri.dimension() < 2) return;
@@ -98,13 +113,7 @@ void triangulate(const std::vector<Vec<2>>& x, const std::vector<std::uint32_t>&
     }
 }
 
-void triangulate(const std::vector<Vec<3>>& x, const std::vector<std::uint32_t>& members, CellTable<3>& table) {
-    std::vector<Kernel::Point_3> points;
-    points.reserve(members.size());
-    for (std::uint32_t i : members)
-        points.emplace_back(x[i].x(), x[i].y(), x[i].z());
-    Triangulation3 tri;
-    insertAlongHilbertCurve(tri, points, members);
+void tabulate(Triangulation3& tri, CellTable<3>& table) {
     table.corners.clear();
     table.neighbours.clear();
     if (tri.dimension() < 3) return;
@@ -120,6 +129,58 @@ void triangulate(const std::vector<Vec<3>>& x, const std::vector<std::uint32_t>&
             table.neighbours[i][k] = c->neighbor(k)->info();
         }
     }
+}
+
+/// Insert p, walking from the cell of `near` (the last inserted vertex) when there is one.
+Triangulation2::Vertex_handle insertNear(Triangulation2& tri, const Kernel::Point_2& p,
+                                         Triangulation2::Vertex_handle near) {
+    return near == Triangulation2::Vertex_handle() ? tri.insert(p) : tri.insert(p, near->face());
+}
+Triangulation3::Vertex_handle insertNear(Triangulation3& tri, const Kernel::Point_3& p,
+                                         Triangulation3::Vertex_handle near) {
+    return near == Triangulation3::Vertex_handle() ? tri.insert(p) : tri.insert(p, near->cell());
+}
+
+/// Bring the triangulation of the old cloud to the new one (FluidComplex::update): vertices whose point
+/// was removed, moved or left the members go, members without a vertex come in. False, and the caller
+/// triangulates anew, when more than maxChanges vertices would go or come (nothing is changed then), or
+/// when the triangulation is not full-dimensional before or after the removals.
+template <class Tri, int D>
+bool updateTriangulation(Tri& tri, const std::vector<Vec<D>>& x, const std::vector<std::uint32_t>& members,
+                         const std::vector<std::int64_t>& newIndex, std::size_t maxChanges) {
+    if (tri.dimension() < D) return false;
+    std::vector<char> member(x.size(), 0), present(x.size(), 0);
+    for (std::uint32_t i : members)
+        member[i] = 1;
+    std::vector<typename Tri::Vertex_handle> leaving;
+    std::vector<std::pair<typename Tri::Vertex_handle, std::uint32_t>> staying;
+    for (auto v = tri.finite_vertices_begin(); v != tri.finite_vertices_end(); ++v) {
+        const std::int64_t j = newIndex[v->info()];
+        if (j < 0 || !member[static_cast<std::size_t>(j)] || v->point() != pointOf(x[static_cast<std::size_t>(j)])) {
+            leaving.push_back(v);
+        } else {
+            staying.emplace_back(v, static_cast<std::uint32_t>(j));
+            present[static_cast<std::size_t>(j)] = 1;
+        }
+    }
+    std::vector<std::uint32_t> coming;
+    for (std::uint32_t i : members)
+        if (!present[i]) coming.push_back(i);
+    if (leaving.size() + coming.size() > maxChanges) return false;
+    for (auto& [v, j] : staying)
+        v->info() = j;
+    for (auto v : leaving)
+        tri.remove(v);
+    if (tri.dimension() < D) return false;
+    typename Tri::Vertex_handle last;
+    for (std::uint32_t i : coming) {
+        const std::size_t before = tri.number_of_vertices();
+        const auto v = insertNear(tri, pointOf(x[i]), last);
+        // A point on an existing vertex is not inserted (CGAL returns that vertex): it stays out, isolated.
+        if (tri.number_of_vertices() > before) v->info() = i;
+        last = v;
+    }
+    return true;
 }
 
 /// Size and circumsphere of the simplex with corners p (relative coordinates for accuracy).
@@ -226,27 +287,36 @@ constexpr double wallAlphaFS = 0.5;
 
 template <int D> void FluidComplex<D>::build(const Cloud<D>& cloud, double alphaFS) { build(cloud, alphaFS, alphaFS); }
 
-template <int D> void FluidComplex<D>::build(const Cloud<D>& cloud, double alphaFS, double closingAlphaFS) {
+template <int D> struct FluidComplex<D>::Triangulation {
+    std::conditional_t<D == 2, Triangulation2, Triangulation3> tri;
+};
+template <int D> FluidComplex<D>::KeptTriangulation::KeptTriangulation() = default;
+template <int D> FluidComplex<D>::KeptTriangulation::KeptTriangulation(const KeptTriangulation&) {}
+template <int D> FluidComplex<D>::KeptTriangulation::KeptTriangulation(KeptTriangulation&&) noexcept = default;
+template <int D>
+typename FluidComplex<D>::KeptTriangulation& FluidComplex<D>::KeptTriangulation::operator=(const KeptTriangulation&) {
+    tri.reset();
+    return *this;
+}
+template <int D>
+typename FluidComplex<D>::KeptTriangulation&
+FluidComplex<D>::KeptTriangulation::operator=(KeptTriangulation&&) noexcept = default;
+template <int D> FluidComplex<D>::KeptTriangulation::~KeptTriangulation() = default;
+
+namespace {
+void checkArguments(std::size_t n, double alphaFS, double closingAlphaFS) {
     if (!(alphaFS > 0)) throw RuntimeError("FluidComplex: alphaFS must be positive, got " + std::to_string(alphaFS));
     if (!(closingAlphaFS > 0))
         throw RuntimeError("FluidComplex: closingAlphaFS must be positive, got " + std::to_string(closingAlphaFS));
-    if (cloud.size() >= std::size_t(std::numeric_limits<std::int32_t>::max()))
+    if (n >= std::size_t(std::numeric_limits<std::int32_t>::max()))
         throw RuntimeError("FluidComplex: too many points for 32-bit indices");
-    alphaFS_ = alphaFS;
+}
+} // namespace
+
+// §6.2 step 1: the fluid points and the candidate wall points (§7.6).
+template <int D> std::vector<std::uint32_t> FluidComplex<D>::selectMembers(const Cloud<D>& cloud, double alphaFS) {
     const std::size_t n = cloud.size();
-    const auto& x = cloud.positions();
-    const auto& h = cloud.h();
-
     fluid_.assign(n, 0);
-    activeWall_.assign(n, 0);
-    isolated_.assign(n, 0);
-    freeSurface_.assign(n, 0);
-    contactLine_.assign(n, 0);
-    surfaceNormals_.assign(n, Vec<D>::Zero());
-    simplices_.clear();
-    openFaces_.clear();
-
-    // §6.2 step 1: the fluid points and the candidate wall points (§7.6).
     std::vector<std::uint32_t> members;
     members.reserve(n);
     for (std::size_t i = 0; i < n; ++i)
@@ -255,8 +325,60 @@ template <int D> void FluidComplex<D>::build(const Cloud<D>& cloud, double alpha
             members.push_back(static_cast<std::uint32_t>(i));
         }
     addWallCandidates(cloud, fluid_, alphaFS, members);
+    return members;
+}
+
+template <int D> void FluidComplex<D>::build(const Cloud<D>& cloud, double alphaFS, double closingAlphaFS) {
+    checkArguments(cloud.size(), alphaFS, closingAlphaFS);
+    const std::vector<std::uint32_t> members = selectMembers(cloud, alphaFS);
+    kept_.tri = std::make_unique<Triangulation>();
+    if (members.size() > std::size_t(D)) triangulate(cloud.positions(), members, kept_.tri->tri);
+    classify(cloud, alphaFS, closingAlphaFS);
+}
+
+// Point management changes a few points per step (the 2D dam break at 2e4 points adds and removes about 10),
+// so updating the triangulation costs next to nothing against a new one (CGAL's triangulation alone takes
+// about 1 µs per point in 2D and 4.3 in 3D: benchmarkFluidComplex). The tutorials' 3D dam break then costs
+// 20.5-20.7 µs per point-step instead of 23.5-23.9, with the same figures to the printed digits. In 2D the
+// update may keep another triangulation of cocircular points than a new one would (see triangulate): over
+// the 30 runs of tests/benchmark/damBreakStudy the runs with the volume correction part from the old ones at
+// the level of rounding (their point volumes sum the simplices in another order) and end with the same
+// statistics; the standard runs are the same to the printed digits.
+template <int D>
+void FluidComplex<D>::update(const Cloud<D>& cloud, const std::vector<std::int64_t>& newIndex, double alphaFS,
+                             double closingAlphaFS) {
+    checkArguments(cloud.size(), alphaFS, closingAlphaFS);
+    if (newIndex.size() != size())
+        throw RuntimeError("FluidComplex::update: " + std::to_string(newIndex.size()) + " new indices for " +
+                           std::to_string(size()) + " points");
+    for (const std::int64_t j : newIndex)
+        if (j >= static_cast<std::int64_t>(cloud.size()))
+            throw RuntimeError("FluidComplex::update: new index " + std::to_string(j) + " beyond the cloud's " +
+                               std::to_string(cloud.size()) + " points");
+    const std::vector<std::uint32_t> members = selectMembers(cloud, alphaFS);
+    if (!kept_.tri || !updateTriangulation(kept_.tri->tri, cloud.positions(), members, newIndex, members.size() / 8)) {
+        kept_.tri = std::make_unique<Triangulation>();
+        if (members.size() > std::size_t(D)) triangulate(cloud.positions(), members, kept_.tri->tri);
+    }
+    classify(cloud, alphaFS, closingAlphaFS);
+}
+
+template <int D> void FluidComplex<D>::classify(const Cloud<D>& cloud, double alphaFS, double closingAlphaFS) {
+    alphaFS_ = alphaFS;
+    const std::size_t n = cloud.size();
+    const auto& x = cloud.positions();
+    const auto& h = cloud.h();
+
+    activeWall_.assign(n, 0);
+    isolated_.assign(n, 0);
+    freeSurface_.assign(n, 0);
+    contactLine_.assign(n, 0);
+    surfaceNormals_.assign(n, Vec<D>::Zero());
+    simplices_.clear();
+    openFaces_.clear();
+
     CellTable<D> table;
-    if (members.size() > std::size_t(D)) triangulate(x, members, table);
+    tabulate(kept_.tri->tri, table);
     const std::size_t cells = table.corners.size();
 
     // §6.2 step 2: admissible simplices. Those with a fluid corner enter simplices() at once and

@@ -8,6 +8,8 @@
 //     FluidComplex<2> complex;
 //     complex.build(cloud, 0.75);                      // alpha_FS: admissible circumradius / h
 //     classifyFreeSurface(cloud, complex);             // kinds interior/freeSurface, normals
+//     ... point management removes, moves and adds a few points ...
+//     complex.update(cloud, newIndex, 0.75, 0.75);     // the complex of the changed cloud, cheaper than build
 //     for (const Simplex<2>& t : complex.simplices()) volume += t.size;
 //     for (const OpenFace<2>& f : complex.openFaces()) if (!f.onWall) ... // the free surface
 //
@@ -40,13 +42,15 @@
 //
 // Indices are cloud indices (uint32). Sizes are areas (2D) / volumes (3D) of simplices and lengths /
 // areas of faces, in the units of the positions. build() copies what it needs; the cloud may change
-// afterwards (the complex then describes the old cloud).
+// afterwards (the complex then describes the old cloud). It keeps its Delaunay triangulation, so that
+// update() can bring it to the cloud after point management without triangulating anew.
 #pragma once
 
 #include "cloud/Cloud.hpp"
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace conflux {
@@ -82,6 +86,20 @@ public:
     /// input. Two free surfaces then merge, and a pocket of air they enclose turns into fluid, only once
     /// they are this close.
     void build(const Cloud<D>& cloud, double alphaFS, double closingAlphaFS);
+    /// build(cloud, alphaFS, closingAlphaFS) after point management changed the cloud this complex was
+    /// last built on: newIndex[i] is the index in `cloud` of the old point i (-1: removed), with
+    /// newIndex.size() == size(); every other point of `cloud` is new, and a kept point may have moved.
+    /// Instead of triangulating anew, the last Delaunay triangulation loses the vertices of removed and
+    /// moved points (and of wall points that are no longer candidates) and gains the new and moved ones.
+    /// In 3D that is the same triangulation (CGAL's symbolic perturbation makes it unique), so the complex
+    /// is build's up to the order of its simplices and faces. In 2D a configuration of cocircular points
+    /// has several Delaunay triangulations, and which one CGAL keeps depends on the insertion order, so
+    /// there the complex may take the other diagonal than build's would.
+    /// Falls back to build() when there is no triangulation to update (a copy keeps none) or when more
+    /// than an eighth of the points changed. RuntimeError if newIndex has the wrong size or an index
+    /// beyond the cloud.
+    void update(const Cloud<D>& cloud, const std::vector<std::int64_t>& newIndex, double alphaFS,
+                double closingAlphaFS);
 
     std::size_t size() const { return fluid_.size(); } ///< number of cloud points at the last build
     double alphaFS() const { return alphaFS_; }
@@ -105,6 +123,23 @@ public:
     double volume() const;
 
 private:
+    /// The CGAL triangulation of the last build, kept for update(). A copy of the complex does not take it.
+    struct Triangulation;
+    struct KeptTriangulation {
+        KeptTriangulation();
+        KeptTriangulation(const KeptTriangulation&);
+        KeptTriangulation(KeptTriangulation&&) noexcept;
+        KeptTriangulation& operator=(const KeptTriangulation&);
+        KeptTriangulation& operator=(KeptTriangulation&&) noexcept;
+        ~KeptTriangulation();
+        std::unique_ptr<Triangulation> tri;
+    };
+    /// The fluid points and the candidate wall points of `cloud`; sets fluid_.
+    std::vector<std::uint32_t> selectMembers(const Cloud<D>& cloud, double alphaFS);
+    /// Everything after the triangulation: admissible simplices, open faces, fans, flags and normals.
+    void classify(const Cloud<D>& cloud, double alphaFS, double closingAlphaFS);
+
+    KeptTriangulation kept_;
     double alphaFS_ = 0.75;
     std::vector<Simplex<D>> simplices_;
     std::vector<OpenFace<D>> openFaces_;

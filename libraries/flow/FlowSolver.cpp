@@ -202,6 +202,7 @@ template <int D>
 void FlowSolver<D>::managePoints() {
     if (!settings_.managePoints || settings_.movement == Movement::frozen) return;
     PointChanges<D> changes;
+    std::vector<std::int64_t> newIndex; // of the points the complex was built on
     {
         ScopedPhase phase(timers_, "management");
         changes = conflux::managePoints(cloud_, complex_, geometry_.walls, geometry_.spacing, settings_.management);
@@ -212,10 +213,15 @@ void FlowSolver<D>::managePoints() {
         if (cloud_.size() == changes.firstAdded && removed == 0) return;
         interpolateToNewPoints(changes.firstAdded, changes.remove);
         if (settings_.masses.enabled) handOverMasses(changes.firstAdded, changes.remove);
+        // The complex was built on the points before the additions; the new points follow them.
+        newIndex.resize(changes.firstAdded);
+        std::int64_t next = 0;
+        for (std::size_t i = 0; i < newIndex.size(); ++i)
+            newIndex[i] = changes.remove[i] ? -1 : next++;
         cloud_.remove(changes.remove);
     }
     ScopedPhase phase(timers_, "triangulation");
-    complex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
+    complex_.update(cloud_, newIndex, settings_.alphaFS, settings_.closingAlphaFS);
     classifyFreeSurface(cloud_, complex_);
 }
 

@@ -76,9 +76,10 @@ if [ "$case" = damBreak ]; then
     # the volume restored and the representative mass exact. Bounds: the worst of the five seeds with this
     # movement rule (secondOrder) in tests/benchmark/damBreakStudy at this resolution, with a margin, since
     # the run is chaotic and another CPU (libm, BLAS kernels) may give another trajectory: front 0.042,
-    # column 0.039, kinetic energy 0.0095, volume error at 3 s 0.0024 (with closingAlpha 0.45 and
-    # surface-keeping merges; before them 0.037, 0.046, 0.0087 and 0.0034, and with the pressure
-    # tolerance 1e-8 0.045, 0.047, 0.030 and 0.0067).
+    # column 0.040, kinetic energy 0.011, volume error at 3 s 0.0021 (with FluidComplex::update after point
+    # management, whose other summation order of the point volumes gives other trajectories; before it
+    # 0.042, 0.039, 0.0095 and 0.0024; before closingAlpha 0.45 and surface-keeping merges 0.037, 0.046,
+    # 0.0087 and 0.0034, and with the pressure tolerance 1e-8 0.045, 0.047, 0.030 and 0.0067).
     checks=$((checks + 5))
     front=$(awk '/frontMaxDeviation/ { print $2; exit }' Allrun.out)
     column=$(awk '/columnMaxDeviation/ { print $2; exit }' Allrun.out)

@@ -427,3 +427,113 @@ TEST(FluidComplex, HandlesDegenerateInput) {
     EXPECT_FALSE(complex.isActiveWall(2));
     EXPECT_THROW(complex.build(c, 0.0), RuntimeError);
 }
+
+namespace {
+
+/// The simplices as sorted corner lists, in sorted order (two triangulations number their cells differently).
+template <int D> std::vector<std::array<std::uint32_t, D + 1>> simplexSet(const FluidComplex<D>& complex) {
+    std::vector<std::array<std::uint32_t, D + 1>> set;
+    for (const Simplex<D>& s : complex.simplices()) {
+        std::array<std::uint32_t, D + 1> v = s.vertices;
+        std::sort(v.begin(), v.end());
+        set.push_back(v);
+    }
+    std::sort(set.begin(), set.end());
+    return set;
+}
+
+/// What point management does to a cloud (PointManagement: merges, deletions, additions): a few fluid points
+/// removed, a few moved (one surface point raised), new fluid points appended (one beside the dry wall, which
+/// makes wall points candidates that were not), then the removal. Returns the new index of every old point.
+template <int D> std::vector<std::int64_t> managePointsByHand(Cloud<D>& c, double dx) {
+    const std::size_t n = c.size();
+    std::vector<bool> remove(n, false);
+    std::size_t moved = 0, fluid = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (c.kinds()[i] == PointKind::wall) continue;
+        if (++fluid % 41 == 0) remove[i] = true;
+        else if (fluid % 53 == 0 && moved++ < 4) c.positions()[i][0] += 0.15 * dx;
+    }
+    std::size_t top = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        if (c.kinds()[i] != PointKind::wall && c.positions()[i][D - 1] > c.positions()[top][D - 1]) top = i;
+    c.positions()[top][D - 1] += 0.3 * dx;
+    Vec<D> beside = Vec<D>::Constant(0.5);
+    beside[0] = 0.4 * dx;
+    beside[D - 1] = 0.7 + 0.6 * dx;
+    const double h = dx / spacingRatio;
+    c.add(beside, PointKind::freeSurface, Vec<D>::Unit(D - 1), h, c.nextId(), -1);
+    for (int k = 1; k <= 3; ++k) {
+        Vec<D> x = Vec<D>::Constant(0.3);
+        x[0] = 0.2 * k + 0.013;
+        c.add(x, PointKind::interior, Vec<D>::Zero(), h, c.nextId(), -1);
+    }
+    remove.resize(c.size(), false);
+    std::vector<std::int64_t> newIndex(n);
+    std::int64_t next = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        newIndex[i] = remove[i] ? -1 : next++;
+    c.remove(remove);
+    return newIndex;
+}
+
+template <int D> void expectSameComplex(const FluidComplex<D>& a, const FluidComplex<D>& b, std::size_t n) {
+    ASSERT_EQ(a.size(), n);
+    ASSERT_EQ(b.size(), n);
+    EXPECT_EQ(simplexSet(a), simplexSet(b));
+    EXPECT_NEAR(a.volume(), b.volume(), 1e-12 * b.volume());
+    EXPECT_EQ(a.openFaces().size(), b.openFaces().size());
+    for (std::size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(a.isFluid(i), b.isFluid(i)) << i;
+        EXPECT_EQ(a.isActiveWall(i), b.isActiveWall(i)) << i;
+        EXPECT_EQ(a.isIsolated(i), b.isIsolated(i)) << i;
+        EXPECT_EQ(a.isFreeSurface(i), b.isFreeSurface(i)) << i;
+        EXPECT_EQ(a.isContactLine(i), b.isContactLine(i)) << i;
+        EXPECT_LT((a.surfaceNormal(i) - b.surfaceNormal(i)).norm(), 1e-12) << i;
+    }
+}
+
+template <int D> void expectUpdateIsTheFreshComplex(Cloud<D> c, double dx) {
+    FluidComplex<D> updated;
+    updated.build(c, 0.75, 0.6);
+    classifyFreeSurface(c, updated);
+    const FluidComplex<D> copy = updated; // a copy keeps no triangulation: its update is a new build
+    FluidComplex<D> copied = copy;
+    const std::size_t before = c.size();
+    const std::vector<std::int64_t> newIndex = managePointsByHand(c, dx);
+    ASSERT_LT(c.size(), before); // more points removed than added, so the indices shift
+    updated.update(c, newIndex, 0.75, 0.6);
+    copied.update(c, newIndex, 0.75, 0.6);
+    FluidComplex<D> fresh;
+    fresh.build(c, 0.75, 0.6);
+    expectSameComplex(updated, fresh, c.size());
+    expectSameComplex(copied, fresh, c.size());
+    expectConsistentComplex(c, updated);
+}
+
+} // namespace
+
+// Point management changes a few points between the complex after the movement and the one after management;
+// updating the Delaunay triangulation gives the complex of a new triangulation. The fluid points are jittered
+// (0.2 dx), so that no four points of the 2D cloud are cocircular (the 3D triangulation is unique anyway).
+TEST(FluidComplex, AnUpdateAfterPointManagementIsTheNewComplex) {
+    Cloud<2> tank = tankCloud<2>(0.05);
+    addDryWalls(tank, 0.05);
+    jitter(tank, PointKind::interior, 0.2 * 0.05);
+    jitter(tank, PointKind::freeSurface, 0.1 * 0.05, 5);
+    expectUpdateIsTheFreshComplex(tank, 0.05);
+    Cloud<3> box = tankCloud<3>(0.1);
+    removeInteriorNearTankWalls(box, 0.1);
+    jitter(box, PointKind::interior, 0.2 * 0.1);
+    expectUpdateIsTheFreshComplex(box, 0.1);
+}
+
+TEST(FluidComplex, AnUpdateNeedsTheNewIndexOfEveryOldPoint) {
+    const Cloud<2> tank = tankCloud<2>(0.05);
+    FluidComplex<2> complex;
+    complex.build(tank, 0.75);
+    EXPECT_THROW(complex.update(tank, std::vector<std::int64_t>(tank.size() - 1, 0), 0.75, 0.75), RuntimeError);
+    std::vector<std::int64_t> beyond(tank.size(), 0);
+    beyond.back() = static_cast<std::int64_t>(tank.size());
+    EXPECT_THROW(complex.update(tank, beyond, 0.75, 0.75), RuntimeError);
+}
