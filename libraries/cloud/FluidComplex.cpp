@@ -142,9 +142,9 @@ Triangulation3::Vertex_handle insertNear(Triangulation3& tri, const Kernel::Poin
 }
 
 /// Bring the triangulation of the old cloud to the new one (FluidComplex::update): vertices whose point
-/// was removed, moved or left the members go, members without a vertex come in. False, and the caller
-/// triangulates anew, when more than maxChanges vertices would go or come (nothing is changed then), or
-/// when the triangulation is not full-dimensional before or after the removals.
+/// was removed, moved or left the members go, members without a vertex come in. False when more than
+/// maxChanges vertices would go or come, or when the triangulation is not full-dimensional before or
+/// after the removals: the caller then triangulates anew (the vertices may carry new indices by then).
 template <class Tri, int D>
 bool updateTriangulation(Tri& tri, const std::vector<Vec<D>>& x, const std::vector<std::uint32_t>& members,
                          const std::vector<std::int64_t>& newIndex, std::size_t maxChanges) {
@@ -153,13 +153,12 @@ bool updateTriangulation(Tri& tri, const std::vector<Vec<D>>& x, const std::vect
     for (std::uint32_t i : members)
         member[i] = 1;
     std::vector<typename Tri::Vertex_handle> leaving;
-    std::vector<std::pair<typename Tri::Vertex_handle, std::uint32_t>> staying;
     for (auto v = tri.finite_vertices_begin(); v != tri.finite_vertices_end(); ++v) {
         const std::int64_t j = newIndex[v->info()];
         if (j < 0 || !member[static_cast<std::size_t>(j)] || v->point() != pointOf(x[static_cast<std::size_t>(j)])) {
             leaving.push_back(v);
         } else {
-            staying.emplace_back(v, static_cast<std::uint32_t>(j));
+            v->info() = static_cast<std::uint32_t>(j);
             present[static_cast<std::size_t>(j)] = 1;
         }
     }
@@ -167,8 +166,6 @@ bool updateTriangulation(Tri& tri, const std::vector<Vec<D>>& x, const std::vect
     for (std::uint32_t i : members)
         if (!present[i]) coming.push_back(i);
     if (leaving.size() + coming.size() > maxChanges) return false;
-    for (auto& [v, j] : staying)
-        v->info() = j;
     for (auto v : leaving)
         tri.remove(v);
     if (tri.dimension() < D) return false;

@@ -497,8 +497,7 @@ template <int D> void expectUpdateIsTheFreshComplex(Cloud<D> c, double dx) {
     FluidComplex<D> updated;
     updated.build(c, 0.75, 0.6);
     classifyFreeSurface(c, updated);
-    const FluidComplex<D> copy = updated; // a copy keeps no triangulation: its update is a new build
-    FluidComplex<D> copied = copy;
+    FluidComplex<D> copied = updated; // a copy keeps no triangulation: its update is a new build
     const std::size_t before = c.size();
     const std::vector<std::int64_t> newIndex = managePointsByHand(c, dx);
     ASSERT_LT(c.size(), before); // more points removed than added, so the indices shift
