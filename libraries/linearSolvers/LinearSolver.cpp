@@ -114,6 +114,7 @@ const Named<AmgInterpolation> interpolationTable[] = {{"classical", AmgInterpola
                                                    {"extendedI", AmgInterpolation::extendedI}};
 const Named<AmgRelaxation> relaxationTable[] = {
     {"jacobi", AmgRelaxation::jacobi},
+    {"hybridGaussSeidel", AmgRelaxation::hybridGaussSeidel},
     {"hybridSymmetricGaussSeidel", AmgRelaxation::hybridSymmetricGaussSeidel},
     {"l1HybridSymmetricGaussSeidel", AmgRelaxation::l1HybridSymmetricGaussSeidel}};
 
@@ -240,7 +241,7 @@ struct NewRows {
 // The AMG preconditioner: one V-cycle of the hierarchy, its finest level smoothed with the current
 // matrix's values (`matrix`) and its coarse levels those of the matrix it was built from. With a re-used
 // (stale) hierarchy this is a fixed, consistent preconditioner for the new matrix. The smoother must read
-// its weights from the matrix it is applied with (hybridSymmetricGaussSeidel, jacobi): the l1 variant keeps
+// its weights from the matrix it is applied with (the hybrid Gauss-Seidel ones, jacobi): the l1 variant keeps
 // the setup matrix's row norms, which diverges once the values change much (a scaled matrix), and is
 // refused with reuseSetup > 1. (Why not the setup matrix's own values: mapOntoHierarchy.)
 // When the current rows are another set than the hierarchy's (referenceRowOf set), the residual goes
@@ -344,7 +345,8 @@ const Keys& linearSolverKeys() {
         // from, while a re-used hierarchy smooths the current matrix (applyAmg). On one rank the two are the
         // same smoother (the peer dam break at 2e4 points to t = 0.3 s, a fresh hierarchy every second step:
         // 16.6/13.1/13.9 against 16.5/13.2/13.7 iterations per projection/hydrostatic/correction solve).
-        k.word("relaxation", "BoomerAMG smoother (l1HybridSymmetricGaussSeidel only with reuseSetup 1)")
+        k.word("relaxation", "BoomerAMG smoother (hybridGaussSeidel: forward down the V-cycle, backward up; "
+                             "l1HybridSymmetricGaussSeidel only with reuseSetup 1)")
             .defaultValue("hybridSymmetricGaussSeidel")
             .oneOf(namesOf(relaxationTable));
         k.scalar("strongThreshold", "BoomerAMG strength threshold theta")
@@ -419,7 +421,7 @@ LinearSolverSettings readLinearSolverSettings(const Dictionary& dictionary) {
     s.directFallback = d.get<bool>("directFallback");
     if (s.relaxation == AmgRelaxation::l1HybridSymmetricGaussSeidel && s.reuseSetup > 1 && s.usesAmg())
         throw InputError(d.whereOf("relaxation"), "relaxation",
-                         "hybridSymmetricGaussSeidel or jacobi with reuseSetup > 1 (the l1 smoother keeps the row "
+                         "hybridSymmetricGaussSeidel, hybridGaussSeidel or jacobi with reuseSetup > 1 (the l1 smoother keeps the row "
                          "norms of the matrix the hierarchy was built from, a re-used hierarchy smooths the current one)",
                          "l1HybridSymmetricGaussSeidel");
     return s;
@@ -642,6 +644,12 @@ void LinearSolver::Hypre::createAmg(const LinearSolverSettings& s) {
     checkHypre(HYPRE_BoomerAMGSetCoarsenType(amg, static_cast<int>(s.coarsening)), "HYPRE_BoomerAMGSetCoarsenType");
     checkHypre(HYPRE_BoomerAMGSetInterpType(amg, static_cast<int>(s.interpolation)), "HYPRE_BoomerAMGSetInterpType");
     checkHypre(HYPRE_BoomerAMGSetRelaxType(amg, static_cast<int>(s.relaxation)), "HYPRE_BoomerAMGSetRelaxType");
+    // Forward down, backward up (hypre's own default order, there with its l1 variants): half the finest-level
+    // passes of the symmetric sweeps. In 3D that level is nearly all the cycle (63 nonzeros per row; one
+    // aggressive level leaves 2 % of the rows below it) and its passes run at memory speed once the matrix
+    // outgrows the cache: see tutorials/damBreak3D/system/gfdmSolution.
+    if (s.relaxation == AmgRelaxation::hybridGaussSeidel)
+        checkHypre(HYPRE_BoomerAMGSetCycleRelaxType(amg, 4, 2), "HYPRE_BoomerAMGSetCycleRelaxType");
     checkHypre(HYPRE_BoomerAMGSetNumSweeps(amg, 1), "HYPRE_BoomerAMGSetNumSweeps");
     checkHypre(HYPRE_BoomerAMGSetStrongThreshold(amg, s.strongThreshold), "HYPRE_BoomerAMGSetStrongThreshold");
     checkHypre(HYPRE_BoomerAMGSetPMaxElmts(amg, s.pMaxElements), "HYPRE_BoomerAMGSetPMaxElmts");

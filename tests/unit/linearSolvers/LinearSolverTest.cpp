@@ -203,6 +203,35 @@ TEST(LinearSolver, AggressiveCoarseningKeepsGmresConverging) {
         "aggressiveLevels"));
 }
 
+// The forward-down, backward-up Gauss-Seidel cycle (the 3D tutorials' pressure solves): half the smoothing
+// passes of the symmetric sweeps, and still a symmetric cycle, so PCG converges with it as GMRES does. The
+// counts differ from the symmetric sweeps': the option reaches hypre.
+TEST(LinearSolver, ForwardBackwardGaussSeidelCycleConvergesWithGmresAndPcg) {
+    for (const int dimension : {2, 3}) {
+        const CsrMatrix A = gridOperator(dimension, dimension == 2 ? 60 : 16, 0.0);
+        const std::vector<double> b(static_cast<std::size_t>(A.rows()), 1.0);
+        for (const std::string solverName : {"gmres", "pcg"}) {
+            int iterations[2] = {0, 0};
+            for (const bool forwardBackward : {false, true}) {
+                LinearSolver solver(pressureDict("solver " + solverName + "; tolerance 1e-10; relaxation " +
+                                                 (forwardBackward ? "hybridGaussSeidel" : "hybridSymmetricGaussSeidel") +
+                                                 ";"));
+                EXPECT_EQ(solver.settings().relaxation == AmgRelaxation::hybridGaussSeidel, forwardBackward);
+                solver.setMatrix(A);
+                std::vector<double> x(b.size(), 0.0);
+                const SolveResult r = solver.solve(b, x);
+                EXPECT_TRUE(r.converged) << dimension << "D " << solverName;
+                EXPECT_LE(test::relativeResidual(A, b, x), 1e-9) << dimension << "D " << solverName;
+                iterations[forwardBackward] = r.iterations;
+            }
+            std::printf("    %dD %s: %d iterations with symmetric sweeps, %d forward down and backward up\n", dimension,
+                        solverName.c_str(), iterations[0], iterations[1]);
+            EXPECT_NE(iterations[1], iterations[0]) << dimension << "D " << solverName;
+            EXPECT_LE(iterations[1], 2 * iterations[0] + 2) << dimension << "D " << solverName;
+        }
+    }
+}
+
 TEST(LinearSolver, ReuseSetupRebuildsTheHierarchyOnlyEveryKthMatrix) {
     const std::vector<double> u = exactSolution(2, 30);
     LinearSolver reusing(pressureDict("solver gmres; reuseSetup 3;"));
@@ -386,7 +415,7 @@ TEST(LinearSolverSettings, ParsesTheUsageSnippetOfTheHeader) {
         gmresRestart    100;            // Krylov vectors kept before a restart (memory: 100 vectors of the system)
         coarsening      HMIS;           // CLJP | RugeStuben | Falgout | PMIS | HMIS
         interpolation   extendedI;      // classical | direct | extendedI
-        relaxation      hybridSymmetricGaussSeidel;     // | jacobi | l1HybridSymmetricGaussSeidel (reuseSetup 1)
+        relaxation      hybridSymmetricGaussSeidel;     // | hybridGaussSeidel | jacobi | l1HybridSymmetricGaussSeidel
         strongThreshold 0.25;           // AMG strength threshold θ (0.5 is often better in 3D)
         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
         aggressiveLevels 0;             // levels coarsened aggressively, from the finest (the tutorials: 1)
