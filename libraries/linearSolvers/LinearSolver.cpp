@@ -421,8 +421,9 @@ LinearSolverSettings readLinearSolverSettings(const Dictionary& dictionary) {
     s.directFallback = d.get<bool>("directFallback");
     if (s.relaxation == AmgRelaxation::l1HybridSymmetricGaussSeidel && s.reuseSetup > 1 && s.usesAmg())
         throw InputError(d.whereOf("relaxation"), "relaxation",
-                         "hybridSymmetricGaussSeidel, hybridGaussSeidel or jacobi with reuseSetup > 1 (the l1 smoother keeps the row "
-                         "norms of the matrix the hierarchy was built from, a re-used hierarchy smooths the current one)",
+                         "hybridSymmetricGaussSeidel, hybridGaussSeidel or jacobi with reuseSetup > 1 (the l1 "
+                         "smoother keeps the row norms of the matrix the hierarchy was built from, a re-used "
+                         "hierarchy smooths the current one)",
                          "l1HybridSymmetricGaussSeidel");
     return s;
 }

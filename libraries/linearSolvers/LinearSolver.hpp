@@ -12,7 +12,7 @@
 //         gmresRestart    100;            // Krylov vectors kept before a restart (memory: 100 vectors of the system)
 //         coarsening      HMIS;           // CLJP | RugeStuben | Falgout | PMIS | HMIS
 //         interpolation   extendedI;      // classical | direct | extendedI
-//         relaxation      hybridSymmetricGaussSeidel;     // | hybridGaussSeidel | jacobi | l1HybridSymmetricGaussSeidel
+//         relaxation      hybridSymmetricGaussSeidel; // | hybridGaussSeidel | jacobi | l1HybridSymmetricGaussSeidel
 //         strongThreshold 0.25;           // AMG strength threshold θ (0.5 is often better in 3D)
 //         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
 //         aggressiveLevels 0;             // levels coarsened aggressively, from the finest (the tutorials: 1)
@@ -83,9 +83,9 @@ enum class PreconditionerType { boomerAMG, jacobi, none };
 enum class AmgCoarsening { CLJP = 0, RugeStuben = 3, Falgout = 6, PMIS = 8, HMIS = 10 };
 /// The values are hypre's own codes (HYPRE_BoomerAMGSetInterpType).
 enum class AmgInterpolation { classical = 0, direct = 3, extendedI = 6 };
-/// The values are hypre's own codes (HYPRE_BoomerAMGSetRelaxType).
-/// hypre's relaxation codes; hybridGaussSeidel is a forward sweep down the V-cycle and a backward one up it
-/// (hypre 3 and 4: a symmetric cycle, so PCG may use it), hybridSymmetricGaussSeidel both on each side.
+/// The values are hypre's own codes (HYPRE_BoomerAMGSetRelaxType). hybridGaussSeidel is a forward sweep down
+/// the V-cycle and a backward one up it (hypre's 3, then 4 on the up cycle: a symmetric cycle, so PCG may use
+/// it); hybridSymmetricGaussSeidel sweeps both ways on each side.
 enum class AmgRelaxation {
     jacobi = 0,
     hybridGaussSeidel = 3,

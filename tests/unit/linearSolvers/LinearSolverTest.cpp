@@ -203,7 +203,7 @@ TEST(LinearSolver, AggressiveCoarseningKeepsGmresConverging) {
         "aggressiveLevels"));
 }
 
-// The forward-down, backward-up Gauss-Seidel cycle (the 3D tutorials' pressure solves): half the smoothing
+// The forward-down, backward-up Gauss-Seidel cycle (the pressure solves of tutorials/damBreak3D): half the smoothing
 // passes of the symmetric sweeps, and still a symmetric cycle, so PCG converges with it as GMRES does. The
 // counts differ from the symmetric sweeps': the option reaches hypre.
 TEST(LinearSolver, ForwardBackwardGaussSeidelCycleConvergesWithGmresAndPcg) {
@@ -213,9 +213,9 @@ TEST(LinearSolver, ForwardBackwardGaussSeidelCycleConvergesWithGmresAndPcg) {
         for (const std::string solverName : {"gmres", "pcg"}) {
             int iterations[2] = {0, 0};
             for (const bool forwardBackward : {false, true}) {
-                LinearSolver solver(pressureDict("solver " + solverName + "; tolerance 1e-10; relaxation " +
-                                                 (forwardBackward ? "hybridGaussSeidel" : "hybridSymmetricGaussSeidel") +
-                                                 ";"));
+                LinearSolver solver(
+                    pressureDict("solver " + solverName + "; tolerance 1e-10; relaxation " +
+                                 (forwardBackward ? "hybridGaussSeidel" : "hybridSymmetricGaussSeidel") + ";"));
                 EXPECT_EQ(solver.settings().relaxation == AmgRelaxation::hybridGaussSeidel, forwardBackward);
                 solver.setMatrix(A);
                 std::vector<double> x(b.size(), 0.0);
@@ -415,7 +415,7 @@ TEST(LinearSolverSettings, ParsesTheUsageSnippetOfTheHeader) {
         gmresRestart    100;            // Krylov vectors kept before a restart (memory: 100 vectors of the system)
         coarsening      HMIS;           // CLJP | RugeStuben | Falgout | PMIS | HMIS
         interpolation   extendedI;      // classical | direct | extendedI
-        relaxation      hybridSymmetricGaussSeidel;     // | hybridGaussSeidel | jacobi | l1HybridSymmetricGaussSeidel
+        relaxation      hybridSymmetricGaussSeidel; // | hybridGaussSeidel | jacobi | l1HybridSymmetricGaussSeidel
         strongThreshold 0.25;           // AMG strength threshold θ (0.5 is often better in 3D)
         pMaxElements    4;              // interpolation truncation: entries per row (0: no limit)
         aggressiveLevels 0;             // levels coarsened aggressively, from the finest (the tutorials: 1)
