@@ -251,8 +251,8 @@ template <int D> struct SubsetAdaptor {
 /// varying h this admits every wall point an admissible simplex with a fluid corner can reach (its
 /// corners are at most 2 R <= 2 alphaFS h_T apart).
 template <int D>
-void addWallCandidates(const Cloud<D>& cloud, const std::vector<char>& fluid, double alphaFS,
-                       std::vector<std::uint32_t>& members) {
+void addWallCandidates(const Cloud<D>& cloud, const std::vector<char>& fluid, const std::vector<char>& hidden,
+                       double alphaFS, std::vector<std::uint32_t>& members) {
     const std::size_t fluidCount = members.size();
     if (fluidCount == 0) return;
     SubsetAdaptor<D> adaptor{cloud.positions(), members};
@@ -264,7 +264,7 @@ void addWallCandidates(const Cloud<D>& cloud, const std::vector<char>& fluid, do
     const auto& h = cloud.h();
     std::vector<std::uint32_t> walls;
     for (std::size_t i = 0; i < cloud.size(); ++i) {
-        if (fluid[i]) continue;
+        if (fluid[i] || (!hidden.empty() && hidden[i])) continue;
         std::uint32_t nearest = 0;
         double d2 = 0;
         tree.knnSearch(x[i].data(), 1, &nearest, &d2);
@@ -321,7 +321,10 @@ template <int D> std::vector<std::uint32_t> FluidComplex<D>::selectMembers(const
             fluid_[i] = 1;
             members.push_back(static_cast<std::uint32_t>(i));
         }
-    addWallCandidates(cloud, fluid_, alphaFS, members);
+    if (!hidden_.empty() && hidden_.size() != n)
+        throw RuntimeError("FluidComplex: " + std::to_string(hidden_.size()) + " hidden-wall flags for " +
+                           std::to_string(n) + " points");
+    addWallCandidates(cloud, fluid_, hidden_, alphaFS, members);
     return members;
 }
 
@@ -352,6 +355,12 @@ void FluidComplex<D>::update(const Cloud<D>& cloud, const std::vector<std::int64
         if (j >= static_cast<std::int64_t>(cloud.size()))
             throw RuntimeError("FluidComplex::update: new index " + std::to_string(j) + " beyond the cloud's " +
                                std::to_string(cloud.size()) + " points");
+    if (!hidden_.empty()) { // the flags follow their points; new points are fluid
+        std::vector<char> hidden(cloud.size(), 0);
+        for (std::size_t i = 0; i < newIndex.size(); ++i)
+            if (newIndex[i] >= 0 && i < hidden_.size()) hidden[static_cast<std::size_t>(newIndex[i])] = hidden_[i];
+        hidden_ = std::move(hidden);
+    }
     const std::vector<std::uint32_t> members = selectMembers(cloud, alphaFS);
     if (!kept_.tri || !updateTriangulation(kept_.tri->tri, cloud.positions(), members, newIndex, members.size() / 8)) {
         kept_.tri = std::make_unique<Triangulation>();

@@ -101,6 +101,10 @@ public:
     void update(const Cloud<D>& cloud, const std::vector<std::int64_t>& newIndex, double alphaFS,
                 double closingAlphaFS);
 
+    /// Wall points with hidden[i] != 0 are no candidates for activation in the next builds (a wall covered by
+    /// another one that moves over it; empty: none). update() carries the flags to the changed cloud.
+    void hideWallPoints(std::vector<char> hidden) { hidden_ = std::move(hidden); }
+
     std::size_t size() const { return fluid_.size(); } ///< number of cloud points at the last build
     double alphaFS() const { return alphaFS_; }
 
@@ -146,6 +150,7 @@ private:
     std::vector<std::size_t> fanOffsets_{0};
     std::vector<std::uint32_t> fans_;
     std::vector<char> fluid_, activeWall_, isolated_, freeSurface_, contactLine_;
+    std::vector<char> hidden_; ///< hideWallPoints, indexed as the cloud of the next build
     std::vector<Vec<D>> surfaceNormals_;
 };
 

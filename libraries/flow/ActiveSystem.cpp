@@ -38,7 +38,9 @@ ActiveSystem<D>::ActiveSystem(StencilSettings stencilSettings, const LinearSolve
 }
 
 template <int D>
-void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& complex, const std::vector<char>& excluded) {
+void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& complex, const std::vector<char>& excluded,
+                             const Boundaries<D>& boundaries) {
+    boundaries_ = &boundaries;
     toFull.clear();
     // The water line on a wall: wetted wall points that share no simplex with an interior fluid point (their
     // fluid neighbours are all free-surface points), or (2D) that lie less than waterLineDepth h below the
@@ -78,9 +80,15 @@ void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& comple
     dirichlet.assign(toFull.size(), 0);
     contactLine.assign(toFull.size(), 0);
     aboveWater.assign(toFull.size(), 0);
+    wallVelocity.assign(toFull.size(), Vec<D>::Zero());
+    wallAcceleration.assign(toFull.size(), Vec<D>::Zero());
     for (std::size_t k = 0; k < toFull.size(); ++k) {
         const std::size_t i = toFull[k];
         cloud.add(full.positions()[i], full.kinds()[i], full.normals()[i], full.h()[i], full.ids()[i], full.patch()[i]);
+        if (full.kinds()[i] == PointKind::wall) {
+            wallVelocity[k] = boundaries.wallVelocity(full.patch()[i], full.positions()[i]);
+            wallAcceleration[k] = boundaries.wallAcceleration(full.patch()[i], full.positions()[i]);
+        }
         pHyd[k] = p[i] - pd[i]; // the last step's values start the iterations
         pDyn[k] = pd[i];
         dirichlet[k] = full.kinds()[i] == PointKind::freeSurface;
@@ -94,7 +102,7 @@ void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& comple
 }
 
 template <int D>
-std::vector<std::uint32_t> ActiveSystem<D>::computeStencils(const std::vector<WallVelocity>& wallVelocity) {
+std::vector<std::uint32_t> ActiveSystem<D>::computeStencils() {
     stencils.compute(cloud, search);
     const std::size_t n = cloud.size();
     std::vector<std::uint32_t> unusableWalls;
@@ -111,9 +119,7 @@ std::vector<std::uint32_t> ActiveSystem<D>::computeStencils(const std::vector<Wa
         if (!stencils.hasLaplacian(k))
             velocityRows[k] = VelocityRow::explicitUpdate;
         else if (wall)
-            velocityRows[k] = wallVelocity.at(static_cast<std::size_t>(cloud.patch()[k])) == WallVelocity::slip
-                                  ? VelocityRow::slip
-                                  : VelocityRow::noSlip;
+            velocityRows[k] = VelocityRow::wall;
     }
     if (n > 0 && !anyDirichlet)
         throw RuntimeError("the fluid has no free surface: a completely filled closed container makes the pressure "
@@ -148,7 +154,10 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
         for (const std::uint32_t j : near) {
             if (cloud.kinds()[j] != PointKind::freeSurface) continue;
             const Vec<D> d = cloud.positions()[k] - cloud.positions()[j];
-            if (d.squaredNorm() < nearest) nearest = d.squaredNorm(), value = std::min(0.0, rho * g.dot(d));
+            // The wall's own acceleration takes part, as in its Neumann condition: the fluid at rest in an
+            // accelerating tank has the hydrostatic field of g - a.
+            if (d.squaredNorm() < nearest)
+                nearest = d.squaredNorm(), value = std::min(0.0, rho * (g - wallAcceleration[k]).dot(d));
         }
         return value;
     };
@@ -158,7 +167,8 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
         else if (aboveWater[k])
             conditions_[k] = Condition::dirichlet(D == 3 ? extendedSurfacePressure(k) : 0.0);
         else if (cloud.kinds()[k] == PointKind::wall)
-            conditions_[k] = Condition::neumann(rho * g.dot(stencils.normal(k))); // dp/dn = rho g.n (static wall)
+            conditions_[k] = Condition::neumann(
+                condition(k).hydrostaticNormalGradient(rho, g, wallAcceleration[k], stencils.normal(k)));
         else
             conditions_[k] = Condition::pde();
     }
@@ -369,30 +379,29 @@ std::vector<Vec<D>> ActiveSystem<D>::correct(const std::vector<Vec<D>>& predicte
     return v;
 }
 
-// Wall points are static, so their velocity is not carried from step to step: it is the wall condition.
-// noSlip: v = 0. slip: the tangential part of the Gaussian-weighted mean of the fluid neighbours' velocity
-// (dv_t/dn = 0 to lowest order), so that n.v = 0 holds at the wall and the fluid slides along it.
+// A wall point's velocity is not carried from step to step: it is what its patch's condition makes of the
+// wall's own velocity and (slip) of the Gaussian-weighted mean of its fluid neighbours' velocities (dv_t/dn = 0
+// to lowest order), so that the fluid slides along the wall.
 template <int D>
 void ActiveSystem<D>::imposeWalls(std::vector<Vec<D>>& v) const {
     const double c = stencils.settings().weightCoeff;
     for (std::size_t k = 0; k < v.size(); ++k) {
         if (cloud.kinds()[k] != PointKind::wall) continue;
-        if (velocityRows[k] == VelocityRow::noSlip) {
-            v[k].setZero();
-            continue;
+        const BoundaryCondition<D>& wall = condition(k);
+        Vec<D> mean = Vec<D>::Zero();
+        if (wall.usesFluidVelocity()) {
+            Vec<D> sum = Vec<D>::Zero();
+            double weights = 0;
+            const double h2 = cloud.h()[k] * cloud.h()[k];
+            for (std::uint32_t j : stencils.columns(k)) {
+                if (cloud.kinds()[j] == PointKind::wall) continue;
+                const double w = std::exp(-c * (cloud.positions()[j] - cloud.positions()[k]).squaredNorm() / h2);
+                sum += w * v[j];
+                weights += w;
+            }
+            if (weights > 0) mean = sum / weights;
         }
-        Vec<D> sum = Vec<D>::Zero();
-        double weights = 0;
-        const double h2 = cloud.h()[k] * cloud.h()[k];
-        for (std::uint32_t j : stencils.columns(k)) {
-            if (cloud.kinds()[j] == PointKind::wall) continue;
-            const double w = std::exp(-c * (cloud.positions()[j] - cloud.positions()[k]).squaredNorm() / h2);
-            sum += w * v[j];
-            weights += w;
-        }
-        v[k] = weights > 0 ? Vec<D>(sum / weights) : Vec<D>::Zero();
-        const Vec<D> n = cloud.normals()[k];
-        v[k] -= v[k].dot(n) * n;
+        v[k] = wall.velocity(wallVelocity[k], cloud.normals()[k], mean);
     }
 }
 

@@ -4,17 +4,19 @@
 //
 // Usage (inside FlowSolver; indices k are "active" indices, toFull[k] the cloud index):
 //     ActiveSystem<2> s(stencilSettings, pressureSettings, velocitySettings);
-//     s.gather(cloud, complex);                      // after the complex is built on the moved cloud
-//     s.computeStencils(wallVelocity);               // per wall patch: slip | noSlip
+//     s.gather(cloud, complex, {}, boundaries);      // after the complex is built on the moved cloud
+//     s.computeStencils();
 //     s.solveHydrostatic(rho, g);                    // pHyd, pressureGradient
 //     s.solveViscous(velocity, dt, rho, nu, g, vStar);
 //     s.solveProjection(vStar, dt, rho, beta, oldDivergence);   // pDyn
 //     std::vector<Vec<2>> v = s.correct(vStar, dt, rho);
 //
-// Conditions: pressure p = 0 at free-surface points and fluid points whose stencil has no Laplacian; at wall points dp_hyd/dn = rho g.n and dp_dyn/dn = 0 (embedded Neumann),
-// except p_dyn = 0 at the wall points on the water line (contactLine, METHOD §6.2 item 4). Velocity:
-// noSlip v = 0; slip dv/dn = 0 for each component, then the normal component removed (METHOD §4.3
-// Step B, the simpler variant); points without a Laplacian get the explicit update. The two pressure
+// Conditions: pressure p = 0 at free-surface points and fluid points whose stencil has no Laplacian; at wall
+// points the embedded Neumann rows of their patch's BoundaryCondition (dp_hyd/dn = rho (g - a_wall).n,
+// dp_dyn/dn = 0), except p_dyn = 0 at the wall points on the water line (contactLine, METHOD §6.2 item 4).
+// Velocity: a wall point holds the velocity its condition gives (slip: the fluid's tangential velocity with
+// the wall's normal one, METHOD §4.3 Step B, the simpler variant; movingWall: the wall's; noSlip: 0); points
+// without a Laplacian get the explicit update. The two pressure
 // systems share one matrix (one AMG set-up) unless a wall point is on the water line; then, with
 // reuseSetup > 1, the projection is preconditioned by the hydrostatic system's hierarchy (its contact-line
 // rows, Dirichlet there, through LinearSolver's row map). Pressure rows are keyed by the point's id and the
@@ -23,6 +25,7 @@
 #pragma once
 
 #include "cloud/FluidComplex.hpp"
+#include "flow/Boundaries.hpp"
 #include "flow/FlowSettings.hpp"
 #include "gfdm/Interpolation.hpp"
 #include "gfdm/Stencils.hpp"
@@ -36,17 +39,19 @@ namespace conflux {
 
 template <int D>
 struct ActiveSystem {
-    enum class VelocityRow : std::uint8_t { pde, slip, noSlip, explicitUpdate };
+    enum class VelocityRow : std::uint8_t { pde, wall, explicitUpdate };
 
     ActiveSystem(StencilSettings stencilSettings, const LinearSolverSettings& pressure, const LinearSolverSettings& velocity);
 
     /// Collect the active points of `full` (positions, kinds, normals, h, patch; the pressures as initial
-    /// guesses), leaving out the cloud points with excluded[i] != 0 (empty: none), and rebuild the search.
-    void gather(const Cloud<D>& full, const FluidComplex<D>& complex, const std::vector<char>& excluded);
+    /// guesses; the velocity and acceleration of the walls at wall points), leaving out the cloud points with
+    /// excluded[i] != 0 (empty: none), and rebuild the search. `boundaries` must outlive the solves.
+    void gather(const Cloud<D>& full, const FluidComplex<D>& complex, const std::vector<char>& excluded,
+                const Boundaries<D>& boundaries);
     /// Stencils on the active points, and the row types of both systems. Returns the cloud indices of wall
     /// points that got no Laplacian (the last wetted points on a wall above the water, with too few
     /// neighbours): the caller gathers again without them, since no wall condition can be imposed there.
-    std::vector<std::uint32_t> computeStencils(const std::vector<WallVelocity>& wallVelocity);
+    std::vector<std::uint32_t> computeStencils();
     SolveResult solveHydrostatic(double rho, const Vec<D>& g);
     /// fullVelocity is indexed by cloud index; predicted (active indices) is replaced.
     SolveResult solveViscous(const std::vector<Vec<D>>& fullVelocity, double dt, double rho, double nu, const Vec<D>& g,
@@ -82,6 +87,7 @@ struct ActiveSystem {
         return !(dirichlet[k] || contactLine[k] || cloud.kinds()[k] == PointKind::wall);
     }
     std::vector<VelocityRow> velocityRows;
+    std::vector<Vec<D>> wallVelocity, wallAcceleration; ///< of the wall at each active wall point (zero elsewhere)
     std::vector<double> pHyd, pDyn;
     std::vector<Vec<D>> pressureGradient; ///< grad p_hyd of the last hydrostatic solve
     NeighbourSearch<D> search;
@@ -125,6 +131,9 @@ public:
 
 private:
     void keyPressureRows();
+    const BoundaryCondition<D>& condition(std::size_t k) const { return boundaries_->condition(cloud.patch()[k]); }
+
+    const Boundaries<D>* boundaries_ = nullptr;
 
     CsrMatrix matrix_;            ///< the last pressure system
     CsrMatrix velocityMatrix_;    ///< the viscous predictor's (kept, so that its storage is reused)

@@ -18,20 +18,7 @@ const char* toString(Movement movement) {
     return "?";
 }
 
-const char* toString(WallVelocity condition) { return condition == WallVelocity::slip ? "slip" : "noSlip"; }
-
 namespace {
-
-const Keys& wallKeys() {
-    static const Keys keys = [] {
-        Keys k("wall", "The velocity condition of one wall patch");
-        k.word("type", "slip: n.v = v_wall.n and no tangential stress; noSlip: v = v_wall")
-            .required()
-            .oneOf({"slip", "noSlip"});
-        return k;
-    }();
-    return keys;
-}
 
 const Keys& managementKeys() {
     static const Keys keys = [] {
@@ -107,7 +94,9 @@ const Keys& gfdmSolutionKeys() {
         k.dict("representativeMass", "representative masses (libraries/masses)", representativeMassKeys())
             .defaultValue("{}");
         k.dict("volumeCorrection", "volume correction", correction).defaultValue("{}");
-        k.anyDict("walls", "one entry per wall patch of the cloud: NAME { type slip|noSlip; }").required();
+        k.anyDict("walls", "one entry per wall patch of the cloud: NAME { type slip|noSlip|movingWall; } "
+                           "(-printDict wall)")
+            .required();
         k.dict("pressure", "linear solver of the hydrostatic and dynamic pressure", linearSolverKeys()).required();
         k.dict("velocity", "linear solver of the implicit viscous predictor", linearSolverKeys())
             .defaultValue("{ solver bicgstab; preconditioner jacobi; tolerance 1e-10; }");
@@ -201,9 +190,10 @@ FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::str
             throw InputError(walls.where(), patch, "an entry '" + patch + " { type slip; }' for this wall patch of the cloud",
                              "nothing");
         if (!walls.isDict(patch))
-            throw InputError(walls.whereOf(patch), patch, "a sub-dictionary { type slip|noSlip; }", "a value");
-        const Dictionary wall = wallKeys().check(walls.subDict(patch), context);
-        s.wallVelocity.push_back(wall.get<std::string>("type") == "slip" ? WallVelocity::slip : WallVelocity::noSlip);
+            throw InputError(walls.whereOf(patch), patch, "a sub-dictionary { type slip|noSlip|movingWall; }", "a value");
+        const Dictionary& wall = walls.subDict(patch);
+        s.wallConditions.push_back(wallConditionSelector<D>().create(wall, context));
+        s.wallConditionsAt.push_back(wall.whereOf("type"));
     }
 
     const Dictionary transport = transportPropertiesKeys().check(theCase.readConstant("transportProperties"), context);

@@ -11,7 +11,7 @@
 //     representativeMass  { enabled no; alphaK 2; smoothing yes; }    // the paper's §5 (libraries/masses)
 //     volumeCorrection    { enabled no; gamma 0.01; method displacement; maxDisplacement 0.5; tolerance 1e-4; }
 //                                        // §6 (needs representativeMass); maxDisplacement in h (skip beyond)
-//     walls               { tank { type slip; } }         // one entry per wall patch: slip | noSlip
+//     walls               { tank { type slip; } }         // one entry per wall patch: slip | noSlip | movingWall
 //     pressure            { solver gmres; preconditioner boomerAMG; tolerance 1e-8; }
 //     velocity            { solver bicgstab; preconditioner jacobi; tolerance 1e-10; }
 //
@@ -21,7 +21,8 @@
 //     FlowSettings<2> s = readFlowSettings<2>(theCase, cloud.wallPatches());
 //
 // Notes: every wall patch of the cloud needs an entry in `walls` and every entry must name a patch
-// of the cloud (InputError with file:line otherwise). The pressure systems (hydrostatic and dynamic
+// of the cloud (InputError with file:line otherwise); its `type` selects its BoundaryCondition
+// (-printDict wall). The pressure systems (hydrostatic and dynamic
 // share one matrix) use `pressure`; the implicit viscous predictor uses `velocity` (with ν = 0 it is
 // skipped: the predictor is explicit).
 #pragma once
@@ -29,22 +30,22 @@
 #include "cloud/PointManagement.hpp"
 #include "core/Case.hpp"
 #include "core/Keys.hpp"
+#include "flow/BoundaryCondition.hpp"
 #include "geometry/Shape.hpp"
 #include "linearSolvers/LinearSolver.hpp"
 #include "masses/RepresentativeMasses.hpp"
 
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace conflux {
 
 enum class Movement { secondOrder, firstOrder, frozen };
-enum class WallVelocity { slip, noSlip };
 /// How the volume correction acts (the paper's §6.2): an artificial displacement of the points after the flow
 /// step (velocity and pressure untouched), or the artificial divergence added to the projection.
 enum class CorrectionMethod { displacement, pressure };
 const char* toString(Movement movement);
-const char* toString(WallVelocity condition);
 
 struct VolumeCorrectionSettings {
     bool enabled = false;
@@ -69,7 +70,9 @@ struct FlowSettings {
     Dictionary volume;                      ///< the checked `volume { type ...; }` sub-dictionary
     MassSettings masses;
     VolumeCorrectionSettings correction;
-    std::vector<WallVelocity> wallVelocity; ///< per wall patch of the cloud, in its order
+    /// per wall patch of the cloud, in its order: its condition, and where its type was selected
+    std::vector<std::shared_ptr<const BoundaryCondition<D>>> wallConditions;
+    std::vector<SourceLocation> wallConditionsAt;
     LinearSolverSettings pressure;
     LinearSolverSettings velocity;
     double rho = 1000; ///< kg/m^3

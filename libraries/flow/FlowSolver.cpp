@@ -5,6 +5,7 @@
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 #include "flow/ActiveSystem.hpp"
+#include "flow/Boundaries.hpp"
 #include "masses/RepresentativeMasses.hpp"
 
 #include <algorithm>
@@ -38,6 +39,19 @@ StencilSettings readSchemes(const Case& theCase) {
 
 Dictionary readUniformTime(const std::filesystem::path& file) { return Dictionary::readFile(file); }
 
+/// The bodies of constant/geometry, if the case has it (every wall is static otherwise).
+template <int D>
+Bodies<D> readCaseBodies(const Case& theCase, const std::vector<WallSurface<D>>& walls) {
+    std::vector<std::string> names;
+    for (const WallSurface<D>& w : walls) names.push_back(w.name);
+    const std::filesystem::path file = theCase.constant("geometry");
+    if (!std::filesystem::exists(file)) {
+        Log::info("No " + file.string() + ": every wall is static");
+        return Bodies<D>();
+    }
+    return readBodies<D>(theCase.readConstant("geometry"), names);
+}
+
 std::string residualText(const SolveResult& r) {
     char text[96];
     std::snprintf(text, sizeof text, " (relative residual %.2e after %d iterations)", r.finalRelativeResidual, r.iterations);
@@ -61,6 +75,14 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
     geometry_ = readPointCloudSpec<D>(pointCloudDict);
     readState(time_.startTime());
     settings_ = readFlowSettings<D>(case_, cloud_.wallPatches());
+    boundaries_ = std::make_unique<Boundaries<D>>(settings_.wallConditions, settings_.wallConditionsAt,
+                                                  cloud_.wallPatches(), geometry_.walls,
+                                                  readCaseBodies<D>(case_, geometry_.walls), time_.time());
+    if (boundaries_->moving() && settings_.movement == Movement::frozen)
+        throw InputError(case_.readSystem("gfdmSolution").whereOf("movement"), "movement",
+                         "secondOrder or firstOrder: frozen (Eulerian) points cannot follow the moving walls of "
+                         "constant/geometry",
+                         "frozen");
     volumes_ = makeVolumeDefinition<D>(settings_.volume);
     active_ = std::make_unique<ActiveSystem<D>>(readSchemes(case_), settings_.pressure, settings_.velocity);
     active_->gravity = settings_.g.norm();
@@ -134,7 +156,7 @@ void FlowSolver<D>::checkInsideWalls() const {
     const auto file = case_.timeDir(time_.startTime()) / "cloud.vtp";
     for (std::size_t i = 0; i < cloud_.size(); ++i) {
         if (!isFluidKind(cloud_.kinds()[i])) continue;
-        for (const WallSurface<D>& wall : geometry_.walls) {
+        for (const WallSurface<D>& wall : boundaries_->walls()) {
             const double d = wall.shape->signedDistance(cloud_.positions()[i]) * (wall.fluidInside ? 1 : -1);
             if (d > 1e-6 * cloud_.h()[i]) {
                 std::ostringstream os;
@@ -175,6 +197,7 @@ void FlowSolver<D>::movePoints() {
     const auto& a = cloud_.vectorField(accelerationName);
     for (std::size_t i = 0; i < cloud_.size(); ++i)
         if (isFluidKind(cloud_.kinds()[i])) x[i] += dt * v[i] + a2 * a[i];
+    boundaries_->moveWalls(cloud_, time_.time());
     report_.added = report_.removed = report_.stencilPasses = 0;
     report_.massLost = 0;
 }
@@ -184,9 +207,12 @@ template <int D>
 void FlowSolver<D>::updateFluid() {
     {
         ScopedPhase phase(timers_, "management");
+        report_.pushedBack = 0;
         if (settings_.movement != Movement::frozen)
-            keepInsideWalls(cloud_, geometry_.walls, settings_.management.wallDistance);
+            report_.pushedBack = keepInsideWalls(cloud_, boundaries_->walls(), settings_.management.wallDistance);
         updateSmoothingLengths();
+        report_.hiddenWalls = boundaries_->hiddenWallPoints(cloud_, settings_.management.wallDistance, hiddenWalls_);
+        complex_.hideWallPoints(hiddenWalls_);
     }
     ScopedPhase phase(timers_, "triangulation");
     complex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
@@ -205,7 +231,7 @@ void FlowSolver<D>::managePoints() {
     std::vector<std::int64_t> newIndex; // of the points the complex was built on
     {
         ScopedPhase phase(timers_, "management");
-        changes = conflux::managePoints(cloud_, complex_, geometry_.walls, geometry_.spacing, settings_.management);
+        changes = conflux::managePoints(cloud_, complex_, boundaries_->walls(), geometry_.spacing, settings_.management);
         std::size_t removed = 0;
         for (bool r : changes.remove) removed += r;
         report_.added += cloud_.size() - changes.firstAdded;
@@ -390,10 +416,10 @@ void FlowSolver<D>::buildActive() {
     for (;;) {
         {
             ScopedPhase phase(timers_, "neighbours");
-            active_->gather(cloud_, complex_, excluded);
+            active_->gather(cloud_, complex_, excluded, *boundaries_);
         }
         ScopedPhase phase(timers_, "stencils");
-        const std::vector<std::uint32_t> unusable = active_->computeStencils(settings_.wallVelocity);
+        const std::vector<std::uint32_t> unusable = active_->computeStencils();
         if (unusable.empty()) return;
         excluded.resize(cloud_.size(), 0);
         for (std::uint32_t i : unusable) excluded[i] = 1;
@@ -464,9 +490,9 @@ void FlowSolver<D>::solveFlow() {
             v[i] += dt * settings_.g;
             a[i] = settings_.g;
             ++report_.isolated;
-        } else { // a dry wall point
-            v[i] = Vec<D>::Zero();
-            a[i] = Vec<D>::Zero();
+        } else { // a dry wall point: it moves with its wall
+            v[i] = boundaries_->wallVelocity(cloud_.patch()[i], cloud_.positions()[i]);
+            a[i] = boundaries_->wallAcceleration(cloud_.patch()[i], cloud_.positions()[i]);
         }
         p[i] = pd[i] = divergence[i] = 0;
         if (v[i].norm() > maxV) maxV = v[i].norm(), report_.fastest = i;
@@ -523,6 +549,7 @@ void FlowSolver<D>::correctVolume() {
     volumeChanges_.volume = complex_.volume();
     if (moved) {
         ScopedPhase phase(timers_, "triangulation");
+        displacedComplex_.hideWallPoints(hiddenWalls_);
         displacedComplex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
         volumeChanges_.correction = displacedComplex_.volume() - complex_.volume();
         volumeChanges_.volume = displacedComplex_.volume();
@@ -579,6 +606,8 @@ double FlowSolver<D>::stableDeltaT() const {
         if (speed > 0) dt = std::min(dt, h / speed);
         if (g > 0) dt = std::min(dt, std::sqrt(h / g));
     }
+    // A moving wall may not move further than maxCo h per step either.
+    dt = std::min(dt, boundaries_->wallTimeScale(cloud_));
     return time_.maxCo() * dt;
 }
 
@@ -622,7 +651,8 @@ FlowFields<D> FlowSolver<D>::fields() const {
     return FlowFields<D>{cloud_,         inFluid_,  time_.time(),
                          time_.deltaT(), time_.timeIndex(), settings_.rho,
                          &isolated_,     settings_.masses.enabled ? &cloud_.scalarField(massName) : nullptr,
-                         settings_.g,    measureVolumeChanges_ ? &volumeChanges_ : nullptr};
+                         settings_.g,    measureVolumeChanges_ ? &volumeChanges_ : nullptr,
+                         boundaries_.get()};
 }
 
 template <int D>
@@ -650,6 +680,10 @@ std::string FlowSolver<D>::logLine() const {
             std::snprintf(line, sizeof line, " (skipped so far %zu)", report_.correctionsSkipped);
             text += line;
         }
+    }
+    if (report_.pushedBack > 0) {
+        std::snprintf(line, sizeof line, "  pushed back from walls %zu", report_.pushedBack);
+        text += line;
     }
     if (active_->directSolves > 0) {
         std::snprintf(line, sizeof line, "  LU fallbacks so far %zu", active_->directSolves);

@@ -24,9 +24,12 @@
 // A write produces <t>/cloud.vtp and <t>/uniform/time (time index, the last two steps, the expected
 // volume), so a restart from latestTime continues exactly where the run stopped.
 //
-// Walls are static: wall points never move. Wall points near the fluid take part when the Delaunay
-// complex wets them (FluidComplex.hpp); the others are left out of every system. Isolated fluid
-// points (spray, §6.5) move ballistically and keep their volume.
+// Walls (Boundaries.hpp): each wall patch has its condition (system/gfdmSolution `walls`) and, when a body of
+// constant/geometry carries it, a prescribed rigid motion: its points move with the body every step, and
+// their velocity and acceleration are the body's. Wall points near the fluid take part when the Delaunay
+// complex wets them (FluidComplex.hpp); the others, and those another moving wall covers, are left out of
+// every system. A fluid point that a wall has crossed is put back on the fluid side (counted in the log line).
+// Isolated fluid points (spray, §6.5) move ballistically and keep their volume.
 //
 // Failures: a NaN or a linear solve that does not converge throws RuntimeError after the last good
 // state (the start of the failed step) has been written, so the case can be inspected and restarted.
@@ -53,6 +56,8 @@ namespace conflux {
 
 template <int D>
 struct ActiveSystem;
+template <int D>
+class Boundaries;
 
 /// What the last flow step did (for the log line and tests).
 struct StepReport {
@@ -60,6 +65,8 @@ struct StepReport {
     std::size_t freeSurface = 0;  ///< free-surface points (including contact-line wall points)
     std::size_t isolated = 0;     ///< ballistic points
     std::size_t added = 0;        ///< points added by point management
+    std::size_t pushedBack = 0;   ///< fluid points put back on the fluid side of a wall this step
+    std::size_t hiddenWalls = 0;  ///< wall points covered by another, moving wall
     std::size_t removed = 0;      ///< points merged or deleted
     int stencilPasses = 0;        ///< extra stencil computations after leaving out wall points without one
     SolveResult hydrostatic, velocity, pressure;
@@ -111,6 +118,8 @@ public:
     std::string pressureSolverSummary() const;
     /// This step's points, stencils and linear solvers.
     const ActiveSystem<D>& activeSystem() const;
+    /// The walls: conditions, bodies, their placement now.
+    const Boundaries<D>& boundaries() const { return *boundaries_; }
 
 private:
     struct Snapshot;
@@ -139,9 +148,11 @@ private:
     Cloud<D> cloud_;
     FluidComplex<D> complex_;
     std::unique_ptr<VolumeDefinition<D>> volumes_;
+    std::unique_ptr<Boundaries<D>> boundaries_; ///< the walls' conditions and bodies
     std::unique_ptr<ActiveSystem<D>> active_; ///< the points and stencils of this step's systems
     std::unique_ptr<Snapshot> lastGood_;   ///< the state at the start of the step, written on failure
     std::vector<char> inFluid_, isolated_;
+    std::vector<char> hiddenWalls_; ///< wall points covered by a moving wall (Boundaries::hiddenWallPoints)
     double initialVolume_ = 0;
     bool measureVolumeChanges_ = false;
     VolumeChanges volumeChanges_;    ///< this step's, when measured (volume: after the last completed step)

@@ -3,6 +3,7 @@
 
 #include "core/Error.hpp"
 #include "core/Log.hpp"
+#include "flow/Boundaries.hpp"
 #include "gfdm/Interpolation.hpp"
 #include "gfdm/NeighbourSearch.hpp"
 
@@ -39,6 +40,23 @@ std::string written(const Dictionary& d, const std::string& key) {
     return "'" + text + "'";
 }
 
+/// The optional `frame` of extent and probes.
+std::optional<BodyFrame> frameOf(const Dictionary& d) {
+    if (!d.has("frame")) return std::nullopt;
+    return BodyFrame{d.get<std::string>("frame"), d.whereOf("frame")};
+}
+
+/// The placement now of the frame's body (InputError at its entry naming the bodies when there is none such).
+template <int D>
+const RigidState<D>& placementOf(const BodyFrame& frame, const FlowFields<D>& f) {
+    const RigidState<D>* state = f.boundaries ? f.boundaries->placement(frame.body) : nullptr;
+    if (state) return *state;
+    const std::vector<std::string> names = f.boundaries ? f.boundaries->bodyNames() : std::vector<std::string>{};
+    throw InputError(frame.where, "frame",
+                     "a body of constant/geometry (" + (names.empty() ? std::string("none") : joinWords(names)) + ")",
+                     "'" + frame.body + "'");
+}
+
 template <int D> Keys conservationKeys() {
     Keys k("conservation", "volume and mass balance of the fluid (seed Eq. 28, METHOD §10.4); always on");
     k.scalar("volumeExpected", "the exact fluid volume [m³]; absent: the volume at the start of the run")
@@ -52,6 +70,9 @@ template <int D> Keys extentKeys() {
     k.selected("region", "where to look (a shape: box, sphere, ...)", shapeSelector<D>()).required();
     k.word("axis", "the coordinate").required().oneOf(axisWords<D>());
     k.word("direction", "the largest (max) or smallest (min) coordinate").defaultValue("max").oneOf({"max", "min"});
+    k.word("frame", "a body of constant/geometry: the region moves with it and the coordinate is measured in its "
+                    "frame (as placed at t = 0)")
+        .optional();
     return k;
 }
 
@@ -68,6 +89,7 @@ template <int D> Keys probesKeys() {
     Keys k("probes", "field values at fixed locations, by GFDM interpolation over the fluid points");
     k.vectorList("locations", "where to sample [m]").required().dimensioned();
     k.wordList("fields", "pressure, velocity, or any scalar or vector field of the cloud").required();
+    k.word("frame", "a body of constant/geometry: the locations (given where it is at t = 0) move with it").optional();
     return k;
 }
 
@@ -85,7 +107,7 @@ std::unique_ptr<FunctionObject<D>> makeExtent(const Dictionary& d, const CheckCo
     const std::string axis = d.get<std::string>("axis");
     const int index = static_cast<int>(std::find(axisNames, axisNames + D, axis) - axisNames);
     return std::make_unique<Extent<D>>(setup, makeShape<D>(d.subDict("region")), index,
-                                       d.get<std::string>("direction") == "max");
+                                       d.get<std::string>("direction") == "max", frameOf(d));
 }
 
 template <int D>
@@ -118,7 +140,7 @@ std::unique_ptr<FunctionObject<D>> makeProbes(const Dictionary& d, const CheckCo
     StencilSettings settings;
     const Case& c = *setup.theCase;
     if (std::filesystem::exists(c.system("gfdmSchemes"))) settings = readStencilSettings(c.readSystem("gfdmSchemes"));
-    return std::make_unique<Probes<D>>(setup, std::move(locations), fields, d.whereOf("fields"), settings);
+    return std::make_unique<Probes<D>>(setup, std::move(locations), fields, d.whereOf("fields"), settings, frameOf(d));
 }
 
 } // namespace
@@ -302,27 +324,34 @@ template <int D> void RegionMass<D>::execute(const FlowFields<D>& f) {
 // extent
 
 template <int D>
-Extent<D>::Extent(const FunctionObjectSetup& setup, std::unique_ptr<Shape<D>> region, int axis, bool largest)
-    : FunctionObject<D>(setup), region_(std::move(region)), axis_(axis), largest_(largest) {
-    this->setHeader({"value", "count"}, {std::string(largest ? "largest " : "smallest ") + axisNames[axis] +
-                                         " of the fluid points in the region (count 0: none inside, value = the "
-                                         "region's bound)"});
+Extent<D>::Extent(const FunctionObjectSetup& setup, std::unique_ptr<Shape<D>> region, int axis, bool largest,
+                  std::optional<BodyFrame> frame)
+    : FunctionObject<D>(setup), region_(std::move(region)), axis_(axis), largest_(largest), frame_(std::move(frame)) {
+    std::vector<std::string> comments{std::string(largest ? "largest " : "smallest ") + axisNames[axis] +
+                                      " of the fluid points in the region (count 0: none inside, value = the "
+                                      "region's bound)"};
+    if (frame_)
+        comments.push_back("region and coordinate in the frame of body " + frame_->body +
+                           " (where it is at t = 0), moving with it");
+    this->setHeader({"value", "count"}, comments);
 }
 
 template <int D> Extent<D>::~Extent() = default;
 
 template <int D> void Extent<D>::execute(const FlowFields<D>& f) {
-    const auto& x = f.cloud.positions();
     const auto& kinds = f.cloud.kinds();
+    const RigidState<D>* frame = frame_ ? &placementOf(*frame_, f) : nullptr;
     std::size_t count = 0;
     double best = largest_ ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < f.cloud.size(); ++i) {
         if (!f.inFluid[i] || (kinds[i] != PointKind::interior && kinds[i] != PointKind::freeSurface)) continue;
         if (f.isolated && (*f.isolated)[i]) continue; // spray ahead of a front is not the front
-        if (!region_->inside(x[i])) continue;
+        const Vec<D> x = frame ? frame->origin(f.cloud.positions()[i]) : f.cloud.positions()[i];
+        if (!region_->inside(x)) continue;
         ++count;
-        best = largest_ ? std::max(best, x[i][axis_]) : std::min(best, x[i][axis_]);
+        best = largest_ ? std::max(best, x[axis_]) : std::min(best, x[axis_]);
     }
+    const auto& x = f.cloud.positions();
     if (count == 0) {
         // The region's bound on the side the front comes from; for an unbounded region, the cloud's.
         const AxisBox<D> bounds = region_->bounds();
@@ -344,8 +373,8 @@ template <int D> void Extent<D>::execute(const FlowFields<D>& f) {
 
 template <int D>
 Probes<D>::Probes(const FunctionObjectSetup& setup, std::vector<Vec<D>> locations, std::vector<std::string> fields,
-                  SourceLocation fieldsWhere, StencilSettings settings)
-    : FunctionObject<D>(setup), locations_(std::move(locations)), fields_(std::move(fields)),
+                  SourceLocation fieldsWhere, StencilSettings settings, std::optional<BodyFrame> frame)
+    : FunctionObject<D>(setup), locations_(std::move(locations)), frame_(std::move(frame)), fields_(std::move(fields)),
       fieldsWhere_(std::move(fieldsWhere)), settings_(settings) {}
 
 template <int D> Probes<D>::~Probes() = default;
@@ -390,6 +419,7 @@ template <int D> void Probes<D>::resolveFields(const Cloud<D>& cloud) {
         s << ')';
         comments.push_back(s.str());
     }
+    if (frame_) comments.push_back("locations in the frame of body " + frame_->body + " (where it is at t = 0), moving with it");
     comments.push_back("nan: no stencil at the location (outside the fluid)");
     this->setHeader(columnNames_, comments);
 }
@@ -419,20 +449,25 @@ template <int D> void Probes<D>::execute(const FlowFields<D>& f) {
     std::vector<std::vector<double>> coefficients(locations_.size());
     std::vector<bool> found(locations_.size(), false);
     std::vector<std::uint32_t> near;
+    std::vector<Vec<D>> where = locations_;
+    if (frame_) {
+        const RigidState<D>& placement = placementOf(*frame_, f);
+        for (Vec<D>& x : where) x = placement.place(x);
+    }
     for (std::size_t k = 0; k < locations_.size(); ++k) {
         if (fluidIndex_.empty()) continue;
         // h of the nearest fluid point within the mean h, else the mean h.
         double h = meanH;
-        search_->within(locations_[k], meanH, near);
+        search_->within(where[k], meanH, near);
         double closest = std::numeric_limits<double>::infinity();
         for (std::uint32_t j : near) {
-            const double r = (fluidPositions_[j] - locations_[k]).norm();
+            const double r = (fluidPositions_[j] - where[k]).norm();
             if (r < closest) {
                 closest = r;
                 h = f.cloud.h()[fluidIndex_[j]];
             }
         }
-        found[k] = interpolation.stencil(locations_[k], h, columns[k], coefficients[k]) != StencilStatus::isolated;
+        found[k] = interpolation.stencil(where[k], h, columns[k], coefficients[k]) != StencilStatus::isolated;
     }
 
     values_.clear();

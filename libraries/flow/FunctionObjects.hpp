@@ -29,6 +29,10 @@
 //    (gfdmSolution representativeMass), else rho·volume; massExpected = rho·volumeExpected (the file
 //    says which in its second line). An entry of type conservation in the list replaces the default one (named
 //    `conservation`), whose name other types may not take.
+//  * extent and probes take an optional `frame NAME;`: the region and the locations are then given in the frame
+//    of body NAME of constant/geometry (where it is at t = 0) and move with it, and extent's coordinate is
+//    measured in that frame (a surface height in a tank that drives); an unknown body is an InputError at the
+//    first execute.
 //  * extent: `time value count`: the largest (direction max) or smallest (min) coordinate along axis
 //    (x, y, or z in 3D) of the fluid points (interior or freeSurface, and inFluid, not isolated spray) inside region (any
 //    shape of geometry/Shape.hpp), and how many there are. With no point inside, value is the region's
@@ -82,6 +86,14 @@
 namespace conflux {
 
 template <int D> class NeighbourSearch;
+template <int D> class Boundaries;
+template <int D> struct RigidState;
+
+/// A body of constant/geometry whose frame a function object's region or locations move with.
+struct BodyFrame {
+    std::string body;
+    SourceLocation where; ///< the `frame` entry
+};
 
 /// How one time step changed the volume of the fluid complex (volumeBudget), phase by phase [m³; m² in 2D].
 struct VolumeChanges {
@@ -106,6 +118,8 @@ template <int D> struct FlowFields {
     Vec<D> g = Vec<D>::Zero(); ///< constant/g [m/s²]
     /// The step's volume changes, or null when the solver was not asked to measure them
     const VolumeChanges* volumeChanges = nullptr;
+    /// The walls and bodies, placed at `time` (null: no bodies; then no `frame` can be found)
+    const Boundaries<D>* boundaries = nullptr;
 };
 
 /// What every function object is built with besides its dictionary.
@@ -170,7 +184,8 @@ private:
 template <int D> class Extent : public FunctionObject<D> {
 public:
     /// axis 0, 1 (2) = x, y (z); largest: direction max.
-    Extent(const FunctionObjectSetup& setup, std::unique_ptr<Shape<D>> region, int axis, bool largest);
+    Extent(const FunctionObjectSetup& setup, std::unique_ptr<Shape<D>> region, int axis, bool largest,
+           std::optional<BodyFrame> frame = std::nullopt);
     ~Extent() override;
     void execute(const FlowFields<D>& fields) override;
 
@@ -181,6 +196,7 @@ private:
     std::unique_ptr<Shape<D>> region_;
     int axis_;
     bool largest_;
+    std::optional<BodyFrame> frame_;
     double value_ = 0;
     std::size_t count_ = 0;
 };
@@ -229,7 +245,7 @@ template <int D> class Probes : public FunctionObject<D> {
 public:
     /// fieldsWhere: the `fields` entry, for the InputError about a field the cloud does not have.
     Probes(const FunctionObjectSetup& setup, std::vector<Vec<D>> locations, std::vector<std::string> fields,
-           SourceLocation fieldsWhere, StencilSettings settings);
+           SourceLocation fieldsWhere, StencilSettings settings, std::optional<BodyFrame> frame = std::nullopt);
     ~Probes() override;
     void execute(const FlowFields<D>& fields) override;
 
@@ -243,6 +259,7 @@ private:
     void resolveFields(const Cloud<D>& cloud); // the header, at the first execute
 
     std::vector<Vec<D>> locations_;
+    std::optional<BodyFrame> frame_;
     std::vector<std::string> fields_;
     std::vector<bool> isVector_;
     SourceLocation fieldsWhere_;

@@ -11,7 +11,9 @@
 #include "core/Arguments.hpp"
 #include "core/Log.hpp"
 #include "core/Progress.hpp"
+#include "flow/BoundaryCondition.hpp"
 #include "flow/FlowSolver.hpp"
+#include "geometry/Bodies.hpp"
 #include "linearSolvers/MpiSession.hpp"
 
 using namespace conflux;
@@ -55,7 +57,9 @@ int main(int argc, char** argv) {
     MpiSession mpi(argc, argv);
     Arguments args("meshfreeFoam", "Lagrangian GFDM solver for incompressible free-surface flow (2D and 3D)");
     args.printable(gfdmSolutionKeys()).printable(transportPropertiesKeys()).printable(gravityKeys())
-        .printable(controlDictKeys()).printable(functionObjectSelector<2>()).printable(volumeSelector<2>());
+        .printable(controlDictKeys()).printable(functionObjectSelector<2>()).printable(volumeSelector<2>())
+        .printable(wallConditionSelector<2>()).printable(geometryKeys<2>()).printable(bodyKeys<2>())
+        .printable(motionSelector<3>());
     return runMain(args, argc, argv, [](const Arguments& a) {
         const Case theCase(a.casePath());
         TimeControl time(theCase, theCase.readSystem("controlDict"));

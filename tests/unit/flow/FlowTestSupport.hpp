@@ -44,6 +44,17 @@ public:
     }
 
     void setControl(const std::string& text) { write("system/controlDict", text); }
+
+    /// Give every fluid point of the initial cloud the velocity u (a fluid moving with its tank).
+    template <int D>
+    void setInitialVelocity(const Vec<D>& u) const {
+        const auto file = path() / "0" / "cloud.vtp";
+        Cloud<D> cloud = readCloud<D>(file);
+        auto& v = cloud.vectorField("velocity");
+        for (std::size_t i = 0; i < cloud.size(); ++i)
+            if (cloud.kinds()[i] != PointKind::wall) v[i] = u;
+        writeCloud(cloud, file, 0.0);
+    }
 };
 
 template <int D>

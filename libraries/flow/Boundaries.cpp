@@ -1,0 +1,145 @@
+#include "flow/Boundaries.hpp"
+
+#include "geometry/PlacedShape.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace conflux {
+
+template <int D>
+Boundaries<D>::Boundaries(std::vector<std::shared_ptr<const BoundaryCondition<D>>> conditions,
+                          const std::vector<SourceLocation>& selectedAt, const std::vector<std::string>& patches,
+                          const std::vector<WallSurface<D>>& walls, Bodies<D> bodies, double time)
+    : conditions_(std::move(conditions)), walls0_(walls), bodies_(std::move(bodies)) {
+    CONFLUX_ASSERT(conditions_.size() == patches.size() && selectedAt.size() == patches.size());
+    wallBody_.resize(walls0_.size());
+    for (std::size_t w = 0; w < walls0_.size(); ++w)
+        wallBody_[w] = bodies_.bodyOfWall(w);
+    patchWall_.assign(patches.size(), -1);
+    patchBody_.assign(patches.size(), -1);
+    for (std::size_t p = 0; p < patches.size(); ++p) {
+        for (std::size_t w = 0; w < walls0_.size(); ++w)
+            if (walls0_[w].name == patches[p]) patchWall_[p] = static_cast<int>(w);
+        if (patchWall_[p] >= 0) patchBody_[p] = wallBody_[static_cast<std::size_t>(patchWall_[p])];
+        if (patchBody_[p] < 0) continue;
+        moving_ = true;
+        if (!conditions_[p]->allowsMotion())
+            throw InputError(selectedAt[p], "type",
+                             std::string("a condition for a moving wall (movingWall: v = the wall's velocity, or "
+                                         "slip): ") +
+                                 conditions_[p]->type() + " holds v = 0, and wall '" + patches[p] +
+                                 "' moves with body '" + bodyOf(static_cast<std::int32_t>(p)) + "' (constant/geometry)",
+                             conditions_[p]->type());
+    }
+    placeAt(time);
+}
+
+template <int D> std::string Boundaries<D>::bodyOf(std::int32_t patch) const {
+    const int b = patchBody_.at(static_cast<std::size_t>(patch));
+    return b < 0 ? std::string() : bodies_.body(static_cast<std::size_t>(b)).name;
+}
+
+template <int D> const RigidState<D>* Boundaries<D>::placement(const std::string& body) const {
+    for (std::size_t b = 0; b < bodies_.size(); ++b)
+        if (bodies_.body(b).name == body) return &states_[b];
+    return nullptr;
+}
+
+template <int D> std::vector<std::string> Boundaries<D>::bodyNames() const {
+    std::vector<std::string> names;
+    for (std::size_t b = 0; b < bodies_.size(); ++b)
+        names.push_back(bodies_.body(b).name);
+    return names;
+}
+
+template <int D> void Boundaries<D>::placeAt(double t) {
+    time_ = t;
+    states_ = bodies_.states(t);
+    placed_ = walls0_;
+    for (std::size_t w = 0; w < placed_.size(); ++w)
+        if (wallBody_[w] >= 0)
+            placed_[w].shape =
+                std::make_shared<PlacedShape<D>>(walls0_[w].shape, states_[static_cast<std::size_t>(wallBody_[w])]);
+}
+
+template <int D> void Boundaries<D>::moveWalls(Cloud<D>& cloud, double t) {
+    if (!moving_) {
+        time_ = t;
+        return;
+    }
+    const std::vector<RigidState<D>> from = states_;
+    placeAt(t);
+    std::vector<RigidStep<D>> steps(from.size());
+    for (std::size_t b = 0; b < from.size(); ++b)
+        steps[b] = stepBetween(from[b], states_[b]);
+    auto& x = cloud.positions();
+    auto& n = cloud.normals();
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (cloud.kinds()[i] != PointKind::wall) continue;
+        const std::int32_t p = cloud.patch()[i];
+        if (p < 0 || static_cast<std::size_t>(p) >= patchBody_.size() || patchBody_[static_cast<std::size_t>(p)] < 0)
+            continue;
+        const RigidStep<D>& step = steps[static_cast<std::size_t>(patchBody_[static_cast<std::size_t>(p)])];
+        x[i] = step.apply(x[i]);
+        n[i] = step.turn(n[i]);
+    }
+}
+
+template <int D> Vec<D> Boundaries<D>::wallVelocity(std::int32_t patch, const Vec<D>& x) const {
+    if (patch < 0 || static_cast<std::size_t>(patch) >= patchBody_.size()) return Vec<D>::Zero();
+    const int b = patchBody_[static_cast<std::size_t>(patch)];
+    return b < 0 ? Vec<D>::Zero() : states_[static_cast<std::size_t>(b)].velocity(x);
+}
+
+template <int D> Vec<D> Boundaries<D>::wallAcceleration(std::int32_t patch, const Vec<D>& x) const {
+    if (patch < 0 || static_cast<std::size_t>(patch) >= patchBody_.size()) return Vec<D>::Zero();
+    const int b = patchBody_[static_cast<std::size_t>(patch)];
+    return b < 0 ? Vec<D>::Zero() : states_[static_cast<std::size_t>(b)].acceleration(x);
+}
+
+template <int D> double Boundaries<D>::wallTimeScale(const Cloud<D>& cloud) const {
+    double scale = std::numeric_limits<double>::infinity();
+    if (!moving_) return scale;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (cloud.kinds()[i] != PointKind::wall) continue;
+        const double speed = wallVelocity(cloud.patch()[i], cloud.positions()[i]).norm();
+        if (speed > 0) scale = std::min(scale, cloud.h()[i] / speed);
+    }
+    return scale;
+}
+
+template <int D>
+std::size_t Boundaries<D>::hiddenWallPoints(const Cloud<D>& cloud, double distance, std::vector<char>& hidden) const {
+    hidden.clear();
+    if (!moving_) return 0;
+    hidden.assign(cloud.size(), 0);
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (cloud.kinds()[i] != PointKind::wall) continue;
+        const std::int32_t p = cloud.patch()[i];
+        if (p < 0 || static_cast<std::size_t>(p) >= patchWall_.size()) continue;
+        const int own = patchWall_[static_cast<std::size_t>(p)];
+        const int body = patchBody_[static_cast<std::size_t>(p)];
+        const Vec<D>& x = cloud.positions()[i];
+        const double reach = distance * cloud.h()[i];
+        for (std::size_t w = 0; w < placed_.size() && !hidden[i]; ++w) {
+            if (static_cast<int>(w) == own || wallBody_[w] == body) continue; // no motion relative to its own wall
+            const WallSurface<D>& wall = placed_[w];
+            const double s = wall.shape->signedDistance(x);
+            const double fluidSide = wall.fluidInside ? -s : s; // > 0 on the fluid side
+            if (fluidSide >= reach) continue;
+            // A CSG shape's distance is only a lower bound: measure the closest point on the fluid side.
+            if (fluidSide > 0 && (x - wall.shape->closestPoint(x)).norm() >= reach) continue;
+            hidden[i] = 1;
+            ++count;
+        }
+    }
+    return count;
+}
+
+template class Boundaries<2>;
+template class Boundaries<3>;
+
+} // namespace conflux
