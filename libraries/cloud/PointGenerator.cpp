@@ -2,6 +2,7 @@
 #include "cloud/PointGenerator.hpp"
 
 #include "cloud/NodeIndex.hpp"
+#include "geometry/Primitives.hpp"
 #include "core/Log.hpp"
 
 #include <Eigen/Geometry>
@@ -554,9 +555,53 @@ private:
 
 } // namespace
 
+namespace {
+
+/// The fluid region without the solid bodies (fluidSide outside) it overlaps, each overlap announced with its
+/// volume (a paddle or a wheel dipping into the water: the water is what is around it). Overlaps are found on
+/// a grid of the point spacing over the fluid's bounds; one that small is left to checkWalls.
+template <int D>
+PointCloudSpec<D> withoutOverlappedBodies(const PointCloudSpec<D>& spec) {
+    const AxisBox<D> bounds = spec.fluid->bounds();
+    if (bounds.empty() || !bounds.finite()) return spec; // run() reports it
+    PointCloudSpec<D> out = spec;
+    const double step = spec.spacingRatio * spec.spacing.minimum();
+    Eigen::Array<long, D, 1> cells;
+    for (int k = 0; k < D; ++k)
+        cells[k] = std::max(1L, static_cast<long>(std::ceil((bounds.max[k] - bounds.min[k]) / step)));
+    if (cells.template cast<double>().prod() > 1e8) return spec; // too fine a grid to afford: checkWalls decides
+    for (const WallSurface<D>& wall : spec.walls) {
+        if (wall.fluidInside) continue;
+        long overlap = 0;
+        Eigen::Array<long, D, 1> index = Eigen::Array<long, D, 1>::Zero();
+        for (;;) {
+            Vec<D> x;
+            for (int k = 0; k < D; ++k)
+                x[k] = bounds.min[k] + (static_cast<double>(index[k]) + 0.5) * (bounds.max[k] - bounds.min[k]) / cells[k];
+            if (spec.fluid->inside(x) && wall.shape->inside(x)) ++overlap;
+            int k = 0;
+            while (k < D && ++index[k] == cells[k]) index[k++] = 0;
+            if (k == D) break;
+        }
+        if (overlap == 0) continue;
+        const double cell = ((bounds.max - bounds.min).array() / cells.template cast<double>()).prod();
+        std::ostringstream os;
+        os << wall.where.str() << ": the fluid region overlaps solid body '" << wall.name << "' (about "
+           << static_cast<double>(overlap) * cell << (D == 2 ? " m^2" : " m^3")
+           << "): the fluid is taken as the region outside it";
+        Log::warning(os.str());
+        out.fluid = std::make_shared<Difference<D>>(
+            std::vector<typename Csg<D>::Operand>{out.fluid, wall.shape});
+    }
+    return out;
+}
+
+} // namespace
+
 template <int D>
 Cloud<D> generatePointCloud(const PointCloudSpec<D>& spec) {
-    return Generator<D>(spec).run();
+    const PointCloudSpec<D> clipped = withoutOverlappedBodies(spec);
+    return Generator<D>(clipped).run();
 }
 
 template <int D>

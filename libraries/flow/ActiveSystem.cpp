@@ -80,15 +80,15 @@ void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& comple
     dirichlet.assign(toFull.size(), 0);
     contactLine.assign(toFull.size(), 0);
     aboveWater.assign(toFull.size(), 0);
-    wallVelocity.assign(toFull.size(), Vec<D>::Zero());
-    wallAcceleration.assign(toFull.size(), Vec<D>::Zero());
+    wallMotion.assign(toFull.size(), WallMotion<D>{});
+    velocity_.resize(toFull.size());
+    const auto& velocities = full.vectorField("velocity");
     for (std::size_t k = 0; k < toFull.size(); ++k) {
         const std::size_t i = toFull[k];
         cloud.add(full.positions()[i], full.kinds()[i], full.normals()[i], full.h()[i], full.ids()[i], full.patch()[i]);
-        if (full.kinds()[i] == PointKind::wall) {
-            wallVelocity[k] = boundaries.wallVelocity(full.patch()[i], full.positions()[i]);
-            wallAcceleration[k] = boundaries.wallAcceleration(full.patch()[i], full.positions()[i]);
-        }
+        velocity_[k] = velocities[i];
+        if (full.kinds()[i] == PointKind::wall)
+            wallMotion[k] = boundaries.wallMotion(full.patch()[i], full.positions()[i], full.normals()[i]);
         pHyd[k] = p[i] - pd[i]; // the last step's values start the iterations
         pDyn[k] = pd[i];
         dirichlet[k] = full.kinds()[i] == PointKind::freeSurface;
@@ -134,6 +134,18 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     if (n == 0) return nothingToSolve();
     conditions_.resize(n);
     f_.assign(n, 0.0);
+    // The acceleration of each wall point's Neumann condition: the wall's, with the normal part that of the
+    // fluid sliding along it (the Gaussian-weighted mean velocity of its fluid neighbours; WallMotion).
+    neumannAcceleration.assign(n, Vec<D>::Zero());
+    for (std::size_t k = 0; k < n; ++k) {
+        if (cloud.kinds()[k] != PointKind::wall) continue;
+        const WallMotion<D>& wall = wallMotion[k];
+        neumannAcceleration[k] = wall.acceleration;
+        if (!wall.needsSliding()) continue;
+        const Vec<D> nk = stencils.normal(k);
+        const Vec<D> u = fluidMean(k, velocity_).value_or(wall.velocity);
+        neumannAcceleration[k] += (wall.fluidNormalAcceleration(nk, u) - wall.acceleration.dot(nk)) * nk;
+    }
     // A wall point above or ahead of the water (aboveWater) gets a Dirichlet value. With a Neumann row there
     // its value is a one-sided extrapolation that nothing pins down: in the 3D dam break GMRES stalled at
     // relative residuals of 1e-4 to 6e-2 after 300 iterations on every step's hydrostatic system, and the LU
@@ -157,7 +169,7 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
             // The wall's own acceleration takes part, as in its Neumann condition: the fluid at rest in an
             // accelerating tank has the hydrostatic field of g - a.
             if (d.squaredNorm() < nearest)
-                nearest = d.squaredNorm(), value = std::min(0.0, rho * (g - wallAcceleration[k]).dot(d));
+                nearest = d.squaredNorm(), value = std::min(0.0, rho * (g - neumannAcceleration[k]).dot(d));
         }
         return value;
     };
@@ -168,7 +180,7 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
             conditions_[k] = Condition::dirichlet(D == 3 ? extendedSurfacePressure(k) : 0.0);
         else if (cloud.kinds()[k] == PointKind::wall)
             conditions_[k] = Condition::neumann(
-                condition(k).hydrostaticNormalGradient(rho, g, wallAcceleration[k], stencils.normal(k)));
+                condition(k).hydrostaticNormalGradient(rho, g, neumannAcceleration[k], stencils.normal(k)));
         else
             conditions_[k] = Condition::pde();
     }
@@ -382,26 +394,31 @@ std::vector<Vec<D>> ActiveSystem<D>::correct(const std::vector<Vec<D>>& predicte
 // A wall point's velocity is not carried from step to step: it is what its patch's condition makes of the
 // wall's own velocity and (slip) of the Gaussian-weighted mean of its fluid neighbours' velocities (dv_t/dn = 0
 // to lowest order), so that the fluid slides along the wall.
+// The Gaussian-weighted mean of v over the fluid points of wall point k's stencil (dv_t/dn = 0 to lowest order:
+// the velocity of the fluid beside the wall); none when the stencil has no fluid point.
+template <int D>
+std::optional<Vec<D>> ActiveSystem<D>::fluidMean(std::size_t k, const std::vector<Vec<D>>& v) const {
+    const double c = stencils.settings().weightCoeff;
+    Vec<D> sum = Vec<D>::Zero();
+    double weights = 0;
+    const double h2 = cloud.h()[k] * cloud.h()[k];
+    for (std::uint32_t j : stencils.columns(k)) {
+        if (cloud.kinds()[j] == PointKind::wall) continue;
+        const double w = std::exp(-c * (cloud.positions()[j] - cloud.positions()[k]).squaredNorm() / h2);
+        sum += w * v[j];
+        weights += w;
+    }
+    if (!(weights > 0)) return std::nullopt;
+    return Vec<D>(sum / weights);
+}
+
 template <int D>
 void ActiveSystem<D>::imposeWalls(std::vector<Vec<D>>& v) const {
-    const double c = stencils.settings().weightCoeff;
     for (std::size_t k = 0; k < v.size(); ++k) {
         if (cloud.kinds()[k] != PointKind::wall) continue;
         const BoundaryCondition<D>& wall = condition(k);
-        Vec<D> mean = Vec<D>::Zero();
-        if (wall.usesFluidVelocity()) {
-            Vec<D> sum = Vec<D>::Zero();
-            double weights = 0;
-            const double h2 = cloud.h()[k] * cloud.h()[k];
-            for (std::uint32_t j : stencils.columns(k)) {
-                if (cloud.kinds()[j] == PointKind::wall) continue;
-                const double w = std::exp(-c * (cloud.positions()[j] - cloud.positions()[k]).squaredNorm() / h2);
-                sum += w * v[j];
-                weights += w;
-            }
-            if (weights > 0) mean = sum / weights;
-        }
-        v[k] = wall.velocity(wallVelocity[k], cloud.normals()[k], mean);
+        const Vec<D> mean = wall.usesFluidVelocity() ? fluidMean(k, v).value_or(Vec<D>::Zero()) : Vec<D>::Zero();
+        v[k] = wall.velocity(wallMotion[k].velocity, cloud.normals()[k], mean);
     }
 }
 

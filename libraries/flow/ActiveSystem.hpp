@@ -33,6 +33,7 @@
 #include "linearSolvers/LinearSolver.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace conflux {
@@ -87,7 +88,10 @@ struct ActiveSystem {
         return !(dirichlet[k] || contactLine[k] || cloud.kinds()[k] == PointKind::wall);
     }
     std::vector<VelocityRow> velocityRows;
-    std::vector<Vec<D>> wallVelocity, wallAcceleration; ///< of the wall at each active wall point (zero elsewhere)
+    std::vector<WallMotion<D>> wallMotion; ///< of the wall at each active wall point (at rest elsewhere)
+    /// The acceleration in each wall point's hydrostatic Neumann condition (its normal part the fluid's,
+    /// WallMotion::fluidNormalAcceleration; the last solveHydrostatic's)
+    std::vector<Vec<D>> neumannAcceleration;
     std::vector<double> pHyd, pDyn;
     std::vector<Vec<D>> pressureGradient; ///< grad p_hyd of the last hydrostatic solve
     NeighbourSearch<D> search;
@@ -97,6 +101,7 @@ struct ActiveSystem {
 
 private:
     void imposeWalls(std::vector<Vec<D>>& v) const;
+    std::optional<Vec<D>> fluidMean(std::size_t k, const std::vector<Vec<D>>& v) const;
     void filterSurface(std::vector<Vec<D>>& v) const;
     void limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const;
     static SolveResult nothingToSolve();
@@ -134,6 +139,7 @@ private:
     const BoundaryCondition<D>& condition(std::size_t k) const { return boundaries_->condition(cloud.patch()[k]); }
 
     const Boundaries<D>* boundaries_ = nullptr;
+    std::vector<Vec<D>> velocity_; ///< v^n of each active point (gather)
 
     CsrMatrix matrix_;            ///< the last pressure system
     CsrMatrix velocityMatrix_;    ///< the viscous predictor's (kept, so that its storage is reused)

@@ -99,6 +99,26 @@ template <int D> Vec<D> Boundaries<D>::wallAcceleration(std::int32_t patch, cons
     return b < 0 ? Vec<D>::Zero() : states_[static_cast<std::size_t>(b)].acceleration(x);
 }
 
+template <int D> WallMotion<D> Boundaries<D>::wallMotion(std::int32_t patch, const Vec<D>& x, const Vec<D>& n) const {
+    WallMotion<D> m;
+    if (patch < 0 || static_cast<std::size_t>(patch) >= patchBody_.size()) return m;
+    const int wall = patchWall_[static_cast<std::size_t>(patch)];
+    if (wall >= 0) {
+        const WallSurface<D>& w = placed_[static_cast<std::size_t>(wall)];
+        // Out of a solid body's fluid side the normal and its derivative are the shape's negated: the sign
+        // cancels in the product.
+        const Mat<D> shapeCurvature = w.shape->curvature(x);
+        if (!shapeCurvature.isZero(0)) m.curvature = n.dot(w.shape->normal(x)) * shapeCurvature;
+    }
+    const int b = patchBody_[static_cast<std::size_t>(patch)];
+    if (b < 0) return m;
+    const RigidState<D>& s = states_[static_cast<std::size_t>(b)];
+    m.velocity = s.velocity(x);
+    m.acceleration = s.acceleration(x);
+    m.spin = s.spin();
+    return m;
+}
+
 template <int D> double Boundaries<D>::wallTimeScale(const Cloud<D>& cloud) const {
     double scale = std::numeric_limits<double>::infinity();
     if (!moving_) return scale;

@@ -68,6 +68,11 @@ public:
     /// The velocity and acceleration of the wall of patch p at its point x (zero for static patches).
     Vec<D> wallVelocity(std::int32_t patch, const Vec<D>& x) const;
     Vec<D> wallAcceleration(std::int32_t patch, const Vec<D>& x) const;
+    /// The wall's motion at its point x with unit normal n (out of the fluid): velocity, acceleration, the
+    /// body's spin, and the wall's curvature for n, from the shape of system/pointCloudDict where the body is
+    /// now. At an edge a wall point's normal is a blend of the pieces' normals: the curvature of the piece
+    /// whose normal the shape gives is scaled by how far n turns with it (n.n_piece).
+    WallMotion<D> wallMotion(std::int32_t patch, const Vec<D>& x, const Vec<D>& n) const;
     /// min h / |v_wall| over the points of moving patches (infinity when none moves).
     double wallTimeScale(const Cloud<D>& cloud) const;
     /// hidden[i] = 1 for the wall points covered by another wall that moves relative to theirs (see above);

@@ -11,12 +11,13 @@
 //
 //     std::unique_ptr<BoundaryCondition<2>> c = wallConditionSelector<2>().create(dict, {.dimension = 2});
 //     Vec<2> v = c->velocity(wallVelocity, normal, fluidMean);     // the velocity of one of its points
-//     double dpdn = c->hydrostaticNormalGradient(rho, g, wallAcceleration, normal);
+//     double an = motion.fluidNormalAcceleration(normal, fluidVelocity);   // in dp/dn = rho (g.n - an)
 //
 // The rows (METHOD §4.3): the viscous predictor holds a wall point's velocity as given by velocity(); the
-// hydrostatic pressure has the embedded Neumann condition dp/dn = rho (g - a_wall).n (the fluid at the wall
-// accelerates with it along the normal, exactly so for no slip); the projection has dp_dyn/dn = 0, since the
-// predictor already carries the wall's normal velocity; and the water line takes p_dyn = 0 (ActiveSystem).
+// hydrostatic pressure has the embedded Neumann condition dp/dn = rho (g - a).n with a.n the normal
+// acceleration of the fluid that slides along the wall (WallMotion::fluidNormalAcceleration); the projection
+// has dp_dyn/dn = 0, since the predictor already carries the wall's normal velocity; and the water line takes
+// p_dyn = 0 (ActiveSystem).
 // fluidMean is the Gaussian-weighted mean velocity of the fluid points in the wall point's stencil (zero when
 // it has none); velocity() only uses it when usesFluidVelocity().
 #pragma once
@@ -27,6 +28,29 @@
 #include <memory>
 
 namespace conflux {
+
+/// The rigid motion of a wall at one of its points, and the wall's curvature there.
+template <int D> struct WallMotion {
+    Vec<D> velocity = Vec<D>::Zero();
+    Vec<D> acceleration = Vec<D>::Zero();
+    Mat<D> spin = Mat<D>::Zero();      ///< the body's angular velocity: spin r = omega x r
+    Mat<D> curvature = Mat<D>::Zero(); ///< the derivative of the wall's normal (out of the fluid) along the wall
+
+    /// Whether the normal acceleration of the fluid depends on how it slides (a rotating or a curved wall).
+    bool needsSliding() const { return !spin.isZero(0) || !curvature.isZero(0); }
+    /// n.a of a fluid particle that slides along the wall at velocity u (its component along the wall moves
+    /// relative to the wall at w = (I - n n^T)(u - v_wall)): n.a_wall + 2 n.(omega x w) - w.S.w (the wall's
+    /// acceleration, Coriolis and the curvature of the path). Exact for rigid walls; for fluid at rest beside
+    /// a cylinder turning about its axis the three cancel, for fluid turning with it it is the centripetal
+    /// -omega^2 r. METHOD §4.3's a_wall is the first term: the fluid at the wall moves with the wall (w = 0).
+    double fluidNormalAcceleration(const Vec<D>& n, const Vec<D>& u) const {
+        const double wall = acceleration.dot(n);
+        if (!needsSliding()) return wall;
+        Vec<D> w = u - velocity;
+        w -= w.dot(n) * n;
+        return wall + 2 * n.dot(spin * w) - w.dot(curvature * w);
+    }
+};
 
 template <int D> class BoundaryCondition {
 public:
@@ -39,10 +63,10 @@ public:
     virtual bool usesFluidVelocity() const = 0;
     /// Whether the condition holds on a moving wall (noSlip, v = 0, does not).
     virtual bool allowsMotion() const = 0;
-    /// dp_hyd/dn at a wall point: rho (g - a_wall).n.
-    double hydrostaticNormalGradient(double rho, const Vec<D>& g, const Vec<D>& wallAcceleration,
-                                     const Vec<D>& n) const {
-        return rho * (g - wallAcceleration).dot(n);
+    /// dp_hyd/dn of the hydrostatic system at a wall point whose fluid accelerates at a (its normal part the
+    /// fluid's sliding along the wall): rho (g - a).n.
+    virtual double hydrostaticNormalGradient(double rho, const Vec<D>& g, const Vec<D>& a, const Vec<D>& n) const {
+        return rho * (g - a).dot(n);
     }
 };
 

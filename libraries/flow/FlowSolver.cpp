@@ -151,22 +151,38 @@ void FlowSolver<D>::readState(double startTime) {
     }
 }
 
+// The cloud of the start time against the walls where they are then: fluid outside a container cannot be right
+// (an error); fluid inside a solid body (a body edited or placed into the water after the cloud was made) is
+// removed, and the log says how much.
 template <int D>
-void FlowSolver<D>::checkInsideWalls() const {
+void FlowSolver<D>::checkInsideWalls() {
     const auto file = case_.timeDir(time_.startTime()) / "cloud.vtp";
+    std::vector<bool> inside(cloud_.size(), false);
+    std::vector<std::size_t> removed(boundaries_->walls().size(), 0);
     for (std::size_t i = 0; i < cloud_.size(); ++i) {
         if (!isFluidKind(cloud_.kinds()[i])) continue;
-        for (const WallSurface<D>& wall : boundaries_->walls()) {
+        for (std::size_t w = 0; w < boundaries_->walls().size(); ++w) {
+            const WallSurface<D>& wall = boundaries_->walls()[w];
             const double d = wall.shape->signedDistance(cloud_.positions()[i]) * (wall.fluidInside ? 1 : -1);
-            if (d > 1e-6 * cloud_.h()[i]) {
-                std::ostringstream os;
-                os << "every fluid point on the fluid side of wall '" << wall.name << "' (" << wall.where.str()
-                   << "); point " << i << " (id " << cloud_.ids()[i] << ") at (" << cloud_.positions()[i].transpose()
-                   << ") is " << d << " m outside: regenerate the cloud (pointCloudGenerate) or fix the walls";
-                throw InputError(SourceLocation{file.string(), 0}, "positions", os.str());
+            if (!(d > 1e-6 * cloud_.h()[i])) continue;
+            if (!wall.fluidInside) {
+                if (!inside[i]) ++removed[w];
+                inside[i] = true;
+                continue;
             }
+            std::ostringstream os;
+            os << "every fluid point on the fluid side of wall '" << wall.name << "' (" << wall.where.str()
+               << "); point " << i << " (id " << cloud_.ids()[i] << ") at (" << cloud_.positions()[i].transpose()
+               << ") is " << d << " m outside: regenerate the cloud (pointCloudGenerate) or fix the walls";
+            throw InputError(SourceLocation{file.string(), 0}, "positions", os.str());
         }
     }
+    for (std::size_t w = 0; w < removed.size(); ++w)
+        if (removed[w] > 0)
+            Log::warning(file.string() + ": " + std::to_string(removed[w]) + " fluid points inside solid body '" +
+                         boundaries_->walls()[w].name + "' (" + boundaries_->walls()[w].where.str() +
+                         ") removed; regenerate the cloud (pointCloudGenerate) to fill the fluid around it");
+    if (std::find(inside.begin(), inside.end(), true) != inside.end()) cloud_.remove(inside);
 }
 
 template <int D>

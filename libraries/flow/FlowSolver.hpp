@@ -124,7 +124,7 @@ public:
 private:
     struct Snapshot;
     void readState(double startTime);
-    void checkInsideWalls() const;
+    void checkInsideWalls();
     void interpolateToNewPoints(std::size_t firstAdded, const std::vector<bool>& remove);
     void buildActive();
     void hydrostaticPressure();

@@ -101,6 +101,12 @@ template <int D> Vec<D> Csg<D>::normal(const Vec<D>& x) const {
     return subtracted(i) ? Vec<D>(-n) : n;
 }
 
+template <int D> Mat<D> Csg<D>::curvature(const Vec<D>& x) const {
+    const std::size_t i = active(x);
+    const Mat<D> s = operands_[i]->curvature(x);
+    return subtracted(i) ? Mat<D>(-s) : s;
+}
+
 template <int D> void Csg<D>::boundaryPieces(const AxisBox<D>& within, bool flipped, BoundaryPieces<D>& out) const {
     // The composite boundary of a max-combination lies within its bounds, so unbounded operands
     // need only be clipped to them.

@@ -62,6 +62,17 @@ Vec<3> Cylinder::normal(const Vec<3>& x) const {
     return (-l.axial >= l.axial - length_) ? Vec<3>(-axis_) : axis_;
 }
 
+Mat<3> Cylinder::curvature(const Vec<3>& x) const {
+    const Local l = local(x);
+    const double dr = l.rho - radius_;
+    const double da = std::max(-l.axial, l.axial - length_);
+    // On a rim the side's curvature, whichever piece normal() takes there (the rim is both).
+    const double onRim = 1e-9 * std::max(radius_, length_);
+    if (dr < da - onRim) return Mat<3>::Zero(); // a cap
+    const Vec<3> n = radialDirection(l);
+    return (Mat<3>::Identity() - axis_ * axis_.transpose() - n * n.transpose()) / radius_;
+}
+
 AxisBox<3> Cylinder::bounds() const {
     // A cap of radius r normal to unit a extends r sqrt(1 - a_i^2) along axis i.
     const Vec<3> extent = radius_ * (1.0 - axis_.array().square()).max(0.0).sqrt().matrix();

@@ -27,6 +27,9 @@ public:
         return rotation_ * shape_->closestPoint(back(x)) + translation_;
     }
     Vec<D> normal(const Vec<D>& x) const override { return rotation_ * shape_->normal(back(x)); }
+    Mat<D> curvature(const Vec<D>& x) const override {
+        return rotation_ * shape_->curvature(back(x)) * rotation_.transpose();
+    }
     AxisBox<D> bounds() const override;
     void boundaryPieces(const AxisBox<D>& within, bool flipped, BoundaryPieces<D>& out) const override;
 

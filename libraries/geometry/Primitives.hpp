@@ -27,6 +27,8 @@ public:
     Vec<D> closestPoint(const Vec<D>& x) const override;
     /// The outward normal of the face with the largest signed distance (at edges and corners too).
     Vec<D> normal(const Vec<D>& x) const override;
+    /// Zero: flat faces, sharp edges.
+    Mat<D> curvature(const Vec<D>&) const override { return Mat<D>::Zero(); }
     AxisBox<D> bounds() const override { return {min_, max_}; }
     /// 2D: the 4 vertices and 4 edges (counter-clockwise); 3D: 8 vertices, 12 edges, 6 faces.
     void boundaryPieces(const AxisBox<D>& within, bool flipped, BoundaryPieces<D>& out) const override;
@@ -48,6 +50,8 @@ public:
     double signedDistance(const Vec<D>& x) const override;
     Vec<D> closestPoint(const Vec<D>& x) const override;
     Vec<D> normal(const Vec<D>& x) const override;
+    /// (I - n n^T) / r.
+    Mat<D> curvature(const Vec<D>& x) const override;
     AxisBox<D> bounds() const override;
     /// 2D: one closed curve c + r (cos 2 pi t, sin 2 pi t); 3D: one patch (the whole sphere).
     void boundaryPieces(const AxisBox<D>& within, bool flipped, BoundaryPieces<D>& out) const override;
@@ -71,6 +75,8 @@ public:
     Vec<3> closestPoint(const Vec<3>& x) const override;
     /// The side's radial normal or a cap's axial one, whichever has the larger signed distance.
     Vec<3> normal(const Vec<3>& x) const override;
+    /// On the side and its rims (I - a a^T - n n^T) / r (n radial, a the axis); zero on the caps.
+    Mat<3> curvature(const Vec<3>& x) const override;
     AxisBox<3> bounds() const override;
     /// The two rim circles (curves) and three patches: the side and the two caps.
     void boundaryPieces(const AxisBox<3>& within, bool flipped, BoundaryPieces<3>& out) const override;
@@ -104,6 +110,7 @@ public:
     double signedDistance(const Vec<D>& x) const override;
     Vec<D> closestPoint(const Vec<D>& x) const override;
     Vec<D> normal(const Vec<D>&) const override { return normal_; }
+    Mat<D> curvature(const Vec<D>&) const override { return Mat<D>::Zero(); }
     /// Infinite, except that an axis-aligned normal bounds its own axis on the inside.
     AxisBox<D> bounds() const override;
     /// The boundary line (2D: one segment) or plane (3D: one patch) clipped to `within`; nothing
@@ -127,6 +134,8 @@ public:
     Vec<2> closestPoint(const Vec<2>& x) const override;
     /// The outward normal of the nearest edge; at a vertex, of the edge whose line is farther out.
     Vec<2> normal(const Vec<2>& x) const override;
+    /// Zero: straight edges, sharp vertices.
+    Mat<2> curvature(const Vec<2>&) const override { return Mat<2>::Zero(); }
     AxisBox<2> bounds() const override { return bounds_; }
     /// The vertices (corners) and the edges (segments, counter-clockwise).
     void boundaryPieces(const AxisBox<2>& within, bool flipped, BoundaryPieces<2>& out) const override;
@@ -159,6 +168,8 @@ public:
     Vec<D> closestPoint(const Vec<D>& x) const override;
     /// The active operand's normal, negated for a subtracted operand.
     Vec<D> normal(const Vec<D>& x) const override;
+    /// The active operand's curvature, negated for a subtracted operand.
+    Mat<D> curvature(const Vec<D>& x) const override;
     /// The operands' pieces, flipped for subtracted operands; for intersection and difference
     /// `within` is first narrowed to bounds(), which clips unbounded operands to the finite ones.
     void boundaryPieces(const AxisBox<D>& within, bool flipped, BoundaryPieces<D>& out) const override;

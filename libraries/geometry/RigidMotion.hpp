@@ -31,8 +31,6 @@
 
 namespace conflux {
 
-template <int D> using Mat = Eigen::Matrix<double, D, D>;
-
 /// A rigid placement x = R x0 + c of the body's points x0 (their positions at t = 0), with the first and
 /// second time derivatives of R and c.
 template <int D> struct RigidState {
@@ -47,6 +45,8 @@ template <int D> struct RigidState {
     Vec<D> velocity(const Vec<D>& x) const { return dR * origin(x) + dc; }
     /// The acceleration of the body point that is at x now.
     Vec<D> acceleration(const Vec<D>& x) const { return ddR * origin(x) + ddc; }
+    /// The angular velocity as the matrix W with W r = omega x r (zero for a translation).
+    Mat<D> spin() const { return dR * R.transpose(); }
     /// Whether the body is at rest in this placement (no velocity, no acceleration).
     bool atRest() const { return dR.isZero(0) && ddR.isZero(0) && dc.isZero(0) && ddc.isZero(0); }
 };

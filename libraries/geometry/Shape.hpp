@@ -34,6 +34,8 @@ namespace conflux {
 
 template <int D>
 using Vec = Eigen::Matrix<double, D, 1>;
+template <int D>
+using Mat = Eigen::Matrix<double, D, D>;
 
 /// An axis-aligned box; components may be infinite (half-spaces).
 template <int D>
@@ -95,6 +97,10 @@ public:
     virtual Vec<D> closestPoint(const Vec<D>& x) const = 0;
     /// Outward unit normal of the boundary nearest x.
     virtual Vec<D> normal(const Vec<D>& x) const = 0;
+    /// The shape operator there: the derivative of the outward unit normal along the boundary, S t = dn/dt for
+    /// a unit tangent t (so t.S.t is the curvature along t; (I - n n^T)/r on a sphere of radius r). Zero on flat
+    /// pieces, and at sharp edges and corners, where the normal jumps.
+    virtual Mat<D> curvature(const Vec<D>& x) const = 0;
     /// A box containing the shape (infinite components for unbounded shapes such as half-spaces).
     virtual AxisBox<D> bounds() const = 0;
     /// Append the boundary pieces, clipped to `within` where the shape is unbounded. `flipped`: the

@@ -30,6 +30,11 @@ template <int D> Vec<D> Sphere<D>::normal(const Vec<D>& x) const {
     return direction(x);
 }
 
+template <int D> Mat<D> Sphere<D>::curvature(const Vec<D>& x) const {
+    const Vec<D> n = direction(x);
+    return (Mat<D>::Identity() - n * n.transpose()) / radius_;
+}
+
 template <int D> AxisBox<D> Sphere<D>::bounds() const {
     return {centre_.array() - radius_, centre_.array() + radius_};
 }

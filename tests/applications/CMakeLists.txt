@@ -1,7 +1,7 @@
 # Applications and tutorials as a user runs them (shell scripts, judged by exit code).
 add_test(NAME pointCloudGenerate.commandLineAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pointCloudGenerate.sh ${CMAKE_BINARY_DIR}/bin)
-foreach(tutorial adaptiveRefinement damBreak damBreak3D droplet hydrostatic)
+foreach(tutorial adaptiveRefinement damBreak damBreak3D droplet hydrostatic movingTank movingTank3D wavemaker)
   add_test(NAME tutorial.${tutorial} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tutorials.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin ${tutorial})
 endforeach()
 add_test(NAME meshfreeFoam.runRestartAndBadInput

@@ -97,4 +97,37 @@ check "closingAboveAlpha names the line of closingAlpha" \
     grep -q "gfdmSolution:$(grep -n closingAlpha "$work/closingAboveAlpha/system/gfdmSolution" | cut -d: -f1)" \
     "$work/closingAboveAlpha.out"
 
+# Moving walls (constant/geometry): the dictionary reference, a good moving case, and its bad input.
+for name in motion wall geometry body rotatingMotion; do
+    "$bin/meshfreeFoam" -printDict $name > "$work/print.$name" 2>&1
+    check "-printDict $name exits 0" test $? -eq 0
+done
+check "-printDict motion lists tabulatedRotatingMotion" grep -q tabulatedRotatingMotion "$work/print.motion"
+check "-printDict wall lists movingWall" grep -q movingWall "$work/print.wall"
+
+newCase movingTank
+printf 'bodies\n{\n    tank { motion { type linearMotion; velocity (0.5 0); } }\n}\n' > "$work/movingTank/constant/geometry"
+sed -i 's/{ type slip; }/{ type movingWall; }/' "$work/movingTank/system/gfdmSolution"
+"$bin/meshfreeFoam" -case "$work/movingTank" > "$work/movingTank.out" 2>&1
+check "moving tank exits 0" test $? -eq 0
+check "moving tank runs to t = 0.02" awk '/^Time = 0.02 / { found = 1 } END { exit !found }' "$work/movingTank.out"
+
+newCase unknownMotion
+printf 'bodies\n{\n    tank\n    {\n        motion { type wobble; }\n    }\n}\n' > "$work/unknownMotion/constant/geometry"
+expectFailure unknownMotion "constant/geometry:5" "wobble" "oscillatingRotatingMotion"
+
+newCase parentCycle
+printf 'bodies\n{\n    tank { parent frame; motion { type linearMotion; velocity (1 0); } }\n    frame { parent tank; motion { type linearMotion; velocity (1 0); } }\n}\n' \
+    > "$work/parentCycle/constant/geometry"
+expectFailure parentCycle "constant/geometry:" "cycle" "tank -> frame -> tank"
+
+newCase noSlipMoving
+printf 'bodies { tank { motion { type linearMotion; velocity (1 0); } } }\n' > "$work/noSlipMoving/constant/geometry"
+sed -i 's/{ type slip; }/{ type noSlip; }/' "$work/noSlipMoving/system/gfdmSolution"
+expectFailure noSlipMoving "gfdmSolution:" "movingWall" "tank"
+
+newCase tableBackwards
+printf 'bodies { tank { motion { type tabulatedLinearMotion;\n table ((0 0 0) (1 0.1 0) (0.5 0.2 0)); } } }\n' > "$work/tableBackwards/constant/geometry"
+expectFailure tableBackwards "constant/geometry:2" "increase"
+
 summary
