@@ -32,6 +32,15 @@ Boundaries<D>::Boundaries(std::vector<std::shared_ptr<const BoundaryCondition<D>
                                  conditions_[p]->type() + " holds v = 0, and wall '" + patches[p] +
                                  "' moves with body '" + bodyOf(static_cast<std::int32_t>(p)) + "' (constant/geometry)",
                              conditions_[p]->type());
+        // Its points ride with it: only points on the whole of its surface keep it covered wherever it goes.
+        const WallSurface<D>& wall = walls0_[static_cast<std::size_t>(patchWall_[p])];
+        if (wall.points != WallPoints::whole)
+            throw InputError(wall.where, "wallPoints",
+                             "wallPoints whole for wall '" + wall.name + "', which moves with body '" +
+                                 bodyOf(static_cast<std::int32_t>(p)) +
+                                 "' (constant/geometry): points only where the water is at t = 0 leave the rest of "
+                                 "it open as it moves",
+                             "wetted");
     }
     placeAt(time);
 }

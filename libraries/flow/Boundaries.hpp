@@ -13,6 +13,7 @@
 //     const BoundaryCondition<2>& c = walls.condition(cloud.patch()[i]);
 //
 // Notes: a patch with no body is static (its velocity and acceleration are zero and its points never move).
+// A moving wall needs `wallPoints whole` (its points cover all of it and ride with it; InputError otherwise).
 // A moving wall's points are carried by the map between the body's placements at the two times (rotation and
 // translation; normals turn with it), not integrated, so a restart continues exactly. Hidden wall points: a
 // wall point that lies on the wrong side of another wall, or closer to it than `distance` h, when the two walls

@@ -393,3 +393,18 @@ TEST(AcceleratedTank, TiltsTheSurfaceToTheSlopeOfItsAccelerationOverGravity) {
     EXPECT_LT(worstVolume, 5e-3);
     EXPECT_LT(worstFrame, 0.2 * a / g); // the moving extents see the same surface (within their windows' spacing)
 }
+
+TEST(MovingWalls, MovingWallWithPointsOnlyWhereItIsWetIsRejected) {
+    std::string dict = pistonTank(0.04);
+    dict.replace(dict.find("fluidSide inside; } );"), std::string("fluidSide inside; } );").size(),
+                 "fluidSide inside; wallPoints wetted; } );");
+    TestCase c(dict, control(0.02, 0.02), pistonWalls + pressureSolver);
+    c.write("constant/geometry", "bodies { piston { motion { type linearMotion; velocity (0.1 0); } } }");
+    try {
+        SolverRun<2> run(c);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.keyword(), "wallPoints");
+        EXPECT_NE(std::string(e.what()).find("piston"), std::string::npos) << e.what();
+    }
+}
