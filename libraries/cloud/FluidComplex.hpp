@@ -104,6 +104,8 @@ public:
     /// Wall points with hidden[i] != 0 are no candidates for activation in the next builds (a wall covered by
     /// another one that moves over it; empty: none). update() carries the flags to the changed cloud.
     void hideWallPoints(std::vector<char> hidden) { hidden_ = std::move(hidden); }
+    /// The flags of hideWallPoints, as update() carried them to the cloud of the last update.
+    const std::vector<char>& hiddenWallPoints() const { return hidden_; }
 
     std::size_t size() const { return fluid_.size(); } ///< number of cloud points at the last build
     double alphaFS() const { return alphaFS_; }

@@ -565,7 +565,7 @@ void FlowSolver<D>::correctVolume() {
     volumeChanges_.volume = complex_.volume();
     if (moved) {
         ScopedPhase phase(timers_, "triangulation");
-        displacedComplex_.hideWallPoints(hiddenWalls_);
+        displacedComplex_.hideWallPoints(complex_.hiddenWallPoints()); // after management: the complex's own
         displacedComplex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
         volumeChanges_.correction = displacedComplex_.volume() - complex_.volume();
         volumeChanges_.volume = displacedComplex_.volume();

@@ -408,3 +408,18 @@ TEST(MovingWalls, MovingWallWithPointsOnlyWhereItIsWetIsRejected) {
         EXPECT_NE(std::string(e.what()).find("piston"), std::string::npos) << e.what();
     }
 }
+
+// The paper's method on a case with moving walls: masses, the correction and its volume budget (one more
+// complex, on the cloud after point management, with the walls the piston covers hidden as in the step's).
+TEST(MovingWalls, VolumeCorrectionAndItsBudgetRunWithMovingWalls) {
+    TestCase c(pistonTank(0.04), control(0.3, 0.3) + "functions { budget { type volumeBudget; } }\n",
+               pistonWalls + pressureSolver +
+                   "representativeMass { enabled yes; }\nvolumeCorrection { enabled yes; gamma 0.03; }\n");
+    c.write("constant/geometry",
+            "bodies { piston { motion { type oscillatingLinearMotion; amplitude (0.02 0); omega 12.566; } } }");
+    SolverRun<2> run(c);
+    const double volume0 = run.solver().complex().volume();
+    run.toEnd();
+    EXPECT_NEAR(run.time().time(), 0.3, 1e-12);
+    EXPECT_NEAR(run.solver().complex().volume() / volume0, 1, 0.01);
+}
