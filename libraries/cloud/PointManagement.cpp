@@ -198,7 +198,7 @@ template <int D> struct Proposal {
 } // namespace
 
 // ---------------------------------------------------------------------------------------------------
-// 1. Before triangulation: back to the fluid side of the walls (§7.6: walls are static).
+// 1. Before triangulation: back to the fluid side of the walls (as they are placed now: moving bodies move them).
 // ---------------------------------------------------------------------------------------------------
 
 template <int D>

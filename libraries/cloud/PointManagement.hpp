@@ -33,7 +33,7 @@
 //      normals), j is flagged;
 //   b. near walls: a fluid point (the kept point of a at its new position) closer than wallDistance h_ij to
 //      an active wall point (complex.isActiveWall), or closer than wallDistance h to a wall surface, is
-//      flagged. Wall points never move, merge or vanish;
+//      flagged. Point management never moves, merges or removes wall points;
 //   c. holes: a simplex T of complex.simplices() with circumradius > rMax T.h is a hole when it has
 //      no open face that is not onWall (the free surface is not filled, or a front would creep
 //      forward), at least as many fluid as wall corners, and not both a wall corner and a

@@ -194,7 +194,7 @@ void FlowSolver<D>::updateSmoothingLengths() {
         if (isFluidKind(cloud_.kinds()[i])) cloud_.h()[i] = geometry_.spacing(cloud_.positions()[i]);
 }
 
-// 1. Move (METHOD §5): x^{n+1} = x^n + dt v^n (+ dt^2/2 a^n for M2). Walls are static.
+// 1. Move (METHOD §5): x^{n+1} = x^n + dt v^n (+ dt^2/2 a^n for M2); wall points with their bodies.
 template <int D>
 void FlowSolver<D>::movePoints() {
     ScopedPhase phase(timers_, "move");

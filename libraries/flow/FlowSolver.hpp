@@ -20,7 +20,8 @@
 // a write, acceleration, pressure, dynamicPressure, volume, divergence, and with representative masses
 // mass and density (ρ̂)), system/pointCloudDict (the walls'
 // geometry and the spacing field h(x), shared with pointCloudGenerate), system/gfdmSolution,
-// system/gfdmSchemes (optional), constant/transportProperties, constant/g (FlowSettings.hpp).
+// system/gfdmSchemes (optional), constant/transportProperties, constant/g (FlowSettings.hpp), constant/geometry
+// (optional: the bodies that move walls, Bodies.hpp).
 // A write produces <t>/cloud.vtp and <t>/uniform/time (time index, the last two steps, the expected
 // volume), so a restart from latestTime continues exactly where the run stopped.
 //

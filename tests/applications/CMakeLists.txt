@@ -10,3 +10,7 @@ add_test(NAME volumeCheck.optionsToleranceAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/volumeCheck.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME massReport.optionsToleranceAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/massReport.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)
+# The longest tests first (ctest -j schedules by cost; a fresh clone has no timings of its own yet).
+set_tests_properties(tutorial.wavemaker PROPERTIES COST 600)
+set_tests_properties(tutorial.movingTank3D PROPERTIES COST 200)
+set_tests_properties(tutorial.damBreak PROPERTIES COST 90)

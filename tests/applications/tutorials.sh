@@ -154,12 +154,16 @@ fi
 if [ "$case" = wavemaker ]; then
     # The coarse version (above) of Biesel's wave heights at the two periods; the tutorial's own figures (h 0.02,
     # within 5 %) are in its README. Measured -9.2 % (T = 0.8 s) and -10.0 % (T = 1.2 s): at this Δt the second-order
-    # movement's damping of about πωΔt/2 a period; bounds with a margin of 2-3 %.
+    # movement's damping of about πωΔt/2 a period; bounds with a margin of 2-3 %. The standard method's volume grows
+    # under the waves (measured 1.0 % and 0.8 %; bound 2 %).
     checks=$((checks + 2))
     read -r short long < <(awk '/^wave height/ { gsub(/%/, ""); v = $NF; printf "%s ", (v < 0 ? -v : v) }' Allrun.out)
     below "${short:-100}" 12 || { echo "FAILED: T = 0.8 s wave height $short % off Biesel"; failures=$((failures + 1)); }
     below "${long:-100}" 12 || { echo "FAILED: T = 1.2 s wave height $long % off Biesel"; failures=$((failures + 1)); }
-    echo "wavemaker (coarse): wave heights off Biesel by $short % (T = 0.8 s) and $long % (T = 1.2 s)"
+    checks=$((checks + 1))
+    dv=$(awk '!/^#/ { v = $5; if (v > m) m = v } END { print m + 0 }' postProcessing/conservation/0/conservation.dat long/postProcessing/conservation/0/conservation.dat)
+    below "$dv" 2e-2 || { echo "FAILED: volume error $dv > 2e-2"; failures=$((failures + 1)); }
+    echo "wavemaker (coarse): wave heights off Biesel by $short % (T = 0.8 s) and $long % (T = 1.2 s), largest volume error $dv"
 fi
 ./Allclean
 [ -e 0 ] && { echo "FAILED: Allclean left 0/"; failures=$((failures + 1)); }
