@@ -325,7 +325,52 @@ template <int D> std::vector<std::uint32_t> FluidComplex<D>::selectMembers(const
         throw RuntimeError("FluidComplex: " + std::to_string(hidden_.size()) + " hidden-wall flags for " +
                            std::to_string(n) + " points");
     addWallCandidates(cloud, fluid_, hidden_, alphaFS, members);
+    pairTwins(cloud, members);
     return members;
+}
+
+// A thin wall's points come in twins, 1e-3 dx off either side (PointGenerator). Both in one Delaunay
+// triangulation, the fluid's triangles next to the wall are not Delaunay (the other side's twins lie in their
+// circumcircles) and the fluid would be triangulated to points it cannot see: one twin of each pair stands for
+// both, and classify() gives each simplex the twin on its side.
+template <int D> void FluidComplex<D>::pairTwins(const Cloud<D>& cloud, std::vector<std::uint32_t>& members) {
+    twin_.clear();
+    if (crossing_.empty()) return;
+    const std::size_t n = cloud.size();
+    const auto& x = cloud.positions();
+    const auto& h = cloud.h();
+    std::vector<std::uint32_t> plate;
+    for (std::size_t i = 0; i < n; ++i)
+        if (cloud.kinds()[i] == PointKind::wall && crossing_.distance(x[i]) < 1e-2 * h[i]) plate.push_back(static_cast<std::uint32_t>(i));
+    if (plate.size() < 2) return;
+    twin_.assign(n, -1);
+    SubsetAdaptor<D> adaptor{x, plate};
+    using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, SubsetAdaptor<D>>,
+                                                     SubsetAdaptor<D>, D, std::uint32_t>;
+    Tree tree(D, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree.buildIndex();
+    for (const std::uint32_t i : plate) {
+        std::uint32_t found[2];
+        double d2[2];
+        if (tree.knnSearch(x[i].data(), 2, found, d2) < 2) continue;
+        const std::uint32_t j = plate[found[0]] == i ? plate[found[1]] : plate[found[0]];
+        const double d = std::sqrt(plate[found[0]] == i ? d2[1] : d2[0]);
+        if (d < 1e-2 * h[i]) twin_[i] = static_cast<std::int32_t>(j);
+    }
+    // The lower index of a pair stands for both, when either is a candidate.
+    std::vector<char> member(n, 0);
+    for (const std::uint32_t i : members) member[i] = 1;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::int32_t j = twin_[i];
+        if (j < 0 || static_cast<std::size_t>(j) < i || twin_[static_cast<std::size_t>(j)] != static_cast<std::int32_t>(i)) continue;
+        if (member[i] || member[static_cast<std::size_t>(j)]) {
+            member[i] = 1;
+            member[static_cast<std::size_t>(j)] = 0;
+        }
+    }
+    members.clear();
+    for (std::size_t i = 0; i < n; ++i)
+        if (member[i]) members.push_back(static_cast<std::uint32_t>(i));
 }
 
 template <int D> void FluidComplex<D>::build(const Cloud<D>& cloud, double alphaFS, double closingAlphaFS) {
@@ -369,6 +414,26 @@ void FluidComplex<D>::update(const Cloud<D>& cloud, const std::vector<std::int64
     classify(cloud, alphaFS, closingAlphaFS);
 }
 
+// A corner that stands for a twin pair is the twin on the side of the simplex's other corners (their centroid is
+// nearer to it than to its twin, 2e-3 dx away across the wall).
+template <int D>
+void FluidComplex<D>::chooseTwins(std::array<std::uint32_t, D + 1>& corners, const std::vector<Vec<D>>& x) const {
+    Vec<D> centroid = Vec<D>::Zero();
+    int others = 0;
+    for (const std::uint32_t v : corners)
+        if (twin_[v] < 0) {
+            centroid += x[v];
+            ++others;
+        }
+    if (others == 0) return; // a simplex of the wall's own points
+    centroid /= others;
+    for (std::uint32_t& v : corners) {
+        if (twin_[v] < 0) continue;
+        const auto t = static_cast<std::uint32_t>(twin_[v]);
+        if ((x[t] - centroid).squaredNorm() < (x[v] - centroid).squaredNorm()) v = t;
+    }
+}
+
 template <int D> void FluidComplex<D>::classify(const Cloud<D>& cloud, double alphaFS, double closingAlphaFS) {
     alphaFS_ = alphaFS;
     const std::size_t n = cloud.size();
@@ -386,6 +451,8 @@ template <int D> void FluidComplex<D>::classify(const Cloud<D>& cloud, double al
     CellTable<D> table;
     tabulate(kept_.tri->tri, table);
     const std::size_t cells = table.corners.size();
+    if (!twin_.empty())
+        for (auto& corners : table.corners) chooseTwins(corners, x);
 
     // §6.2 step 2: admissible simplices. Those with a fluid corner enter simplices() at once and
     // activate their wall corners; all-wall ones wait until every wall point's activation is known.
@@ -411,6 +478,34 @@ template <int D> void FluidComplex<D>::classify(const Cloud<D>& cloud, double al
         return true;
     };
     const bool closingApplies = closingAlphaFS < alphaFS;
+    // Thin walls: an admissible simplex's edges are at most 2 alpha h_T long, so only corners that near a wall can
+    // have one through it.
+    std::vector<char> nearWall;
+    if (!crossing_.empty()) {
+        double hMax = 0;
+        for (double hi : h) hMax = std::max(hMax, hi);
+        nearWall = crossing_.near(x, std::vector<double>(n, 2 * alphaFS * hMax));
+    }
+    std::vector<char> crossed(nearWall.empty() ? 0 : cells, 0);
+    // Two cells meet across a face only if they share its points: cells on the two sides of a thin wall that
+    // meet at the wall's points (one triangulation vertex standing for a twin pair) each have their own twins.
+    const auto sameSide = [&](std::size_t a, std::int32_t b) {
+        if (twin_.empty()) return true;
+        int shared = 0;
+        for (const std::uint32_t u : table.corners[a])
+            for (const std::uint32_t v : table.corners[static_cast<std::size_t>(b)]) shared += u == v;
+        return shared == D;
+    };
+    // 0: no edge through a thin wall; 1: one, from the fluid to the other side's wall points (no fluid there);
+    // 2: one between fluid points on either side.
+    const auto crossesAWall = [&](const Simplex<D>& s) {
+        int worst = 0;
+        for (int a = 0; a <= D; ++a)
+            for (int b = a + 1; b <= D; ++b)
+                if (nearWall[s.vertices[a]] && nearWall[s.vertices[b]] && crossing_.crosses(p[a], p[b]))
+                    worst = std::max(worst, fluid_[s.vertices[a]] && fluid_[s.vertices[b]] ? 2 : 1);
+        return worst;
+    };
     const auto simplexOf = [&](std::size_t c, Simplex<D>& s) {
         s.h = 0;
         bool touchesWall = false;
@@ -425,7 +520,15 @@ template <int D> void FluidComplex<D>::classify(const Cloud<D>& cloud, double al
         // The gap test only matters between the two bounds: most simplices skip it.
         const bool closing = closingApplies && s.circumradius > closingAlphaFS * s.h && bridgesAGap(s);
         const double alpha = touchesWall ? std::min(alphaFS, wallAlphaFS) : closing ? closingAlphaFS : alphaFS;
-        return s.circumradius <= alpha * s.h && s.size > 1e-12 * std::pow(s.h, D);
+        if (!(s.circumradius <= alpha * s.h && s.size > 1e-12 * std::pow(s.h, D))) return false;
+        if (nearWall.empty()) return true;
+        const int crossing = crossesAWall(s);
+        if (crossing == 0) return true;
+        // A simplex the fluid on both sides would fill but for the thin wall through it: its faces are where the
+        // fluid meets the wall (the open faces next to it are wall faces, not free surface). One that reaches
+        // from the fluid only to the dry side's wall points is void, as beyond any wall's water line.
+        if (crossing == 2) crossed[c] = 1;
+        return false;
     };
     Simplex<D> s;
     for (std::size_t c = 0; c < cells; ++c) {
@@ -454,7 +557,7 @@ template <int D> void FluidComplex<D>::classify(const Cloud<D>& cloud, double al
         std::vector<std::uint32_t> stack;
         for (std::uint32_t c : pendingWall) {
             for (std::int32_t across : table.neighbours[c])
-                if (across >= 0 && cellSimplex[static_cast<std::size_t>(across)] >= 0) {
+                if (across >= 0 && cellSimplex[static_cast<std::size_t>(across)] >= 0 && sameSide(c, across)) {
                     pending[c] = 2;
                     stack.push_back(c);
                     break;
@@ -466,7 +569,7 @@ template <int D> void FluidComplex<D>::classify(const Cloud<D>& cloud, double al
             for (std::uint32_t v : table.corners[c])
                 activeWall_[v] = 1;
             for (std::int32_t across : table.neighbours[c])
-                if (across >= 0 && pending[static_cast<std::size_t>(across)] == 1) {
+                if (across >= 0 && pending[static_cast<std::size_t>(across)] == 1 && sameSide(c, across)) {
                     pending[static_cast<std::size_t>(across)] = 2;
                     stack.push_back(static_cast<std::uint32_t>(across));
                 }
@@ -490,10 +593,11 @@ template <int D> void FluidComplex<D>::classify(const Cloud<D>& cloud, double al
         const std::uint32_t c = simplexCell[t];
         for (int k = 0; k <= D; ++k) {
             const std::int32_t across = table.neighbours[c][k];
-            if (across >= 0 && cellSimplex[static_cast<std::size_t>(across)] >= 0) continue;
+            if (across >= 0 && cellSimplex[static_cast<std::size_t>(across)] >= 0 && sameSide(c, across)) continue;
             OpenFace<D> f;
             f.simplex = static_cast<std::uint32_t>(t);
             f.onWall = true;
+            const bool atThinWall = across >= 0 && !crossed.empty() && crossed[static_cast<std::size_t>(across)];
             for (int j = 0, m = 0; j <= D; ++j) {
                 if (j == k) continue;
                 f.vertices[m] = table.corners[c][j];
@@ -501,6 +605,7 @@ template <int D> void FluidComplex<D>::classify(const Cloud<D>& cloud, double al
                 f.onWall = f.onWall && !fluid_[f.vertices[m]];
                 ++m;
             }
+            f.onWall = f.onWall || atThinWall;
             Vec<D> normal;
             faceGeometry(q, normal, f.size, f.centre, f.circumradius);
             const double length = normal.norm();

@@ -30,7 +30,8 @@
 //   simplices() are the admissible simplices with at least one fluid corner, plus the admissible
 //   all-wall simplices whose corners are all active (a wetted corner of the tank).
 // - An open face is a face (edge in 2D, triangle in 3D) of exactly one simplex of simplices().
-//   onWall: all its corners are wall points (the wetted wall itself, not void). The other open
+//   onWall: all its corners are wall points (the wetted wall itself, not void), or the simplex across it would
+//   be admissible but for a thin wall through it (the fluid meets the thin wall there). The other open
 //   faces are the free surface.
 // - A fluid point is isolated iff it is a corner of no simplex; it is a free-surface point iff it is
 //   isolated or a corner of an open face that is not onWall. Its outward normal is the normalised
@@ -47,6 +48,7 @@
 #pragma once
 
 #include "cloud/Cloud.hpp"
+#include "geometry/WallCrossing.hpp"
 
 #include <array>
 #include <cstdint>
@@ -104,6 +106,9 @@ public:
     /// Wall points with hidden[i] != 0 are no candidates for activation in the next builds (a wall covered by
     /// another one that moves over it; empty: none). update() carries the flags to the changed cloud.
     void hideWallPoints(std::vector<char> hidden) { hidden_ = std::move(hidden); }
+    /// Thin walls (open surfaces, METHOD.md §2.2): a simplex with an edge through one is not admissible, so the
+    /// fluid on one side of a plate neither wets nor bridges to the points on the other. Empty: none.
+    void setWallCrossing(WallCrossing<D> crossing) { crossing_ = std::move(crossing); }
     /// The flags of hideWallPoints, as update() carried them to the cloud of the last update.
     const std::vector<char>& hiddenWallPoints() const { return hidden_; }
 
@@ -142,6 +147,10 @@ private:
     };
     /// The fluid points and the candidate wall points of `cloud`; sets fluid_.
     std::vector<std::uint32_t> selectMembers(const Cloud<D>& cloud, double alphaFS);
+    /// Thin walls: find the twins (twin_) and keep one of each pair in `members`.
+    void pairTwins(const Cloud<D>& cloud, std::vector<std::uint32_t>& members);
+    /// Thin walls: a corner standing for a twin pair becomes the twin on the simplex's side.
+    void chooseTwins(std::array<std::uint32_t, D + 1>& corners, const std::vector<Vec<D>>& x) const;
     /// Everything after the triangulation: admissible simplices, open faces, fans, flags and normals.
     void classify(const Cloud<D>& cloud, double alphaFS, double closingAlphaFS);
 
@@ -153,6 +162,8 @@ private:
     std::vector<std::uint32_t> fans_;
     std::vector<char> fluid_, activeWall_, isolated_, freeSurface_, contactLine_;
     std::vector<char> hidden_; ///< hideWallPoints, indexed as the cloud of the next build
+    WallCrossing<D> crossing_;
+    std::vector<std::int32_t> twin_; ///< thin walls: the other point of a twin pair (-1: none); empty: no thin walls
     std::vector<Vec<D>> surfaceNormals_;
 };
 

@@ -3,6 +3,7 @@
 
 #include "cloud/NodeIndex.hpp"
 #include "geometry/Primitives.hpp"
+#include "geometry/WallCrossing.hpp"
 #include "core/Log.hpp"
 
 #include <Eigen/Geometry>
@@ -67,7 +68,12 @@ template <int D>
 class Generator {
 public:
     explicit Generator(const PointCloudSpec<D>& spec)
-        : spec_(spec), rng_(spec.seed), wallRng_(spec.seed ^ 0x9e3779b97f4a7c15ull), index_(cloud_.positions()) {}
+        : spec_(spec), rng_(spec.seed), wallRng_(spec.seed ^ 0x9e3779b97f4a7c15ull), index_(cloud_.positions()) {
+        std::vector<std::shared_ptr<const Shape<D>>> thin;
+        for (const auto& w : spec.walls)
+            if (w.twoSided) thin.push_back(w.shape);
+        thin_ = WallCrossing<D>(thin);
+    }
 
     Cloud<D> run() {
         const AxisBox<D> bounds = spec_.fluid->bounds();
@@ -80,6 +86,16 @@ public:
         fluidJunctions_.merge = 1e3 * onTolerance_;
         for (const auto& w : spec_.walls) cloud_.wallPatches().push_back(w.name);
 
+        // Thin walls first: the fluid's boundary points give way to their points (tooClose).
+        for (std::size_t w = 0; w < spec_.walls.size(); ++w)
+            if (spec_.walls[w].twoSided) {
+                const std::size_t begin = cloud_.size();
+                discretiseDryWall(static_cast<int>(w), dryClip(bounds), true);
+                plate_.resize(cloud_.size(), 0);
+                std::fill(plate_.begin() + static_cast<std::ptrdiff_t>(begin), plate_.end(), 1);
+            }
+        fluidBegin_ = cloud_.size();
+
         AxisBox<D> within = bounds;
         within.min.array() -= 0.01 * scale_;
         within.max.array() += 0.01 * scale_;
@@ -88,15 +104,15 @@ public:
 
         auto addFluidJunction = [this](const Vec<D>& x) { return addBoundaryPoint(x, Vec<D>::Zero()); };
         for (const Vec<D>& c : pieces.corners)
-            if (onBoundary(c)) addJunction(fluidJunctions_, c, Vec<D>::Zero(), -1, addFluidJunction);
+            if (onBoundary(c) && !onTwoSided(c)) addJunction(fluidJunctions_, c, Vec<D>::Zero(), -1, addFluidJunction);
         for (std::size_t k = 0; k < pieces.curves.size(); ++k) discretiseCurve(pieces.curves[k], static_cast<int>(k));
         if constexpr (D == 3) {
-            resolveNormals3D(0, pieces, 1.0, fluidJunctions_.merge, *spec_.fluid);
+            resolveNormals3D(fluidBegin_, pieces, 1.0, fluidJunctions_.merge, *spec_.fluid);
             for (const auto& patch : pieces.patches) fillPatch(*patch);
         } else {
             resolveJunctionNormals2D(fluidJunctions_, 1.0, *spec_.fluid);
         }
-        if (cloud_.empty())
+        if (cloud_.size() == fluidBegin_ && plate_.empty())
             throw InputError(spec_.fluidWhere, "fluid", "a non-empty fluid region", "a region with no boundary");
         dryBegin_ = cloud_.size();
         discretiseDryWalls(bounds);
@@ -106,6 +122,7 @@ public:
             throw InputError(spec_.fluidWhere, "fluid", "a fluid region larger than the point spacing",
                              "a region no point fits in");
         checkWalls();
+        splitThinWalls();
         sortAlongMortonCurve();
         return std::move(cloud_);
     }
@@ -126,16 +143,25 @@ private:
     };
 
     double spacing(const Vec<D>& x) const { return spec_.spacingRatio * spec_.spacing(x); }
-    bool onBoundary(const Vec<D>& x) const { return std::abs(spec_.fluid->signedDistance(x)) <= onTolerance_; }
-    bool onWall(int w, const Vec<D>& x) const {
-        return std::abs(spec_.walls[w].shape->signedDistance(x)) <= wallTolerance_;
+    bool onBoundary(const Vec<D>& x) const { return nearer(*spec_.fluid, x, onTolerance_); }
+    bool onWall(int w, const Vec<D>& x) const { return nearer(*spec_.walls[w].shape, x, wallTolerance_); }
+    /// |signedDistance| <= tolerance, asking for the exact distance only where the cheap bound does not decide.
+    static bool nearer(const Shape<D>& shape, const Vec<D>& x, double tolerance) {
+        return std::abs(shape.signedDistanceBound(x)) <= tolerance && std::abs(shape.signedDistance(x)) <= tolerance;
     }
 
     /// The wall a boundary point lies on, or -1 (free surface).
     int wallOf(const Vec<D>& x) const {
         for (std::size_t w = 0; w < spec_.walls.size(); ++w)
-            if (onWall(static_cast<int>(w), x)) return static_cast<int>(w);
+            if (!spec_.walls[w].twoSided && onWall(static_cast<int>(w), x)) return static_cast<int>(w);
         return -1;
+    }
+
+    /// On a thin wall: the fluid's pass leaves it to the wall's own points.
+    bool onTwoSided(const Vec<D>& x) const {
+        for (std::size_t w = 0; w < spec_.walls.size(); ++w)
+            if (spec_.walls[w].twoSided && onWall(static_cast<int>(w), x)) return true;
+        return false;
     }
 
     bool tooClose(const Vec<D>& x, double radius) const { return index_.anyWithin(x, radius); }
@@ -199,7 +225,7 @@ private:
     }
 
     /// Class of a curve point: -2 off the fluid boundary, -1 free surface, w ≥ 0 on wall w.
-    int classOf(const Vec<D>& x) const { return onBoundary(x) ? wallOf(x) : -2; }
+    int classOf(const Vec<D>& x) const { return onBoundary(x) && !onTwoSided(x) ? wallOf(x) : -2; }
 
     /// Split a curve into runs of one class (on the fluid boundary, on one wall or free surface), then
     /// place points on each run at equal shares of ∫ds/Δx, so no spacing is below Δx.
@@ -327,7 +353,7 @@ private:
     /// Advancing front on one smooth surface patch (3D), seeded by the points already on it.
     void fillPatch(const SurfacePatch& patch) {
         std::vector<std::size_t> front = pointsOn(patch, 1e3 * onTolerance_);
-        auto accept = [this](const Vec<D>& q) { return onBoundary(q); };
+        auto accept = [this](const Vec<D>& q) { return onBoundary(q) && !onTwoSided(q); };
         if (front.empty()) {
             const auto seed = seedOn(patch, spec_.fluid->bounds(), rng_, accept);
             if (!seed) return;
@@ -405,14 +431,22 @@ private:
     /// tighter here than for wallOf, so that the ends of runs found by bisection (corners of CSG walls)
     /// are as close to the true corners as the fluid's are.
     int dryClassOf(int w, const Vec<D>& x) const {
-        if (std::abs(spec_.walls[w].shape->signedDistance(x)) > dryTolerance_) return -2;
-        const double d = spec_.fluid->signedDistance(x);
+        if (!nearer(*spec_.walls[w].shape, x, dryTolerance_)) return -2;
+        double d = spec_.fluid->signedDistanceBound(x);
+        if (std::abs(d) <= onTolerance_) d = spec_.fluid->signedDistance(x);
         return d > onTolerance_ ? 0 : (d >= -onTolerance_ ? -1 : -2);
     }
 
     /// The dry rest of every `wallPoints whole` wall (METHOD.md §7.6, §8.3). Unbounded walls are
     /// clipped to the box of the fluid and the bounded walls, enlarged by 3 h.
     void discretiseDryWalls(const AxisBox<D>& fluidBounds) {
+        const AxisBox<D> clip = dryClip(fluidBounds);
+        for (std::size_t w = 0; w < spec_.walls.size(); ++w)
+            if (spec_.walls[w].points == WallPoints::whole && !spec_.walls[w].twoSided)
+                discretiseDryWall(static_cast<int>(w), clip, false);
+    }
+
+    AxisBox<D> dryClip(const AxisBox<D>& fluidBounds) const {
         AxisBox<D> clip = fluidBounds;
         for (const auto& wall : spec_.walls) {
             const AxisBox<D> b = wall.shape->bounds();
@@ -420,13 +454,13 @@ private:
         }
         clip.min.array() -= 3 * spec_.spacing.maximum();
         clip.max.array() += 3 * spec_.spacing.maximum();
-        for (std::size_t w = 0; w < spec_.walls.size(); ++w)
-            if (spec_.walls[w].points == WallPoints::whole) discretiseDryWall(static_cast<int>(w), clip);
+        return clip;
     }
 
     /// Wall w's corners, then its curves' dry runs, then (3D) the dry parts of its patches, all as
-    /// wall points of patch w with normals pointing out of the fluid side.
-    void discretiseDryWall(int w, const AxisBox<D>& clip) {
+    /// wall points of patch w with normals pointing out of the fluid side. everything: the whole surface (a thin
+    /// wall, whose normals are then its own orientation's; splitThinWalls makes the two sides of them).
+    void discretiseDryWall(int w, const AxisBox<D>& clip, bool everything) {
         const WallSurface<D>& wall = spec_.walls[w];
         AxisBox<D> within = wall.shape->bounds();
         if (within.finite() && !within.empty()) {
@@ -438,16 +472,19 @@ private:
         }
         BoundaryPieces<D> pieces;
         wall.shape->boundaryPieces(within, false, pieces);
-        const double sign = wall.fluidInside ? 1.0 : -1.0; // out of the fluid side
+        const double sign = wall.fluidInside || everything ? 1.0 : -1.0; // out of the fluid side
         Junctions junctions;
         dryTolerance_ = std::min(wallTolerance_, 1e-9 * (within.max - within.min).maxCoeff());
         junctions.merge = 1e-6 * (within.max - within.min).maxCoeff();
         const std::size_t begin = cloud_.size();
         auto addJunctionPoint = [this, w](const Vec<D>& x) { return addPoint(x, PointKind::wall, Vec<D>::Zero(), w); };
-        auto classify = [this, w](const Vec<D>& x) { return dryClassOf(w, x); };
+        auto classify = [this, w, everything](const Vec<D>& x) {
+            if (!everything) return dryClassOf(w, x);
+            return nearer(*spec_.walls[w].shape, x, dryTolerance_) ? 0 : -2;
+        };
 
         for (const Vec<D>& c : pieces.corners)
-            if (dryClassOf(w, c) != -2) addJunction(junctions, c, Vec<D>::Zero(), -1, addJunctionPoint);
+            if (classify(c) != -2) addJunction(junctions, c, Vec<D>::Zero(), -1, addJunctionPoint);
         for (std::size_t k = 0; k < pieces.curves.size(); ++k) {
             const BoundaryCurve<D>& curve = pieces.curves[k];
             bool loop = false;
@@ -461,7 +498,7 @@ private:
         }
         if constexpr (D == 3) {
             resolveNormals3D(begin, pieces, sign, junctions.merge, *wall.shape);
-            auto accept = [&](const Vec<D>& q) { return dryClassOf(w, q) == 0; };
+            auto accept = [&](const Vec<D>& q) { return classify(q) == 0; };
             for (const auto& patch : pieces.patches) {
                 std::vector<std::size_t> front = pointsOn(*patch, junctions.merge);
                 auto add = [&](const Vec<D>& q) { return addPoint(q, PointKind::wall, sign * patch->normal(q), w); };
@@ -481,7 +518,7 @@ private:
     /// between boundary points let candidates in at 0.17 Δx from a wall, where the solver's point
     /// management deletes them and their stencils are near-singular. (In 2D no candidate comes that close.)
     bool nearFluidBoundary(const Vec<D>& x, double d) const {
-        if (std::abs(spec_.fluid->signedDistance(x)) >= d) return false; // a lower bound for CSG shapes
+        if (std::abs(spec_.fluid->signedDistanceBound(x)) >= d) return false; // a lower bound
         return (x - spec_.fluid->closestPoint(x)).norm() < d;
     }
 
@@ -489,16 +526,50 @@ private:
     /// dry wall points only keep candidates at a distance.
     void fillInterior() {
         std::vector<Vec<D>> directions;
+        std::vector<Vec<D>> parents;
         for (std::size_t cur = 0; cur < cloud_.size(); ++cur) {
             const Vec<D> p = cloud_.positions()[cur];
-            if (cur >= dryBegin_ && cur < dryEnd_ && !onBoundary(p)) continue;
             const double r = spacing(p);
-            candidateDirections<D>(rng_, spec_.candidates, directions);
-            for (const Vec<D>& u : directions) {
-                const Vec<D> c = p + r * u;
-                if (!spec_.fluid->inside(c) || tooClose(c, zeta * r) || nearFluidBoundary(c, 0.5 * r)) continue;
-                addPoint(c, PointKind::interior, Vec<D>::Zero(), -1);
+            parents.clear();
+            if (cur < plate_.size() && plate_[cur]) {
+                // A thin wall's point expands into the fluid on each side it has fluid, from just off that side.
+                const Vec<D> m = cloud_.normals()[cur];
+                for (double side : {1.0, -1.0})
+                    if (spec_.fluid->inside(p + side * 1e-6 * r * m)) parents.push_back(p + side * 1e-6 * r * m);
+            } else if (!(cur >= dryBegin_ && cur < dryEnd_ && !onBoundary(p))) {
+                parents.push_back(p);
             }
+            for (const Vec<D>& from : parents) {
+                candidateDirections<D>(rng_, spec_.candidates, directions);
+                for (const Vec<D>& u : directions) {
+                    const Vec<D> c = p + r * u;
+                    if (!spec_.fluid->inside(c) || tooClose(c, zeta * r) || nearFluidBoundary(c, 0.5 * r)) continue;
+                    if (!thin_.empty() && (thin_.distance(c) < 0.5 * r || thin_.crosses(from, c))) continue;
+                    addPoint(c, PointKind::interior, Vec<D>::Zero(), -1);
+                }
+            }
+        }
+    }
+
+    /// Each point of a thin wall becomes two, 1e-3 Δx off either side, each with the normal from its side into
+    /// the wall (out of the fluid there).
+    void splitThinWalls() {
+        const std::size_t n = plate_.size();
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!plate_[i]) continue;
+            const Vec<D> p = cloud_.positions()[i];
+            const Vec<D> m = cloud_.normals()[i];
+            // Where the thin wall stands on another wall (a plate on the floor) its points are corners of that
+            // wall too: their normals are the sums of the two, as at a tank's corner.
+            Vec<D> other = Vec<D>::Zero();
+            for (const WallSurface<D>& w : spec_.walls)
+                if (!w.twoSided && nearer(*w.shape, p, wallTolerance_))
+                    other += (w.fluidInside ? 1.0 : -1.0) * w.shape->normal(p);
+            auto corner = [&](const Vec<D>& side) { return other.isZero() ? side : Vec<D>((side + other).normalized()); };
+            const double offset = 1e-3 * spacing(p);
+            cloud_.positions()[i] = p + offset * m;
+            cloud_.normals()[i] = corner(-m);
+            addPoint(p - offset * m, PointKind::wall, corner(m), cloud_.patch()[i]);
         }
     }
 
@@ -506,9 +577,13 @@ private:
     /// (checked on the fluid's points; dry wall points may lie beyond other walls).
     void checkWalls() const {
         for (const auto& wall : spec_.walls) {
+            if (wall.twoSided) continue;
             for (std::size_t i = 0; i < cloud_.size(); ++i) {
-                if (i >= dryBegin_ && i < dryEnd_) continue;
+                if ((i >= dryBegin_ && i < dryEnd_) || (i < plate_.size() && plate_[i])) continue;
                 const Vec<D>& x = cloud_.positions()[i];
+                // The bound's sign is exact: only a point on the wrong side needs the distance itself.
+                const double b = wall.shape->signedDistanceBound(x);
+                if (wall.fluidInside ? b <= 0 : b >= 0) continue;
                 const double d = wall.shape->signedDistance(x);
                 if (wall.fluidInside ? d > wallTolerance_ : d < -wallTolerance_)
                     throw InputError(wall.where, "walls", "a fluid region " + std::string(wall.fluidInside ? "inside" : "outside") +
@@ -548,6 +623,9 @@ private:
     Cloud<D> cloud_;
     NodeIndex<D> index_;
     Junctions fluidJunctions_;
+    WallCrossing<D> thin_;                  ///< the thin walls, which the interior fill does not cross
+    std::vector<char> plate_;               ///< per point: on a thin wall (before splitThinWalls)
+    std::size_t fluidBegin_ = 0;            ///< the fluid's boundary points start here (after the thin walls')
     std::size_t dryBegin_ = 0, dryEnd_ = 0; ///< the dry wall points are [dryBegin_, dryEnd_)
     double scale_ = 1, onTolerance_ = 0, wallTolerance_ = 0;
     double dryTolerance_ = 0; ///< "on the wall" for the dry pass of the current wall
@@ -571,7 +649,7 @@ PointCloudSpec<D> withoutOverlappedBodies(const PointCloudSpec<D>& spec) {
         cells[k] = std::max(1L, static_cast<long>(std::ceil((bounds.max[k] - bounds.min[k]) / step)));
     if (cells.template cast<double>().prod() > 1e8) return spec; // too fine a grid to afford: checkWalls decides
     for (const WallSurface<D>& wall : spec.walls) {
-        if (wall.fluidInside) continue;
+        if (wall.fluidInside || wall.twoSided) continue;
         long overlap = 0;
         Eigen::Array<long, D, 1> index = Eigen::Array<long, D, 1>::Zero();
         for (;;) {
@@ -611,9 +689,10 @@ const Keys& pointCloudDictKeys() {
                        "wallPoints whole its dry boundary gets wall points too");
         k.word("name", "name of the wall patch (cloud.vtp field data wallPatches)").required();
         k.selected("shape", "the wall's shape", shapeSelector<D>()).required();
-        k.word("fluidSide", "inside: the shape is a container holding the fluid; outside: a solid body in the fluid")
+        k.word("fluidSide", "inside: the shape is a container holding the fluid; outside: a solid body in the fluid; "
+                            "both: an open surface (a plate) with fluid on either side, a thin wall")
             .defaultValue("inside")
-            .oneOf({"inside", "outside"});
+            .oneOf({"inside", "outside", "both"});
         k.word("wallPoints", "whole: wall points on the entire boundary of the shape (the dry parts too); "
                              "wetted: only where the fluid touches it")
             .defaultValue("whole")
@@ -651,6 +730,8 @@ PointCloudSpec<D> readPointCloudSpec(const Dictionary& dict) {
     PointCloudSpec<D> spec;
     spec.fluid = makeShape<D>(d.subDict("fluid"));
     spec.fluidWhere = d.whereOf("fluid");
+    if (spec.fluid->open())
+        throw InputError(spec.fluidWhere, "fluid", "a closed region (an open surface has no inside)", spec.fluid->openReason());
     spec.spacing = SpacingField<D>::fromDict(d.subDict("spacing"));
     spec.spacingRatio = d.get<double>("spacingRatio");
     spec.candidates = d.get<int>("candidates");
@@ -663,6 +744,15 @@ PointCloudSpec<D> readPointCloudSpec(const Dictionary& dict) {
                 throw InputError(w->whereOf("name"), "name", "a wall name not used before", "'" + wall.name + "' again");
         wall.shape = makeShape<D>(w->subDict("shape"));
         wall.fluidInside = w->get<std::string>("fluidSide") == "inside";
+        wall.twoSided = w->get<std::string>("fluidSide") == "both";
+        if (wall.twoSided && !wall.shape->open())
+            throw InputError(w->whereOf("fluidSide"), "fluidSide", "inside or outside for a closed shape (both is for an open surface, a plate)",
+                             "both");
+        if (wall.twoSided) wall.fluidInside = false;
+        if (wall.shape->open() && !wall.twoSided)
+            throw InputError(w->whereOf("fluidSide"), "fluidSide",
+                             std::string("a closed surface for a wall with fluid ") + (wall.fluidInside ? "inside (a container)" : "outside (a solid body)"),
+                             wall.shape->openReason());
         wall.points = w->get<std::string>("wallPoints") == "whole" ? WallPoints::whole : WallPoints::wetted;
         wall.where = w->where();
         spec.walls.push_back(std::move(wall));

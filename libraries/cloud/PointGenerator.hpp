@@ -25,6 +25,10 @@
 // (a half-space) is clipped to the bounding box of the fluid and the bounded walls, enlarged by 3 h.
 // `wallPoints wetted` places wall points only where the fluid touches the wall. Dry wall points lie
 // outside the fluid: they keep interior points at a distance but do not seed the interior fill.
+// A thin wall (`fluidSide both`, an open surface such as a plate from an STL file) gets wall points on its whole
+// surface, each twice: one 1e-3 Δx off either side, the normal pointing from that side into the wall; the
+// fluid's own boundary points there give way to them. The interior fill does not reach across it (a
+// candidate whose segment from its parent passes through the wall is rejected, as is one within Δx/2 of it).
 // Every accepted point is at least ζ·Δx(parent) from all others (ζ = 1 − 1e-10), with
 // Δx = spacingRatio·h(x). The result is deterministic for a given seed. Points are sorted along a
 // Morton curve, so neighbours in space are near in memory.
@@ -50,6 +54,7 @@ struct WallSurface {
     bool fluidInside = true; ///< true: a container (the fluid is inside the shape); false: a solid body
     SourceLocation where;
     WallPoints points = WallPoints::whole; ///< whole: the entire boundary; wetted: where the fluid touches it
+    bool twoSided = false; ///< an open surface (a plate) with fluid on either side: a thin wall (fluidInside false)
 };
 
 template <int D>

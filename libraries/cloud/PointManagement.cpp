@@ -1,5 +1,7 @@
 #include "cloud/PointManagement.hpp"
 
+#include "geometry/WallCrossing.hpp"
+
 #include "cloud/NodeIndex.hpp"
 #include "core/Error.hpp"
 
@@ -116,7 +118,7 @@ private:
 /// Strictly on the fluid side of every wall.
 template <int D> bool onFluidSide(const Vec<D>& x, const std::vector<WallSurface<D>>& walls) {
     for (const WallSurface<D>& w : walls) {
-        const double s = w.shape->signedDistance(x);
+        const double s = w.shape->signedDistanceBound(x); // its sign is exact
         if (w.fluidInside ? !(s < 0) : !(s > 0)) return false;
     }
     return true;
@@ -213,7 +215,7 @@ std::size_t keepInsideWalls(Cloud<D>& cloud, const std::vector<WallSurface<D>>& 
         for (int pass = 0; pass < 4; ++pass) {
             bool any = false;
             for (const WallSurface<D>& w : walls) {
-                const double s = w.shape->signedDistance(x[i]);
+                const double s = w.shape->signedDistanceBound(x[i]); // exact sign, a lower bound on the distance
                 const bool wrongSide = w.fluidInside ? !(s < 0) : !(s > 0);
                 // signedDistance of CSG shapes is only a lower bound: measure the closest point itself.
                 if (!wrongSide && std::abs(s) >= offset) continue;
@@ -277,6 +279,10 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
         std::uint32_t i, j; // cloud indices, i < j
     };
     std::vector<Pair> pairs;
+    std::vector<std::shared_ptr<const Shape<D>>> thinShapes;
+    for (const WallSurface<D>& w : walls)
+        if (w.twoSided) thinShapes.push_back(w.shape);
+    const WallCrossing<D> thin(thinShapes); // no merge through a plate
     for (std::size_t a = 0; a < fluid.size(); ++a) {
         const std::uint32_t i = fluid[a];
         fluidTree.within(x0[i], rMin * h0[i], found);
@@ -284,7 +290,7 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
             const std::uint32_t j = fluid[b];
             if (j == i) continue;
             if (!(h0[i] > h0[j] || (h0[i] == h0[j] && i < j))) continue;
-            if (d2 < rMin * rMin * 0.5 * (h0[i] * h0[i] + h0[j] * h0[j]))
+            if (d2 < rMin * rMin * 0.5 * (h0[i] * h0[i] + h0[j] * h0[j]) && (thin.empty() || !thin.crosses(x0[i], x0[j])))
                 pairs.push_back({d2, std::min(i, j), std::max(i, j)});
         }
     }
@@ -352,7 +358,7 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
         if (out.remove[i]) continue;
         const Vec<D>& xi = cloud.positions()[i];
         for (const WallSurface<D>& w : walls) {
-            if (std::abs(w.shape->signedDistance(xi)) >= rWall * cloud.h()[i]) continue; // a lower bound (CSG)
+            if (std::abs(w.shape->signedDistanceBound(xi)) >= rWall * cloud.h()[i]) continue; // a lower bound
             if ((xi - w.shape->closestPoint(xi)).norm() < rWall * cloud.h()[i]) {
                 out.remove[i] = true;
                 ++out.report.nearWall;

@@ -98,6 +98,9 @@ void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& comple
         aboveWater[k] = full.kinds()[i] == PointKind::wall && !touchesInterior[i] &&
                         heightOverSurface[i] > aboveWaterHeight;
     }
+    // No stencil, fit or neighbour reaches through a thin wall (METHOD.md §2.2): the fluid on one side of a plate
+    // is not coupled to the points on the other.
+    search.setWallCrossing(boundaries.thinWalls());
     search.rebuild();
 }
 

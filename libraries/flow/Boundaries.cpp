@@ -80,6 +80,7 @@ template <int D> void Boundaries<D>::moveWalls(Cloud<D>& cloud, double t) {
     }
     const std::vector<RigidState<D>> from = states_;
     placeAt(t);
+    previous_ = from;
     std::vector<RigidStep<D>> steps(from.size());
     for (std::size_t b = 0; b < from.size(); ++b)
         steps[b] = stepBetween(from[b], states_[b]);
@@ -94,6 +95,58 @@ template <int D> void Boundaries<D>::moveWalls(Cloud<D>& cloud, double t) {
         x[i] = step.apply(x[i]);
         n[i] = step.turn(n[i]);
     }
+}
+
+template <int D> WallCrossing<D> Boundaries<D>::thinWalls() const {
+    std::vector<std::shared_ptr<const Shape<D>>> thin;
+    for (const WallSurface<D>& w : placed_)
+        if (w.twoSided) thin.push_back(w.shape);
+    return WallCrossing<D>(thin);
+}
+
+template <int D>
+std::size_t Boundaries<D>::keepBehindThinWalls(Cloud<D>& cloud, const std::vector<Vec<D>>& before, double wallDistance) const {
+    if (before.size() != cloud.size()) return 0; // no move since the cloud changed (the start of a run)
+    std::size_t moved = 0;
+    auto& x = cloud.positions();
+    for (std::size_t w = 0; w < walls0_.size(); ++w) {
+        if (!walls0_[w].twoSided) continue;
+        // In the wall's own frame (its placement at t = 0), where a moving wall stands still.
+        const int b = wallBody_[w];
+        const RigidState<D> now = b >= 0 ? states_[static_cast<std::size_t>(b)] : RigidState<D>{};
+        const RigidState<D> was = b >= 0 && previous_.size() == states_.size() ? previous_[static_cast<std::size_t>(b)] : now;
+        const Shape<D>& wall = *walls0_[w].shape;
+        for (std::size_t i = 0; i < cloud.size(); ++i) {
+            if (cloud.kinds()[i] == PointKind::wall) continue; // the fluid's points (inflow and outflow ones too)
+            const double offset = 0.5 * wallDistance * cloud.h()[i];
+            const Vec<D> from = was.origin(before[i]);
+            Vec<D> to = now.origin(x[i]);
+            const double d = wall.signedDistanceBound(to); // at most the distance: an open surface has no inside
+            if (d >= offset && d > (to - from).norm()) continue; // too far from the wall to have crossed it
+            bool changed = false;
+            if (wall.separates(from, to)) {
+                to = from;
+                changed = true;
+            }
+            const Vec<D> c = wall.closestPoint(to);
+            const double gap = (to - c).norm();
+            if (gap < offset) {
+                // Away from the wall's nearest point: along the normal off a face, radially off its rim (a point
+                // under a plate's lower edge is not put onto the floor it stands on).
+                Vec<D> away = to - c;
+                if (gap < 1e-9 * offset) {
+                    const Vec<D> m = wall.normal(c);
+                    away = (from - c).dot(m) < 0 ? Vec<D>(-m) : m;
+                }
+                to = c + offset * away.normalized();
+                changed = true;
+            }
+            if (!changed) continue;
+            x[i] = now.place(to);
+            ++moved;
+        }
+    }
+    return moved;
 }
 
 template <int D> Vec<D> Boundaries<D>::wallVelocity(std::int32_t patch, const Vec<D>& x) const {
@@ -156,7 +209,7 @@ std::size_t Boundaries<D>::hiddenWallPoints(const Cloud<D>& cloud, double distan
         for (std::size_t w = 0; w < placed_.size() && !hidden[i]; ++w) {
             if (static_cast<int>(w) == own || wallBody_[w] == body) continue; // no motion relative to its own wall
             const WallSurface<D>& wall = placed_[w];
-            const double s = wall.shape->signedDistance(x);
+            const double s = wall.shape->signedDistanceBound(x); // exact sign, at most the distance
             const double fluidSide = wall.fluidInside ? -s : s; // > 0 on the fluid side
             if (fluidSide >= reach) continue;
             // A CSG shape's distance is only a lower bound: measure the closest point on the fluid side.

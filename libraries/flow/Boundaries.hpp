@@ -26,6 +26,7 @@
 #include "cloud/PointGenerator.hpp"
 #include "flow/BoundaryCondition.hpp"
 #include "geometry/Bodies.hpp"
+#include "geometry/WallCrossing.hpp"
 
 #include <memory>
 #include <string>
@@ -66,6 +67,12 @@ public:
 
     /// The walls of system/pointCloudDict where their bodies are now.
     const std::vector<WallSurface<D>>& walls() const { return placed_; }
+    /// The thin walls (fluidSide both) where their bodies are now: what no neighbour relation may cross.
+    WallCrossing<D> thinWalls() const;
+    /// Fluid points that the last move (from `before`, their positions when the walls were where moveWalls found
+    /// them) took through a thin wall go back to their side (where they were relative to the wall), and those
+    /// closer than wallDistance h / 2 to one are put at that distance on their side. Returns how many moved.
+    std::size_t keepBehindThinWalls(Cloud<D>& cloud, const std::vector<Vec<D>>& before, double wallDistance) const;
     /// The velocity and acceleration of the wall of patch p at its point x (zero for static patches).
     Vec<D> wallVelocity(std::int32_t patch, const Vec<D>& x) const;
     Vec<D> wallAcceleration(std::int32_t patch, const Vec<D>& x) const;
@@ -88,7 +95,8 @@ private:
     std::vector<int> patchBody_;         ///< per patch: its body (-1: static)
     std::vector<int> wallBody_;          ///< per wall of walls0_
     Bodies<D> bodies_;
-    std::vector<RigidState<D>> states_; ///< per body, at time_
+    std::vector<RigidState<D>> states_;   ///< per body, at time_
+    std::vector<RigidState<D>> previous_; ///< per body, before the last moveWalls
     double time_ = 0;
     bool moving_ = false;
 };

@@ -225,12 +225,15 @@ void FlowSolver<D>::updateFluid() {
         ScopedPhase phase(timers_, "management");
         report_.pushedBack = 0;
         if (settings_.movement != Movement::frozen)
-            report_.pushedBack = keepInsideWalls(cloud_, boundaries_->walls(), settings_.management.wallDistance);
+            report_.pushedBack = boundaries_->keepBehindThinWalls(cloud_, lastGood_->valid ? lastGood_->cloud.positions() : std::vector<Vec<D>>{},
+                                                                  settings_.management.wallDistance) +
+                                 keepInsideWalls(cloud_, boundaries_->walls(), settings_.management.wallDistance);
         updateSmoothingLengths();
         report_.hiddenWalls = boundaries_->hiddenWallPoints(cloud_, settings_.management.wallDistance, hiddenWalls_);
         complex_.hideWallPoints(hiddenWalls_);
     }
     ScopedPhase phase(timers_, "triangulation");
+    complex_.setWallCrossing(boundaries_->thinWalls());
     complex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
     classifyFreeSurface(cloud_, complex_);
     if (measureVolumeChanges_) { // volume: where the last step ended
@@ -263,6 +266,7 @@ void FlowSolver<D>::managePoints() {
         cloud_.remove(changes.remove);
     }
     ScopedPhase phase(timers_, "triangulation");
+    complex_.setWallCrossing(boundaries_->thinWalls());
     complex_.update(cloud_, newIndex, settings_.alphaFS, settings_.closingAlphaFS);
     classifyFreeSurface(cloud_, complex_);
 }
@@ -282,6 +286,7 @@ void FlowSolver<D>::interpolateToNewPoints(std::size_t firstAdded, const std::ve
     }
     if (donors.empty()) return;
     NeighbourSearch<D> search(positions);
+    search.setWallCrossing(boundaries_->thinWalls());
     Interpolation<D> interpolation(search, active_->stencils.settings());
     std::vector<std::uint32_t> columns, nearest;
     std::vector<double> coefficients;
@@ -337,6 +342,7 @@ void FlowSolver<D>::handOverMasses(std::size_t firstAdded, const std::vector<boo
     }
     const std::vector<double> target(cloud_.size(), 0.0);
     NeighbourSearch<D> search(cloud_.positions());
+    search.setWallCrossing(boundaries_->thinWalls()); // no mass flows through a plate
     const NeighbourLists pairs = search.pairs(cloud_.h());
     const MassExchange<D> exchange(cloud_.positions(), cloud_.h(), pairs, settings_.masses.alphaK);
     exchange.adapt(role, target, m, false);
@@ -409,6 +415,7 @@ void FlowSolver<D>::updateMasses() {
             role[i] = MassRole::flagged;
     }
     NeighbourSearch<D> search(cloud_.positions());
+    search.setWallCrossing(boundaries_->thinWalls()); // no mass flows through a plate
     const NeighbourLists pairs = search.pairs(cloud_.h());
     const MassExchange<D> exchange(cloud_.positions(), cloud_.h(), pairs, settings_.masses.alphaK);
     report_.massUnmatched = exchange.adapt(role, target, m, false).unmatched;

@@ -1,2 +1,3 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-conflux_library(geometry SOURCES ${sources} PUBLIC core)
+# CGAL (header-only): the AABB tree, Side_of_triangle_mesh and Polygon Mesh Processing of TriangulatedSurface.
+conflux_library(geometry SOURCES ${sources} PUBLIC core PRIVATE CGAL::CGAL)

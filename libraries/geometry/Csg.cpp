@@ -16,6 +16,8 @@ Csg<D>::Csg(std::vector<Operand> operands, Combine combine, bool subtractRest, s
     double scale = 0;
     for (const Operand& s : operands_) {
         if (!s) throw std::invalid_argument("non-null shapes");
+        // An open surface has no inside, so min/max over signed distances means nothing for it.
+        if (s->open()) throw std::invalid_argument("closed shapes (" + s->openReason() + ": an open surface can only be a two-sided wall)");
         const AxisBox<D> b = s->bounds();
         if (b.finite() && !b.empty()) scale = std::max(scale, (b.max - b.min).norm());
     }
@@ -23,8 +25,8 @@ Csg<D>::Csg(std::vector<Operand> operands, Combine combine, bool subtractRest, s
     tolerance_ = 1e-9 * (scale > 0 ? scale : 1.0);
 }
 
-template <int D> double Csg<D>::value(std::size_t i, const Vec<D>& x) const {
-    const double d = operands_[i]->signedDistance(x);
+template <int D> double Csg<D>::value(std::size_t i, const Vec<D>& x, bool bound) const {
+    const double d = bound ? operands_[i]->signedDistanceBound(x) : operands_[i]->signedDistance(x);
     return subtracted(i) ? -d : d;
 }
 
@@ -43,6 +45,15 @@ template <int D> std::size_t Csg<D>::active(const Vec<D>& x) const {
 
 template <int D> double Csg<D>::signedDistance(const Vec<D>& x) const {
     return value(active(x), x);
+}
+
+template <int D> double Csg<D>::signedDistanceBound(const Vec<D>& x) const {
+    double best = value(0, x, true);
+    for (std::size_t i = 1; i < operands_.size(); ++i) {
+        const double v = value(i, x, true);
+        if (combine_ == Combine::min ? v < best : v > best) best = v;
+    }
+    return best;
 }
 
 template <int D> Vec<D> Csg<D>::closestPoint(const Vec<D>& x) const {

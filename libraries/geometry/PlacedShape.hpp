@@ -23,6 +23,7 @@ public:
     PlacedShape(std::shared_ptr<const Shape<D>> shape, const RigidState<D>& placement);
 
     double signedDistance(const Vec<D>& x) const override { return shape_->signedDistance(back(x)); }
+    double signedDistanceBound(const Vec<D>& x) const override { return shape_->signedDistanceBound(back(x)); }
     Vec<D> closestPoint(const Vec<D>& x) const override {
         return rotation_ * shape_->closestPoint(back(x)) + translation_;
     }
@@ -32,6 +33,10 @@ public:
     }
     AxisBox<D> bounds() const override;
     void boundaryPieces(const AxisBox<D>& within, bool flipped, BoundaryPieces<D>& out) const override;
+
+    bool open() const override { return shape_->open(); }
+    std::string openReason() const override { return shape_->openReason(); }
+    bool separates(const Vec<D>& a, const Vec<D>& b) const override { return shape_->separates(back(a), back(b)); }
 
     const Shape<D>& shape() const { return *shape_; }
 

@@ -161,6 +161,8 @@ public:
     using Operand = std::shared_ptr<const Shape<D>>;
 
     double signedDistance(const Vec<D>& x) const override;
+    /// The same combination of the operands' bounds (a min or max of bounds with exact signs is one).
+    double signedDistanceBound(const Vec<D>& x) const override;
     /// The nearest of the operands' closest points that lie on the composite boundary
     /// (|signedDistance| <= 1e-9 scale). When none does: the better of alternating projections onto
     /// the hiding operand (which converge to a crossing of operand boundaries) and a march from x
@@ -186,8 +188,8 @@ protected:
 private:
     /// The operand whose (signed) value is the combined value at x.
     std::size_t active(const Vec<D>& x) const;
-    /// Operand i's signed distance, negated for a subtracted operand.
-    double value(std::size_t i, const Vec<D>& x) const;
+    /// Operand i's signed distance (or its bound), negated for a subtracted operand.
+    double value(std::size_t i, const Vec<D>& x, bool bound = false) const;
     std::vector<Operand> operands_;
     Combine combine_;
     bool subtractRest_;

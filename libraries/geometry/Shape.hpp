@@ -28,6 +28,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace conflux {
@@ -92,7 +93,11 @@ public:
     virtual ~Shape() = default;
 
     virtual double signedDistance(const Vec<D>& x) const = 0;
-    bool inside(const Vec<D>& x) const { return signedDistance(x) < 0; }
+    /// signedDistance where it is cheap, else a bound: the sign is exact and |bound| <= |signedDistance|, so a
+    /// test "closer than d?" that finds the bound >= d is decided, and one that does not measures closestPoint
+    /// (as for CSG). Surfaces whose exact distance is dear far away (STL files) answer from a coarse grid there.
+    virtual double signedDistanceBound(const Vec<D>& x) const { return signedDistance(x); }
+    bool inside(const Vec<D>& x) const { return signedDistanceBound(x) < 0; }
     /// The boundary point nearest x (for CSG: nearest among operand boundary points on the composite boundary).
     virtual Vec<D> closestPoint(const Vec<D>& x) const = 0;
     /// Outward unit normal of the boundary nearest x.
@@ -106,6 +111,18 @@ public:
     /// Append the boundary pieces, clipped to `within` where the shape is unbounded. `flipped`: the
     /// shape is a subtracted operand, so its normals point the other way.
     virtual void boundaryPieces(const AxisBox<D>& within, bool flipped, BoundaryPieces<D>& out) const = 0;
+    /// An open surface (a plate given as an open STL) has no inside: signedDistance is never negative, and it
+    /// can only be a two-sided wall, never a fluid region, a container, a solid or a CSG operand.
+    virtual bool open() const { return false; }
+    /// Why the shape is open, for messages ("'plate.stl' is open: 40 boundary edges"); empty when closed.
+    virtual std::string openReason() const { return {}; }
+    /// Whether the segment a-b passes through the surface of an open shape (a thin wall between a and b: they
+    /// do not see each other, METHOD.md §2.2). Closed shapes: false (their inside keeps the fluid out).
+    virtual bool separates(const Vec<D>& a, const Vec<D>& b) const {
+        (void)a;
+        (void)b;
+        return false;
+    }
 };
 
 /// The run-time selection table of shapes in D dimensions (types listed above).

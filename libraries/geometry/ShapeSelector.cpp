@@ -1,5 +1,6 @@
 // The `shape` selection tables: every shape type with its declared keys and its factory.
 #include "geometry/Primitives.hpp"
+#include "geometry/TriangulatedSurface.hpp"
 
 #include <stdexcept>
 #include <string>
@@ -123,6 +124,14 @@ void addCombination(ShapeTable<D>& table, const std::string& type, const std::st
 
 template <int D> void addShapes(ShapeTable<D>& table) {
     addPrimitives<D>(table);
+    // A file's surface: itself in 3D, its section by a plane in 2D. Bad files are InputErrors of their own.
+    table.add("stl", stlKeys(), [](const Dictionary& d, const CheckContext&) -> std::unique_ptr<Shape<D>> {
+        const SurfaceOptions options = surfaceOptions(d);
+        if constexpr (D == 3)
+            return std::make_unique<TriangulatedSurface>(options);
+        else
+            return std::make_unique<SurfaceSection>(options);
+    });
     addCombination<D, Union<D>>(table, "union", "the union of shapes",
                                 "the shapes to unite (at least 1), each { type ...; }");
     addCombination<D, Intersection<D>>(table, "intersection", "the intersection of shapes",

@@ -222,6 +222,8 @@ template <int D>
 void NeighbourSearch<D>::within(const Vec<D>& x, double radius, std::vector<std::uint32_t>& out) const {
     out.clear();
     impl_->query(x, radius * radius, out, [](double, std::uint32_t) { return true; });
+    if (walls_.empty() || walls_.distance(x) > radius) return;
+    std::erase_if(out, [&](std::uint32_t j) { return walls_.crosses(x, positions_[j]); });
 }
 
 template <int D>
@@ -236,6 +238,10 @@ void NeighbourSearch<D>::supports(const std::vector<double>& h, NeighbourLists& 
                 return d2 <= r * r;
             });
     });
+    if (walls_.empty()) return;
+    std::vector<double> reach(h.size());
+    for (std::size_t i = 0; i < h.size(); ++i) reach[i] = factor * h[i];
+    excludeAcrossWalls(walls_, positions_, reach, out);
 }
 
 template <int D> NeighbourLists NeighbourSearch<D>::supports(const std::vector<double>& h, double factor) const {
@@ -256,6 +262,10 @@ template <int D> void NeighbourSearch<D>::pairs(const std::vector<double>& h, Ne
                 return j != i && d2 <= 0.5 * (h[i] * h[i] + h[j] * h[j]);
             });
     });
+    if (walls_.empty()) return;
+    std::vector<double> reach(h.size());
+    for (std::size_t i = 0; i < h.size(); ++i) reach[i] = std::sqrt(0.5 * (h[i] * h[i] + hMax * hMax));
+    excludeAcrossWalls(walls_, positions_, reach, out);
 }
 
 template <int D> NeighbourLists NeighbourSearch<D>::pairs(const std::vector<double>& h) const {
@@ -264,7 +274,37 @@ template <int D> NeighbourLists NeighbourSearch<D>::pairs(const std::vector<doub
     return out;
 }
 
+template <int D>
+std::size_t excludeAcrossWalls(const WallCrossing<D>& walls, const std::vector<Vec<D>>& x, const std::vector<double>& reach,
+                               NeighbourLists& lists) {
+    if (walls.empty()) return 0;
+    const std::vector<char> near = walls.near(x, reach);
+    std::size_t removed = 0, out = 0;
+    std::size_t begin = lists.offsets[0];
+    for (std::size_t i = 0; i < lists.size(); ++i) {
+        const std::size_t end = lists.offsets[i + 1];
+        for (std::size_t k = begin; k < end; ++k) {
+            const std::uint32_t j = lists.indices[k];
+            // A wall between them is within |xi - xj| of both ends: both are near it.
+            if (j != i && near[i] && near[j] && walls.crosses(x[i], x[j])) {
+                ++removed;
+                continue;
+            }
+            lists.indices[out++] = j;
+        }
+        begin = end;
+        lists.offsets[i + 1] = out;
+    }
+    lists.indices.resize(out);
+    return removed;
+}
+
 template class NeighbourSearch<2>;
 template class NeighbourSearch<3>;
+
+template std::size_t excludeAcrossWalls<2>(const WallCrossing<2>&, const std::vector<Vec<2>>&, const std::vector<double>&,
+                                           NeighbourLists&);
+template std::size_t excludeAcrossWalls<3>(const WallCrossing<3>&, const std::vector<Vec<3>>&, const std::vector<double>&,
+                                           NeighbourLists&);
 
 } // namespace conflux

@@ -19,12 +19,14 @@
 // costs ~60 % more and no consumer needs it). h_ij = sqrt((h_i² + h_j²)/2) is the symmetric length
 // of the seed's Eq. 19, so j ∈ pairs[i] exactly when i ∈ pairs[j]; pairs() queries the radius
 // sqrt((h_i² + max h²)/2) and filters, so strong refinement makes it dearer than supports().
+// Thin walls: setWallCrossing() makes every query leave out the points behind one.
 // Threads: within() is const and thread-safe; supports() and pairs() run in parallel themselves
 // (OpenMP) and keep per-thread buffers between calls, so one search must not run two of them at once.
 // Indices are 32-bit: rebuild() throws RuntimeError beyond 2^32 - 1 points.
 #pragma once
 
 #include "geometry/Shape.hpp"
+#include "geometry/WallCrossing.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -63,6 +65,12 @@ public:
     /// The positions vector this search indexes.
     const std::vector<Vec<D>>& positions() const { return positions_; }
 
+    /// Thin walls (open surfaces, METHOD.md §2.2): from now on no query returns a point with a thin wall between
+    /// it and the query's centre (within, supports and pairs alike; a point keeps itself). Empty: none (the
+    /// default, at no cost). The pointers are shared with the caller; set it again when the walls move.
+    void setWallCrossing(WallCrossing<D> walls) { walls_ = std::move(walls); }
+    const WallCrossing<D>& wallCrossing() const { return walls_; }
+
     /// Replace `out` by the indices of all points with |x_j - x| <= radius, unsorted.
     void within(const Vec<D>& x, double radius, std::vector<std::uint32_t>& out) const;
 
@@ -80,9 +88,22 @@ private:
     struct Impl;
     const std::vector<Vec<D>>& positions_;
     std::unique_ptr<Impl> impl_;
+    WallCrossing<D> walls_;
 };
+
+/// Remove from `lists` (over the points x) every pair with a thin wall between its points (METHOD.md §2.2), in
+/// both directions; a point keeps itself. `reach`: per point, the largest distance of its listed neighbours (h_i
+/// for supports, a bound for pairs): only points that near a wall are tested. Returns the number of entries
+/// removed. Nothing to do (and nothing spent) without thin walls.
+template <int D>
+std::size_t excludeAcrossWalls(const WallCrossing<D>& walls, const std::vector<Vec<D>>& x, const std::vector<double>& reach,
+                               NeighbourLists& lists);
 
 extern template class NeighbourSearch<2>;
 extern template class NeighbourSearch<3>;
+extern template std::size_t excludeAcrossWalls<2>(const WallCrossing<2>&, const std::vector<Vec<2>>&,
+                                                  const std::vector<double>&, NeighbourLists&);
+extern template std::size_t excludeAcrossWalls<3>(const WallCrossing<3>&, const std::vector<Vec<3>>&,
+                                                  const std::vector<double>&, NeighbourLists&);
 
 } // namespace conflux

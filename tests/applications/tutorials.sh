@@ -7,7 +7,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/tutorials" "$work/etc"
 cp -r "$src/tutorials/$case" "$work/tutorials/"
-cp "$src/etc/RunFunctions" "$work/etc/"
+cp "$src/etc/RunFunctions" "$src/etc/StlFunctions" "$work/etc/"
 # The dam-break family shares the experiment's tables and validation/compare of tutorials/damBreak.
 if [ "$case" != damBreak ] && [ -d "$src/tutorials/damBreak/validation" ]; then
     mkdir -p "$work/tutorials/damBreak" && cp -r "$src/tutorials/damBreak/validation" "$work/tutorials/damBreak/"
@@ -19,6 +19,13 @@ if [ "$case" = wavemaker ]; then
     # errors.
     sed -i 's/^spacing .*/spacing         { h 0.03; }/' system/pointCloudDict
     sed -i 's/^maxDeltaT .*/maxDeltaT       0.003;/' system/controlDict
+fi
+if [ "$case" = stirredTank ]; then
+    # The coarse version: h 0.025 and steps of at most 4 ms to 1.5 s instead of 0.02, 2 ms and 2 s (the tutorial
+    # takes about 2.5 minutes). Its figures are checked below against its own measured values.
+    sed -i 's/^spacing .*/spacing         { h 0.025; }/' system/pointCloudDict
+    sed -i 's/^maxDeltaT .*/maxDeltaT       0.004;/' system/controlDict
+    sed -i 's/^endTime .*/endTime         1.5;/' system/controlDict
 fi
 ./Allrun > Allrun.out 2>&1 || { echo "FAILED: Allrun of $case"; cat Allrun.out; cat log.* 2>/dev/null | tail -20; exit 1; }
 cat Allrun.out
@@ -164,6 +171,23 @@ if [ "$case" = wavemaker ]; then
     dv=$(awk '!/^#/ { v = $5; if (v > m) m = v } END { print m + 0 }' postProcessing/conservation/0/conservation.dat long/postProcessing/conservation/0/conservation.dat)
     below "$dv" 2e-2 || { echo "FAILED: volume error $dv > 2e-2"; failures=$((failures + 1)); }
     echo "wavemaker (coarse): wave heights off Biesel by $short % (T = 0.8 s) and $long % (T = 1.2 s), largest volume error $dv"
+fi
+if [ "$case" = stirredTank ]; then
+    # The four-bladed paddle (an STL surface written by makePaddle, a solid body turning at 4 rad/s) sets the water
+    # turning and raises the surface at the wall above that at the axis. The coarse version (above), seeds 1-3:
+    # swirl at r = 0.085 m 0.037, 0.040 and 0.013 m/s (the paddle's tip 0.28 m/s; bound: it turns the paddle's
+    # way), rise wall - axis 1.4, 4.1 and 3.5 mm (solid-body rotation 5.2 mm; bound: the wall stands higher), largest
+    # volume change 4.4, 4.0 and 4.2 % (the moving blades lose or gain volume with the movement, more with longer
+    # steps: the tutorial itself loses 10.9 % by 2 s; bound 8 %).
+    checks=$((checks + 3))
+    dv=$(awk '/^points in the solver/ { for (i = 1; i <= NF; i++) if ($i == "largest") { v = $(i + 1) + 0; print (v < 0 ? -v : v) } }' Allrun.out)
+    rise=$(awk '/^rise wall - axis/ { print $10 }' Allrun.out)
+    swirl=$(awk '/^swirl at r/ { print $12 }' Allrun.out)
+    below 0.005 "${swirl:--1}" || { echo "FAILED: swirl at r = 0.085 m $swirl m/s (< 0.005: the paddle does not turn the water)"; failures=$((failures + 1)); }
+    below 0 "${rise:--1}" || { echo "FAILED: rise wall - axis $rise mm (not above the axis)"; failures=$((failures + 1)); }
+    below "${dv:-1}" 0.08 || { echo "FAILED: volume change $dv > 0.08"; failures=$((failures + 1)); }
+    echo "stirredTank (coarse): swirl $swirl m/s, rise $rise mm, largest volume change $dv"
+    budgetCloses . standard
 fi
 ./Allclean
 [ -e 0 ] && { echo "FAILED: Allclean left 0/"; failures=$((failures + 1)); }

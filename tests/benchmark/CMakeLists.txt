@@ -7,3 +7,4 @@ conflux_executable(benchmarkPoissonAnchor SOURCES poissonAnchor.cpp LIBS linearS
 conflux_executable(benchmarkGfdmPoisson SOURCES gfdmPoisson.cpp LIBS linearSolvers)
 conflux_executable(benchmarkAmgReuse SOURCES amgReuse.cpp LIBS linearSolvers)
 conflux_executable(benchmarkFluidComplex SOURCES fluidComplex.cpp LIBS cloud CGAL::CGAL)
+conflux_executable(benchmarkStlCost SOURCES stlCost.cpp LIBS cloud nanoflann::nanoflann)

@@ -235,3 +235,55 @@ TEST(NeighbourSearch, ReusedListsGiveTheSameResult) {
     EXPECT_EQ(reused.offsets, fresh.offsets);
     EXPECT_EQ(reused.indices, fresh.indices);
 }
+
+namespace {
+
+/// A thin wall: the segment x = 0.5 of the plane (a test double of an open surface).
+class LineWall final : public conflux::Shape<2> {
+public:
+    double signedDistance(const Vec<2>& x) const override { return (x - closestPoint(x)).norm(); }
+    Vec<2> closestPoint(const Vec<2>& x) const override { return Vec<2>(0.5, std::clamp(x.y(), 0.0, 0.6)); }
+    Vec<2> normal(const Vec<2>&) const override { return Vec<2>(1, 0); }
+    Mat<2> curvature(const Vec<2>&) const override { return Mat<2>::Zero(); }
+    conflux::AxisBox<2> bounds() const override { return {Vec<2>(0.5, 0), Vec<2>(0.5, 0.6)}; }
+    void boundaryPieces(const conflux::AxisBox<2>&, bool, conflux::BoundaryPieces<2>&) const override {}
+    bool open() const override { return true; }
+    bool separates(const Vec<2>& a, const Vec<2>& b) const override {
+        if ((a.x() - 0.5) * (b.x() - 0.5) > 0 || a.x() == b.x()) return false;
+        const double t = (0.5 - a.x()) / (b.x() - a.x());
+        const double y = a.y() + t * (b.y() - a.y());
+        return y >= 0 && y <= 0.6;
+    }
+};
+
+} // namespace
+
+TEST(NeighbourSearch, AThinWallHidesThePointsBehindItFromEveryQuery) {
+    std::mt19937 random(3);
+    std::uniform_real_distribution<double> unit(0, 1);
+    std::vector<Vec<2>> x(3000);
+    for (auto& p : x) p = Vec<2>(unit(random), unit(random));
+    const std::vector<double> h(x.size(), 0.06);
+    NeighbourSearch<2> search(x);
+    const NeighbourLists open = search.supports(h);
+    const auto wall = std::make_shared<LineWall>();
+    search.setWallCrossing(WallCrossing<2>({wall}));
+    const NeighbourLists supports = search.supports(h), pairs = search.pairs(h);
+    std::size_t hidden = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        std::set<std::uint32_t> expected;
+        for (const std::uint32_t j : open[i])
+            if (!wall->separates(x[i], x[j])) expected.insert(j);
+        hidden += open.count(i) - expected.size();
+        EXPECT_EQ(std::set<std::uint32_t>(supports[i].begin(), supports[i].end()), expected) << i;
+        std::vector<std::uint32_t> found;
+        search.within(x[i], 0.06, found);
+        EXPECT_EQ(std::set<std::uint32_t>(found.begin(), found.end()), expected) << i;
+        for (const std::uint32_t j : pairs[i]) EXPECT_FALSE(wall->separates(x[i], x[j]));
+    }
+    EXPECT_GT(hidden, 500u) << "the wall hides some pairs";
+    // Past the wall's upper end (y > 0.6) the two sides still see each other.
+    std::vector<std::uint32_t> found;
+    search.within(Vec<2>(0.49, 0.62), 0.06, found);
+    EXPECT_TRUE(std::any_of(found.begin(), found.end(), [&](std::uint32_t j) { return x[j].x() > 0.5; }));
+}
