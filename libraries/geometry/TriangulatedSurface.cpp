@@ -779,7 +779,7 @@ const Keys& stlKeys() {
         k.vector("translate", "a translation applied last [m]").defaultValue("(0 0 0)").size(3);
         k.wordList("regions", "the solids of the file to use (its `solid NAME` entries); all when absent").optional();
         k.scalar("featureAngle", "edges whose triangles' normals differ by more than this are sharp (kept by point generation) [degrees]")
-            .defaultValue("30")
+            .defaultValue("15")
             .min(0)
             .max(180);
         k.scalar("sliceAt", "2D cases: the surface is cut by the plane z = sliceAt [m]").defaultValue("0");

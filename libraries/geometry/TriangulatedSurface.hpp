@@ -57,7 +57,7 @@ struct SurfaceOptions {
     double rotationAngle = 0; ///< degrees
     Vec<3> translation = Vec<3>::Zero();
     std::vector<std::string> regions; ///< solids to use; empty: all
-    double featureAngle = 30;         ///< degrees
+    double featureAngle = 15;         ///< degrees
     double sliceAt = 0;               ///< 2D: the section plane z = sliceAt
 };
 
@@ -133,7 +133,7 @@ private:
     std::vector<Segment> wholeSegments_; ///< of the whole surface (the inside test)
     AxisBox<2> bounds_;
     bool closed_ = false;
-    double featureAngle_ = 30;
+    double featureAngle_ = 15;
 };
 
 /// The declared keys of `type stl` (the same in 2D and 3D).

@@ -31,6 +31,19 @@ check "the STL tank gives the same cloud" cmp -s "$work/hydrostatic/0/cloud.vtp"
 check "the STL tank gives the same run" cmp -s "$work/hydrostatic/postProcessing/conservation/0/conservation.dat" \
     "$work/hydrostatic-stl/postProcessing/conservation/0/conservation.dat"
 
+# The 2D dam break's tank as an STL slab, to 0.1 s with the volume correction: the same run to the bit.
+cp -r "$src/tutorials/damBreak" "$work/damBreak"
+withStlTank damBreak 'shape       { type box; min (0 0); max (0.28575 0.2286); }' 0 0 -0.05 0.28575 0.2286 0.05
+for c in damBreak damBreak-stl; do sed -i 's/^endTime .*/endTime 0.1;/' "$work/$c/system/controlDict"; done
+runCase "$work/damBreak"; check "damBreak runs" test $? -eq 0
+runCase "$work/damBreak-stl"; check "damBreak with the STL tank runs" test $? -eq 0
+# (Its cloud differs from the analytic tank's in the last bits of corner normals, summed in another order.)
+check "the 2D dam break's STL tank gives the same front" cmp -s "$work/damBreak/postProcessing/front/0/front.dat" \
+    "$work/damBreak-stl/postProcessing/front/0/front.dat"
+# (All but the last column, the mass error at round-off: the masses are summed from other last bits.)
+cut7() { awk '{ $NF = ""; print }' "$work/$1/postProcessing/conservation/0/conservation.dat"; }
+check "the 2D dam break's STL tank gives the same volumes" test "$(cut7 damBreak)" = "$(cut7 damBreak-stl)"
+
 # 2. The 3D dam break to 0.05 s: front, column and volume as with the analytic tank, within the spread of two
 #    clouds (the dry walls' points differ; measured to 0.1 s: front 0.13990 and 0.13999 m, column 0.0801 and
 #    0.0800 m, volume +3.53 and +3.74 %).
@@ -43,6 +56,13 @@ last() { tail -n 1 "$work/$1/postProcessing/$2/0/$2.dat" | awk -v c="$3" '{ prin
 check "the same front (2 %)" close "$(last damBreak3D-stl front 2)" "$(last damBreak3D front 2)" 0.02
 check "the same column (2 %)" close "$(last damBreak3D-stl column 2)" "$(last damBreak3D column 2)" 0.02
 check "the same volume (1 %)" close "$(last damBreak3D-stl conservation 3)" "$(last damBreak3D conservation 3)" 0.01
+# The wall points' quality as pointCloudGenerate reports it: within 5 % of the analytic tank's.
+quality() { awk -v key="$2" 'index($0, key) { split(substr($0, index($0, key) + length(key)), a, " "); print a[1]; exit }' "$work/$1/log.pointCloudGenerate"; }
+for key in "largest empty ball / h" "packing (sum spacing^d/volume)"; do
+    check "3D quality '$key' within 5 %" close "$(quality damBreak3D-stl "$key")" "$(quality damBreak3D "$key")" 0.05
+done
+check "3D wall points within 5 %" close "$(awk '/^ *wall /{ print $2 }' "$work/damBreak3D-stl/log.pointCloudGenerate")" \
+    "$(awk '/^ *wall /{ print $2 }' "$work/damBreak3D/log.pointCloudGenerate")" 0.05
 echo "3D dam break at 0.05 s: front $(last damBreak3D front 2) / $(last damBreak3D-stl front 2) m, column $(last damBreak3D column 2) /" \
     "$(last damBreak3D-stl column 2) m, volume $(last damBreak3D conservation 3) / $(last damBreak3D-stl conservation 3) m^3 (analytic / STL tank)"
 

@@ -180,10 +180,15 @@ struct Table {
     }
 };
 
-enum class Query { signedDistance, closestPoint, normal };
-constexpr Query queries[] = {Query::signedDistance, Query::closestPoint, Query::normal};
+// signedDistanceBound is what the solver's per-step wall tests ask (keepInsideWalls, the near-wall deletion, the
+// thin walls' and hidden walls' reach): the exact sign, and the distance itself only near the surface.
+enum class Query { signedDistance, signedDistanceBound, closestPoint, normal };
+constexpr Query queries[] = {Query::signedDistance, Query::signedDistanceBound, Query::closestPoint, Query::normal};
 const char* name(Query q) {
-    return q == Query::signedDistance ? "signedDistance" : q == Query::closestPoint ? "closestPoint" : "normal";
+    return q == Query::signedDistance        ? "signedDistance"
+           : q == Query::signedDistanceBound ? "signedDistanceBound"
+           : q == Query::closestPoint        ? "closestPoint"
+                                             : "normal";
 }
 
 /// One step of the solver for one wall of a moving body: place the shape, then query it at every point.
@@ -196,6 +201,8 @@ double step(const std::shared_ptr<const Shape<3>>& shape, const RigidState<3>& s
     for (const Vec<3>& x : points) {
         if constexpr (q == Query::signedDistance)
             s += placed.signedDistance(x);
+        else if constexpr (q == Query::signedDistanceBound)
+            s += placed.signedDistanceBound(x);
         else if constexpr (q == Query::closestPoint)
             s += placed.closestPoint(x).sum();
         else
@@ -209,6 +216,8 @@ double secondsPerStep(Query q, const std::shared_ptr<const Shape<3>>& shape, con
     switch (q) {
     case Query::signedDistance:
         return secondsPerPoint(points.size(), [&] { return step<Query::signedDistance>(shape, state, points); });
+    case Query::signedDistanceBound:
+        return secondsPerPoint(points.size(), [&] { return step<Query::signedDistanceBound>(shape, state, points); });
     case Query::closestPoint:
         return secondsPerPoint(points.size(), [&] { return step<Query::closestPoint>(shape, state, points); });
     case Query::normal:

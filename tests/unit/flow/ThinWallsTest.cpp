@@ -41,6 +41,14 @@ template <int D> double worstColumnError(SolverRun<D>& run, double leftLevel, do
     return worst;
 }
 
+/// The largest speed of a fluid point.
+template <int D> double fastestFluid(const Cloud<D>& cloud) {
+    double v = 0;
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+        if (cloud.kinds()[i] != PointKind::wall) v = std::max(v, cloud.vectorField("velocity")[i].norm());
+    return v;
+}
+
 } // namespace
 
 TEST(ThinWall, TwoWaterLevelsOnEitherSideOfAPlateStayHydrostatic) {
@@ -54,10 +62,7 @@ TEST(ThinWall, TwoWaterLevelsOnEitherSideOfAPlateStayHydrostatic) {
     SolverRun<2> run(c);
     const double volume0 = run.solver().complex().volume();
     run.toEnd();
-    double vMax = 0;
-    const Cloud<2>& cloud = run.solver().cloud();
-    for (std::size_t i = 0; i < cloud.size(); ++i)
-        if (cloud.kinds()[i] != PointKind::wall) vMax = std::max(vMax, cloud.vectorField("velocity")[i].norm());
+    const double vMax = fastestFluid(run.solver().cloud());
     std::size_t points = 0;
     const double error = worstColumnError(run, 0.3, 0.1, points);
     std::printf("two levels beside a plate, 2D: |v|max %.2e m/s, columns off by %.2e Pa at %zu plate points, volume %+.2e\n", vMax,
@@ -80,10 +85,7 @@ TEST(ThinWall, TwoWaterLevelsOnEitherSideOfAPlateStayHydrostatic3D) {
                "value (0 -9.81 0);");
     SolverRun<3> run(c);
     run.toEnd();
-    double vMax = 0;
-    const Cloud<3>& cloud = run.solver().cloud();
-    for (std::size_t i = 0; i < cloud.size(); ++i)
-        if (cloud.kinds()[i] != PointKind::wall) vMax = std::max(vMax, cloud.vectorField("velocity")[i].norm());
+    const double vMax = fastestFluid(run.solver().cloud());
     std::size_t points = 0;
     const double error = worstColumnError(run, 0.2, 0.08, points);
     std::printf("two levels beside a plate, 3D: |v|max %.2e m/s, columns off by %.2e Pa at %zu plate points\n", vMax, error, points);
@@ -111,9 +113,7 @@ TEST(ThinWall, ADamBreakAgainstAPlateNeverReachesTheDrySideBehindIt) {
             SolverRun<2> run(wall);
             while (run.time().running()) {
                 run.step();
-                const Cloud<2>& cloud = run.solver().cloud();
-                for (std::size_t i = 0; i < cloud.size(); ++i)
-                    if (cloud.kinds()[i] != PointKind::wall) vWall = std::max(vWall, cloud.vectorField("velocity")[i].norm());
+                vWall = std::max(vWall, fastestFluid(run.solver().cloud()));
             }
         }
         TestCase c(head + "walls ( { name plate; shape { type stl; file \"" + plate + "\"; } fluidSide both; }\n"

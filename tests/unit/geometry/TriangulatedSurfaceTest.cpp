@@ -172,7 +172,14 @@ TEST(TriangulatedSurface, SpheresAtThreeTessellationsLieWithinTheirTessellationE
     for (int level = 1; level <= 3; ++level) {
         const StlFile file = sphereStl(c, r, level);
         writeStl(file, dir.path() / "sphere.stl");
-        const TriangulatedSurface s(optionsFor(dir.path() / "sphere.stl"));
+        // At the default featureAngle of 15 degrees the 80-triangle sphere (about 20 degrees between neighbours) is
+        // a polyhedron; at 30 every level is one smooth surface.
+        if (level == 1) {
+            EXPECT_EQ(TriangulatedSurface(optionsFor(dir.path() / "sphere.stl")).summary().smoothPatches, 80u);
+        }
+        SurfaceOptions smooth = optionsFor(dir.path() / "sphere.stl");
+        smooth.featureAngle = 30;
+        const TriangulatedSurface s(smooth);
         EXPECT_TRUE(s.summary().closed);
         EXPECT_EQ(s.summary().corners, 0u);
         EXPECT_EQ(s.summary().featureEdges, 0u) << "level " << level;
