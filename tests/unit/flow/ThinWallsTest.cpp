@@ -74,6 +74,42 @@ TEST(ThinWall, TwoWaterLevelsOnEitherSideOfAPlateStayHydrostatic) {
     EXPECT_LT(std::abs(run.solver().complex().volume() / volume0 - 1), 1e-8);
 }
 
+TEST(ThinWall, APlateSlidingAlongItselfKeepsTheTwoLevelsApart) {
+    // The plate reaches through the floor and above the tank and oscillates up and down by 0.02 m (0.13 m/s at most):
+    // its points ride with it (twins and all), the floor's points under it are covered and uncovered, and the
+    // water on its two sides must neither leak nor be dragged (slip).
+    TempDir stl;
+    const auto file = stl.path() / "plate.stl";
+    writeStl(plateStl(Vec<3>(0.25, -0.1, -0.05), Vec<3>(0, 0.6, 0), Vec<3>(0, 0, 0.1)), file);
+    TestCase c("dimension 2; spacing { h 0.025; } spacingRatio 0.37; seed 1;\n"
+               "fluid { type union; shapes ( { type box; min (0 0); max (0.25 0.3); } { type box; min (0.25 0); max (0.5 0.1); } ); }\n"
+               "walls ( { name plate; shape { type stl; file \"" + file.string() + "\"; } fluidSide both; }\n"
+               "        { name tank; shape { type box; min (0 0); max (0.5 0.4); } } );\n",
+               control(0.5, 0.5), "walls { tank { type slip; } plate { type slip; } }\n" + pressureSolver);
+    c.write("constant/geometry", "bodies { plate { motion { type oscillatingLinearMotion; amplitude (0 0.02); omega 6.2832; } } }\n");
+    SolverRun<2> run(c);
+    const double volume0 = run.solver().complex().volume();
+    double vMax = 0;
+    while (run.time().running()) {
+        run.step();
+        vMax = std::max(vMax, fastestFluid(run.solver().cloud()));
+    }
+    std::size_t points = 0;
+    const double error = worstColumnError(run, 0.3, 0.1, points);
+    const double dv = run.solver().complex().volume() / volume0 - 1;
+    std::printf("two levels beside a plate sliding along itself: fluid |v|max %.2e m/s, columns off by %.2f Pa at %zu plate "
+                "points, volume %+.2e\n",
+                vMax, error, points, dv);
+    // Measured (h 0.025, 0.5 s): the columns within 7.9 Pa of 2943 and 981 Pa at the end, volume +2.1e-3. Not at rest:
+    // where the plate passes through the floor (the floor's points covered and uncovered as it goes) the fluid moves at
+    // up to 0.10 m/s at times (0.011 m/s at 0.5 s), near the plate's own peak speed of 0.126 m/s; a leak would drive the
+    // two levels together at a m/s. So: no leak, and no faster than the plate.
+    EXPECT_LT(vMax, 0.02 * 6.2832);
+    EXPECT_GT(points, 10u);
+    EXPECT_LT(error, 0.01 * 1000 * 9.81 * 0.3);
+    EXPECT_LT(std::abs(dv), 5e-3);
+}
+
 TEST(ThinWall, TwoWaterLevelsOnEitherSideOfAPlateStayHydrostatic3D) {
     TempDir stl;
     const std::string plate = plateFile(stl, 0.15, 0.3, 0.06);
