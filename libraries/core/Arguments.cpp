@@ -156,7 +156,8 @@ bool Arguments::parse(int argc, const char* const* argv) {
                 if (name != type && name != t->family() + "::" + type) continue;
                 std::string text = t->keysOf(type, commandLine).annotated();
                 text.insert(text.find('\n') + 1, "type            " + type + ";\n");
-                matches.push_back(text);
+                // A type with the same keys in 2D and 3D (stl) is printed once.
+                if (std::find(matches.begin(), matches.end(), text) == matches.end()) matches.push_back(text);
             }
         }
         if (!matches.empty()) {
