@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 cmake_minimum_required(VERSION 3.25)
 project(Conflux VERSION 0.1.0 LANGUAGES CXX)
 
@@ -81,4 +82,5 @@ add_subdirectory(applications/solvers/meshfreeFoam)
 add_subdirectory(applications/utilities/pointCloudGenerate)
 add_subdirectory(applications/utilities/volumeCheck)
 add_subdirectory(applications/utilities/massReport)
+add_subdirectory(applications/utilities/setCloudFields)
 add_subdirectory(tests)

@@ -1,9 +1,12 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Conflux: top-level driver. The user never needs to call CMake directly.
 #   make deps       install the missing Debian packages listed in etc/debian-packages
 #   make            build everything (Release) into build/
 #   make test       deps + build + all tests (ctest)
 #   make run        deps + build + the default tutorials (hydrostatic: the solver; damBreak: its cloud)
 #   make benchmark  Release build with -march=native in build-benchmark/, then the benchmarks
+#   make report     build + the speed-versus-error report (report/README.md; coarse, <= 30 min on 2 cores;
+#                   FULL=1: the tutorials' own resolutions and end times)
 #   make clean      remove build directories and tutorial results
 
 BUILD     ?= build
@@ -11,7 +14,7 @@ BUILDTYPE ?= Release
 JOBS      ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all build deps configure test run benchmark clean
+.PHONY: all build deps configure test run benchmark report clean
 
 all: build
 
@@ -31,6 +34,9 @@ test: build
 run: build
 	@cd tutorials/hydrostatic && ./Allclean && ./Allrun
 	@cd tutorials/damBreak && ./Allclean && ./Allrun
+
+report: build
+	@tests/report/run $(if $(FULL),-full)
 
 benchmark: deps
 	@cmake -S . -B build-benchmark -DCMAKE_BUILD_TYPE=Release -DCONFLUX_NATIVE=ON >/dev/null

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 add_subdirectory(unit/core)
 add_subdirectory(unit/geometry)
 add_subdirectory(unit/cloud)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Cloud: the column operations that must keep every column and named field in step.
 #include "cloud/Cloud.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Cloud: the point cloud, structure of arrays, in 2D or 3D.
 //
 // Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // CloudIO: cloud.vtp through VTK's XML PolyData writer and reader, and cloud.pvd.
 //
 // Columns reach VTK without copies where their layout is VTK's (SetArray over the column's memory)

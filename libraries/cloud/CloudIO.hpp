@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // CloudIO: cloud.vtp (VTK XML PolyData, binary, float64 positions) and cloud.pvd (the time series).
 //
 // Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // CloudQuality: the measures that say whether a point cloud is fit for GFDM stencils.
 //
 // Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // FluidComplex: one CGAL Delaunay triangulation of the fluid points and the wall points near them,
 // reduced to the admissible complex (METHOD.md §6.2, §7.6), its open faces, fans and point flags.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // FluidComplex: the admissible Delaunay complex of the fluid (METHOD.md §6.2, §7.6, §9.2): one CGAL
 // Delaunay triangulation per step of the fluid points and the wall points near them, the simplices
 // small enough to be fluid, the faces where the fluid ends, and what follows from them: which wall

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "cloud/NodeIndex.hpp"
 
 // nanoflann 1.4.3's dynamic index copies a tree whose root_bbox is filled only on build; GCC 12 sees the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // NodeIndex: a growing spatial index over a vector of positions, for algorithms that insert points one
 // by one and ask "is any point within r of x?" (point generation, hole filling).
 //

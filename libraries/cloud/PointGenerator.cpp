@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Point generation: boundary first, then the advancing-front interior fill (METHOD.md §8).
 #include "cloud/PointGenerator.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // PointGenerator: the initial point cloud of a case — boundary points first (corners, curves, and in
 // 3D surface patches: the fluid's boundary, then the dry rest of every wall), then the interior by the
 // advancing front of Slak & Kosec (METHOD.md §8).

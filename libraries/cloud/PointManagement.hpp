@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // PointManagement: keeping the Lagrangian point cloud fit for GFDM while it moves (METHOD.md §7.1-7.3,
 // §7.6): fluid points that crossed a wall are put back, points that came too close are merged, points
 // too close to a wetted wall point are deleted, and points are added in interior holes and in gaps of

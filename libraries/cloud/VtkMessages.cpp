@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // VtkMessages: one vtkOutputWindow for the process, feeding the calling thread's capture.
 #include "cloud/VtkMessages.hpp"
 

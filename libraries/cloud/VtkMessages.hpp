@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // VtkMessages: VTK's errors and warnings as data rather than console output (internal to the cloud
 // library; VTK itself stays inside the .cpp files).
 //

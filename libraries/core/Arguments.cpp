@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Arguments: OpenFOAM-style command lines (-case DIR, -help, -printDict NAME) on Boost.Program_options.
 #include "core/Arguments.hpp"
 

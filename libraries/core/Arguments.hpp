@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Arguments: the common command line of every application (Boost.Program_options).
 //
 // Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // AtomicFile: write to `<target>.tmp.<pid>`, then rename over the target.
 #include "core/AtomicFile.hpp"
 

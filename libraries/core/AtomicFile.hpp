@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // AtomicFile: nothing written is lost — write to a temporary file beside the target, then rename.
 //
 // Usage:

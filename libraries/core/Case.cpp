@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Case: case paths and OpenFOAM-style time directory names.
 #include "core/Case.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Case: the paths of an OpenFOAM-style case and the names of its time directories.
 //
 // Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Dictionary: entries, typed look-ups and writing back. The parser is in DictionaryParser.cpp.
 #include "core/Dictionary.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Dictionary: OpenFOAM-syntax text dictionaries with typed look-ups and file:line errors.
 //
 // Usage (the syntax subset we read):

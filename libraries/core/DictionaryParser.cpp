@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // DictionaryParser: the OpenFOAM-syntax subset of Dictionary.hpp, read into a Dictionary.
 //
 // Two stages: a lexer turns one file's text into lexemes with line numbers (comments dropped), and a

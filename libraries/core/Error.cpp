@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Error: message formatting of the input and run-time exceptions.
 #include "core/Error.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Error: the exceptions Conflux throws for bad input, and the debug assertion for invariants.
 //
 // Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Keys: declared keys, their check against a dictionary, and the annotated default (-printDict).
 #include "core/Keys.hpp"
 

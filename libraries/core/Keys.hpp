@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Keys: the declared keys of one dictionary (type, default or required, range, one-line doc).
 //
 // Usage (what a consumer declares; a test parses exactly this):

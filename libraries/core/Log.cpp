@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Log: the single place where Conflux prints.
 #include "core/Log.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Log: one place that prints, so every application's output looks the same and can be grepped.
 //
 // Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // PhaseTimers: exclusive wall time per phase and the per-point-step table.
 #include "core/PhaseTimers.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // PhaseTimers: wall-clock time per named phase of a solver, and its cost per point-step.
 //
 // Usage:

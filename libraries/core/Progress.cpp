@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Progress: the \r-redrawn progress line.
 #include "core/Progress.hpp"
 

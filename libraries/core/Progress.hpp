@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Progress: a one-line progress indicator for a time loop, redrawn in place on a terminal.
 //
 // Usage:

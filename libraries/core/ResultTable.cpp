@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ResultTable: .dat files and console tables of the post-processing utilities; gnuplot for -plot.
 #include "core/ResultTable.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ResultTable: the rows a post-processing utility prints and writes to postProcessing/<name>/*.dat,
 // and the gnuplot run behind its -plot option.
 //

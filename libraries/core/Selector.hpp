@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Selector: run-time selection of a model by its `type` name (no macro families).
 //
 // Usage:

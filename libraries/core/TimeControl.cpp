@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // TimeControl: controlDict keys, the adjustable time step (METHOD.md §4.6) and write times.
 #include "core/TimeControl.hpp"
 

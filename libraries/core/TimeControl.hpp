@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // TimeControl: the run control of system/controlDict — start and end time, the time step (fixed, or
 // adjusted from the solver's stable step, METHOD.md §4.6) and when to write.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // TimeSelection: -time LIST and -latestTime over the time directories that hold a given file.
 #include "core/TimeSelection.hpp"
 

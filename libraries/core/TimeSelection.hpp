@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // TimeSelection: the time directories a post-processing utility works on (-time, -latestTime).
 //
 // Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // TypeTable: the declared keys of each type of a family, selected by a dictionary's `type` entry.
 #include "core/Keys.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "flow/ActiveSystem.hpp"
 
 #include "core/Error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ActiveSystem: the points that take part in this step's linear systems (the fluid points that are not
 // isolated and the wetted wall points below the contact line), their GFDM stencils, and the three solves of the flow step
 // (METHOD.md §4.3): hydrostatic pressure, implicit viscous predictor, projection; then the correction.
@@ -99,8 +100,10 @@ struct ActiveSystem {
     /// The pressure systems (hydrostatic, projection, artificial displacement) share pressureSolver.
     LinearSolver pressureSolver, velocitySolver;
 
-private:
+    /// The walls' velocities at the wall points of v (their conditions, from the fluid next to them for slip).
     void imposeWalls(std::vector<Vec<D>>& v) const;
+
+private:
     std::optional<Vec<D>> fluidMean(std::size_t k, const std::vector<Vec<D>>& v) const;
     void filterSurface(std::vector<Vec<D>>& v) const;
     void limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const;

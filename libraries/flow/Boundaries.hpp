@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Boundaries: the walls of a case as the flow step sees them: per wall patch of the cloud its condition
 // (BoundaryCondition.hpp, system/gfdmSolution `walls`), the body that moves it (constant/geometry, Bodies.hpp)
 // and its shape where the body is now; how the wall points move, and the velocity and acceleration the wall

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // BoundaryCondition: what one wall patch imposes in the flow step (the role of OpenFOAM's fvPatchField),
 // selected by `type` per patch in system/gfdmSolution; Boundaries.hpp holds one per patch with its body.
 //

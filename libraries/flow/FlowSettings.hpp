@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // FlowSettings: what the meshfreeFoam solver reads besides controlDict — system/gfdmSolution (the
 // solution settings), constant/transportProperties and constant/g.
 //

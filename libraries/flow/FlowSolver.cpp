@@ -1,6 +1,8 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "flow/FlowSolver.hpp"
 
 #include "cloud/CloudIO.hpp"
+#include "cloud/InitialFields.hpp"
 #include "core/AtomicFile.hpp"
 #include "core/Error.hpp"
 #include "core/Log.hpp"
@@ -102,17 +104,7 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
     buildActive();
     active_->stencils.setSpacingCheck(false);
     hydrostaticPressure();
-    auto& p = cloud_.scalarField(pressureName);
-    auto& a = cloud_.vectorField(accelerationName);
-    const auto& gradient = active_->pressureGradient;
-    for (std::size_t k = 0; k < active_->toFull.size(); ++k) {
-        const std::size_t i = active_->toFull[k];
-        if (!restarted) {
-            p[i] = active_->pHyd[k];
-            // The first second-order move starts from the acceleration of the fluid at rest.
-            if (isFluidKind(cloud_.kinds()[i])) a[i] = settings_.g - gradient[k] / settings_.rho;
-        }
-    }
+    if (!restarted) startState();
     if (!restarted) initialVolume_ = complex_.volume();
     volumeChanges_.volume = complex_.volume();
     if (settings_.masses.enabled) {
@@ -120,6 +112,75 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
         updateMasses();
     }
     report_.points = active_->toFull.size();
+}
+
+// The pressure and the acceleration at the start of a run. Fluid at rest: the hydrostatic pressure, and the
+// first second-order move starts from the acceleration of the fluid at rest. A given velocity (setCloudFields)
+// is first projected onto the divergence-free fields the walls allow (unchanged to round-off when it is one
+// already: a translation, a rotation, a linear shear); its pressure then keeps it so, as the Lagrangian form of
+// incompressibility asks: ∂t(∇·v) = 0 along the points gives ∇·a = ∂_i v_j ∂_j v_i, so Δp_dyn = -ρ ∂_i v_j ∂_j v_i
+// with p_dyn = 0 on the free surface (for a rigid rotation ρ ω² r²/2 + c: the centripetal acceleration), and
+// a = g - ∇(p_hyd + p_dyn)/ρ. The viscous term ν Δv is left to the first step's implicit predictor.
+template <int D>
+void FlowSolver<D>::startState() {
+    auto& p = cloud_.scalarField(pressureName);
+    auto& pd = cloud_.scalarField(dynamicPressureName);
+    auto& a = cloud_.vectorField(accelerationName);
+    auto& v = cloud_.vectorField(velocityName);
+    const std::size_t n = active_->toFull.size();
+    double given = 0, pressureGiven = 0;
+    for (std::size_t i = 0; i < cloud_.size(); ++i) {
+        if (isFluidKind(cloud_.kinds()[i])) given = std::max(given, v[i].norm());
+        pressureGiven = std::max(pressureGiven, std::abs(p[i]));
+    }
+    if (pressureGiven > 0)
+        Log::warning("the pressure of the start cloud (up to " + std::to_string(pressureGiven) +
+                     " Pa) is replaced by the pressure its velocity and gravity give: an incompressible flow's "
+                     "pressure is not a state of its own");
+    std::vector<Vec<D>> gradient = active_->pressureGradient;
+    std::vector<double> dynamic(n, 0.0);
+    if (given > 0 && n > 0) {
+        const double dt = time_.deltaT(), rho = settings_.rho;
+        const std::vector<double> noDivergence(cloud_.size(), 0.0);
+        std::vector<Vec<D>> predicted(n);
+        for (std::size_t k = 0; k < n; ++k) predicted[k] = v[active_->toFull[k]];
+        // The wall points carry their walls' velocity, not what the cloud file has (setCloudFields leaves them).
+        active_->imposeWalls(predicted);
+        SolveResult r = active_->solveProjection(predicted, dt, rho, 0.0, noDivergence, {});
+        if (!r.converged) fail("the projection of the initial velocity did not converge" + residualText(r));
+        // Without the step's cap on corrected speeds (limitCorrection): it guards against kicks of one-sided
+        // gradients during a run, but a projection of a given field may rightly create velocity where it had
+        // none ((x, 0) in a free disc becomes (x/2, -y/2)).
+        active_->limitFactor = 0;
+        const std::vector<Vec<D>> projected = active_->correct(predicted, dt, rho);
+        active_->limitFactor = settings_.correctionLimit;
+        double change = 0;
+        std::size_t where = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+            const double c = (projected[k] - v[active_->toFull[k]]).norm();
+            if (isFluidKind(cloud_.kinds()[active_->toFull[k]]) && c > change) change = c, where = active_->toFull[k];
+            v[active_->toFull[k]] = projected[k];
+        }
+        std::vector<double> target(n);
+        const auto G = active_->stencils.gradient(projected);
+        for (std::size_t k = 0; k < n; ++k) target[k] = dt * (G[k] * G[k]).trace();
+        r = active_->solveProjection(std::vector<Vec<D>>(n, Vec<D>::Zero()), dt, rho, 0.0, noDivergence, target);
+        if (!r.converged) fail("the start's dynamic pressure solve did not converge" + residualText(r));
+        dynamic = active_->pDyn;
+        const std::vector<Vec<D>> dynamicGradient = active_->stencils.gradientPreferringLinearFit(dynamic);
+        for (std::size_t k = 0; k < n; ++k) gradient[k] += dynamicGradient[k];
+        std::ostringstream os;
+        os << "Initial velocity: up to " << given << " m/s; its projection changed it by up to " << change << " m/s";
+        if (change > 0)
+            os << " (at (" << cloud_.positions()[where].transpose() << "), a " << toString(cloud_.kinds()[where]) << " point)";
+        Log::info(os.str());
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t i = active_->toFull[k];
+        p[i] = active_->pHyd[k] + dynamic[k];
+        pd[i] = dynamic[k];
+        if (isFluidKind(cloud_.kinds()[i])) a[i] = settings_.g - gradient[k] / settings_.rho;
+    }
 }
 
 // m̂ = ρ V (Eq. 8), at the start of a run or when a restart turns the masses on.
@@ -294,6 +355,14 @@ void FlowSolver<D>::interpolateToNewPoints(std::size_t firstAdded, const std::ve
     auto& a = cloud_.vectorField(accelerationName);
     auto& p = cloud_.scalarField(pressureName);
     auto& pd = cloud_.scalarField(dynamicPressureName);
+    // The users' own fields (setCloudFields: a dye) are carried too, bounded by their donors' values: a fit
+    // that over- or undershoots would make a dye of 0 and 1 something else.
+    std::vector<std::vector<double>*> carried;
+    std::vector<std::vector<Vec<D>>*> carriedVectors;
+    for (const auto& [name, field] : cloud_.scalarFields())
+        if (name != pressureName && name != dynamicPressureName && whyNotSettable(name).empty()) carried.push_back(&cloud_.scalarField(name));
+    for (const auto& [name, field] : cloud_.vectorFields())
+        if (name != velocityName && whyNotSettable(name).empty()) carriedVectors.push_back(&cloud_.vectorField(name));
     for (std::size_t i = firstAdded; i < cloud_.size(); ++i) {
         const Vec<D>& x = cloud_.positions()[i];
         const double h = cloud_.h()[i];
@@ -326,6 +395,27 @@ void FlowSolver<D>::interpolateToNewPoints(std::size_t firstAdded, const std::ve
         a[i] = ai;
         p[i] = pi;
         pd[i] = pdi;
+        for (std::vector<double>* f : carried) {
+            double value = 0, lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
+            for (std::size_t k = 0; k < columns.size(); ++k) {
+                const double fj = (*f)[donors[columns[k]]];
+                value += coefficients[k] * fj;
+                lo = std::min(lo, fj);
+                hi = std::max(hi, fj);
+            }
+            (*f)[i] = std::clamp(value, lo, hi);
+        }
+        for (std::vector<Vec<D>>* f : carriedVectors) {
+            Vec<D> value = Vec<D>::Zero(), lo = Vec<D>::Constant(std::numeric_limits<double>::max()),
+                   hi = Vec<D>::Constant(std::numeric_limits<double>::lowest());
+            for (std::size_t k = 0; k < columns.size(); ++k) {
+                const Vec<D>& fj = (*f)[donors[columns[k]]];
+                value += coefficients[k] * fj;
+                lo = lo.cwiseMin(fj);
+                hi = hi.cwiseMax(fj);
+            }
+            (*f)[i] = value.cwiseMax(lo).cwiseMin(hi);
+        }
     }
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // FlowSolver: the Lagrangian incompressible free-surface solver of meshfreeFoam (METHOD.md §1, §4–§7,
 // §9.2), one named phase per step of the paper's Algorithm 2.
 //
@@ -136,6 +137,7 @@ private:
     /// h of every fluid point from the spacing field at the current time (refinement zones may vary).
     void updateSmoothingLengths();
     void initialiseMasses();
+    void startState();
     void handOverMasses(std::size_t firstAdded, const std::vector<bool>& remove);
     template <class Takes>
     void giveToNearest(const NeighbourSearch<D>& search, std::size_t i, Takes&& takes);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // FunctionObjects: the selection table, the .dat files, and the conservation, extent and probes types.
 #include "flow/FunctionObjects.hpp"
 

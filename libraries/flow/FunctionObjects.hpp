@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // FunctionObjects: per-time-step observables of a run (the `functions` of system/controlDict), each
 // written to postProcessing/<name>/<startTime>/<name>.dat, plus the volume and mass balance
 // (`conservation`), which is always on.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Bodies: the moving bodies of a case (constant/geometry): each a name, a prescribed rigid motion, an
 // optional parent body it rides on, and the walls of system/pointCloudDict that move with it.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Patches: the boundary pieces the primitives hand to point generation: straight and circular
 // curves, and the 3D surface patches (rectangle, disk, convex polygon, sphere, cylinder side).
 //

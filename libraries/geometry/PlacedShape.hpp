@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // PlacedShape: a shape moved rigidly from its placement at t = 0 (a moving body's wall at the current time).
 //
 // Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Primitives: the concrete shapes behind the `shape` selection table (Shape.hpp), for code and tests
 // that build shapes without a dictionary.
 //

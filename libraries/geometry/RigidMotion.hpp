@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RigidMotion: prescribed rigid-body motions after OpenFOAM's solidBodyMotionFunction, and the rigid
 // placement they give at a time (RigidState): where a body point is, how fast it moves, how it accelerates.
 //

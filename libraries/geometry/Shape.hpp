@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Shape: analytic shapes in 2D and 3D with signed distance, inside test, closest point, outward
 // normal, and the boundary pieces that point generation discretises.
 //

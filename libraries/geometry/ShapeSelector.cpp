@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The `shape` selection tables: every shape type with its declared keys and its factory.
 #include "geometry/Primitives.hpp"
 #include "geometry/TriangulatedSurface.hpp"

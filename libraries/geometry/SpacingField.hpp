@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // SpacingField: the smoothing length h(x, t): a uniform value plus refinement zones, taken as the minimum;
 // a zone's h is a constant or a table in time (adaptive refinement and coarsening).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // StlFile: the triangles of an STL file, ASCII or binary, with the names of its solids (regions).
 //
 // Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // SurfaceData: loading and checking an STL surface (see SurfaceData.hpp).
 #include "geometry/SurfaceData.hpp"
 

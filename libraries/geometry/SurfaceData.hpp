@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // SurfaceData: the checked triangle mesh behind TriangulatedSurface and SurfaceSection (internal to the geometry
 // library): reading, transforming and checking an STL file, its topology, feature edges, smooth patches, corner
 // normals, and the CGAL search structures (AABB tree, Side_of_triangle_mesh, a coarse distance grid).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // SurfaceSection: the section of an STL surface by a plane z = const, a 2D shape.
 #include "geometry/SurfaceData.hpp"
 

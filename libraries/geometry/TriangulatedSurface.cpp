@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // TriangulatedSurface: an STL surface as a 3D shape, its boundary pieces, and the `type stl` dictionary.
 #include "geometry/SurfaceData.hpp"
 

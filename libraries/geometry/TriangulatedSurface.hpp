@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // TriangulatedSurface: an STL surface as a shape. In 3D the surface itself (TriangulatedSurface); in 2D its
 // section by the plane z = sliceAt (SurfaceSection), as OpenFOAM's 2D cases are slabs of a 3D geometry.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // WallCrossing: the thin walls of a case (open surfaces, fluid on both sides) as obstacles between points: two
 // points with a thin wall between them are no neighbours (METHOD.md §2.2, MESHFREE's geometry-based exclusion:
 // the segment between them passes through the wall).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # OpenMP parallelises the per-point loops (neighbour lists, stencils, sweeps); without it they run serially.
 set(gfdmOpenMP)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Interpolation: values of cloud fields at any location x* (new points filling holes, probes), by the
 // same weighted least-squares fit as the stencils (METHOD.md §3.1: monomials expanded about x*,
 // b = (1, 0, ..., 0)), so it reproduces quadratics exactly.

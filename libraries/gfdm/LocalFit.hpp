@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // LocalFit: the constrained weighted least-squares problem of one point (METHOD.md §3.1-3.2), the
 // building block behind Stencils and Interpolation (use those; this header is for their sources and
 // for tests that probe the numerics).

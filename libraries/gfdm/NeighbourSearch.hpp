@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // NeighbourSearch: the one neighbour search of Conflux, a static k-d tree over a vector of positions,
 // answering "which points lie within r of x" with plain (not squared) distances, and filling compact
 // CSR neighbour lists for every point at once (METHOD.md §2.2).

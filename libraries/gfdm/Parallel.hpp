@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Parallel: the one way gfdm splits per-point work over threads: contiguous blocks of points, one per
 // OpenMP thread, so that each thread walks a compact piece of the Morton-ordered cloud and keeps its
 // own workspace. Internal to the library's sources.

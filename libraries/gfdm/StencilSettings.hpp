@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // StencilSettings: the GFDM stencil parameters of system/gfdmSchemes (METHOD.md §3), declared with
 // their documentation, defaults and ranges.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Stencils: construction (the per-point fits, the fallback chain, the CSR storage), explicit sweeps and
 // the matrix rows with boundary conditions folded in.
 #include "gfdm/Stencils.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Stencils: the GFDM operators of every point of a cloud (METHOD.md §3): weighted least-squares
 // stencils for ∂x, ∂y, ∂z and the Laplacian, and at boundary points the normal derivative and the
 // Laplacian with embedded Neumann data, stored so that a matrix row reads like the PDE at a point.

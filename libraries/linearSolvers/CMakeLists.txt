@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # hypre (Debian libhypre-dev) ships no CMake package: find its headers and library by hand. Its
 # headers are included as system headers, so their warnings are not ours.
 find_path(HYPRE_INCLUDE_DIR HYPRE_parcsr_ls.h PATH_SUFFIXES hypre REQUIRED)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // CallCheck: the one place where the return codes of hypre and MPI calls are checked.
 //
 // Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Communicator: the ranks of a parallel run and the global reductions between them. The serial run is
 // the same code on one rank.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // CsrMatrix: the rows of a sparse matrix that this rank owns, in plain compressed-sparse-row form with
 // global column indices. The GFDM operators fill it directly from their stencils (row i = Σ_j c_ij φ_j);
 // LinearSolver (hypre) and DirectSolver (Eigen) read it.

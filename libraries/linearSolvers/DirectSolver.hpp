@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // DirectSolver: a sparse LU factorisation (Eigen::SparseLU) behind the same interface as the hypre
 // LinearSolver, as the exact reference in tests and for small serial systems.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // LinearSolver: hypre's Krylov solvers (GMRES, BiCGSTAB, PCG) and BoomerAMG for the distributed sparse
 // systems of the GFDM solver (pressure, viscosity), configured by one sub-dictionary of gfdmSolution.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // MpiSession: MPI and hypre for the lifetime of one object, created at the top of main.
 //
 // Usage (configures nothing):

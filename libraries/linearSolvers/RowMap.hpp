@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RowMap: which rows of a matrix are which rows of an earlier one, matched by stable row keys (the caller's
 // names for the unknowns, e.g. a point's id and the kind of its row). LinearSolver uses it to precondition
 // a matrix with the AMG hierarchy of an earlier matrix whose rows were another set of points.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // SparseSolver: what every linear solver of Conflux does: take a CsrMatrix, then solve A x = b from an
 // initial guess and report {iterations, finalRelativeResidual, converged}.
 //

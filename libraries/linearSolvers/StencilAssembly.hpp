@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // StencilAssembly: the matrix of a scalar GFDM problem "alpha φ + beta Δφ = f", with each point's
 // boundary condition folded into its row, written straight from the stencils into a CsrMatrix (no
 // triplets, no per-entry calls): row i is Stencils::laplacianRow(i, ...) over the support of i.

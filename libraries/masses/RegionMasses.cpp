@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RegionMasses: total and per-region representative mass, and the mass ledger.
 #include "masses/RegionMasses.hpp"
 

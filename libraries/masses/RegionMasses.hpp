@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RegionMasses: how much representative mass m̂ is where — the total and the mass inside named regions
 // (any shape of the geometry library) — and the mass ledger M(t) = M(0) + inflow − outflow whose closure
 // error says whether the budget adds up. massReport uses them after a run; an in-run function object

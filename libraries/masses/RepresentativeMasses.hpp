@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RepresentativeMasses: the paper's representative masses m̂ and densities ρ̂ (its §5–6.1, METHOD §10.1–10.2).
 //
 // Every point carries a mass m̂ that only moves between neighbours, so Σ m̂ is conserved to round-off while

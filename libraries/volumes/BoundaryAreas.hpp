@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // BoundaryAreas: the boundary area A_i of each point (METHOD.md §9.4), for the outflow mass flux of
 // the seed's Eq. 23 (m̂_target = m̂_i - Δt ρ_i (v_i·n_i) A_i): the share of the complex's open faces
 // that meet at i,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # voro++ (Debian voro++-dev) ships a static library and no CMake or pkg-config files.
 find_path(VORO_INCLUDE_DIR voro++/voro++.hh REQUIRED)

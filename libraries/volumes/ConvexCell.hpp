@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ConvexCell: a bounded convex polygon (2D) / polyhedron (3D) around the origin, cut by half-spaces
 // {p : n·p <= c}: the one geometric primitive of the Voronoi volume definitions (METHOD.md §9.3).
 //

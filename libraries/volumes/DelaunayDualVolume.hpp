@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // DelaunayDualVolume: the Delaunay-dual ("simplex share") volume of METHOD.md §9.2,
 //     V_i = 1/(D+1) Σ_{T in complex.simplices(), i a corner of T} |T| ,
 // so Σ_i V_i is the volume of the admissible complex (the fluid the cloud represents) exactly.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // GlobalVoronoiVolume: V_i is the part of the fluid closer to point i than to any other point: the
 // cell of i in one Voronoi tessellation of all the points of the complex, intersected with the
 // admissible complex itself (the fluid region as METHOD.md §6.2/§9.2 define it),

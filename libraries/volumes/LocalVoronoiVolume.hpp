@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // LocalVoronoiVolume: the seed's literal definition (METHOD.md §9.1, §9.3): V_i is the volume of the
 // Voronoi cell of point i among its own support S_i = {j : |x_j - x_i| <= h_i}, closed at the
 // boundary of the fluid by tangent planes. The cells are local, so they need not stitch: Σ V_i is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // MassOverDensityVolume: V_i = m̂_i / ρ, the volume the representative mass of point i stands for
 // (the seed's Eq. 8 read backwards): the volume that is conserved exactly when the masses are
 // (Σ V_i = M̂ / ρ), not a geometric measurement of the cloud.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // SphereVolume: V_i is the volume of a disk (2D) / ball (3D) whose diameter is the local point
 // spacing, d_i = spacingRatio h_i (or h_i itself): the seed's fallback for points whose cell is not
 // defined (§4), here as a whole definition, for comparison and for clouds without a complex worth

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The `volume` selection tables: every volume definition with its declared keys and factory.
 #include "volumes/VolumeDefinition.hpp"
 

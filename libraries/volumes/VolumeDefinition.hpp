@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // VolumeDefinition: the local volumes V_i of the points (METHOD.md §9), selected at run time from
 // the `volume` family: delaunayDual (the default, §9.2), localVoronoi (the clipped local Voronoi cell
 // of §9.3), globalVoronoi (one tessellation cut to the complex), sphere (a ball of the local

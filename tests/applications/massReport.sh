@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # massReport as a user runs it, on a tiny still-water run with representative masses (the hydrostatic
 # tutorial, coarse, two writes): every option, regions of every type, the exit code of -tolerance (0 within,
 # 2 beyond), and bad input (exit 1, one "--> FATAL ERROR:" line naming the file, the line, what was expected).

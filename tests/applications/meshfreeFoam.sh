@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # meshfreeFoam as a user runs it: a good case runs to endTime and writes its times; bad input stops with
 # exit code 1 and one "--> FATAL ERROR:" line naming the file, the line and what was expected; a solve
 # that does not converge writes the last good time and exits 1. Never a crash.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # pointCloudGenerate as a user runs it: good cases write 0/cloud.vtp and cloud.pvd; bad input exits
 # non-zero with one "--> FATAL ERROR:" line naming the file, the line and the keyword; never a crash.
 # Usage: pointCloudGenerate.sh BIN_DIR

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # STL surfaces as a user brings them: the hydrostatic and 3D dam-break tutorials with their tank as an STL file
 # give the analytic tank's figures, and bad STL input stops pointCloudGenerate with one clear message.
 # Usage: stl.sh SOURCE_DIR BIN_DIR

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Runs a tutorial's Allrun on a fresh copy of the case, as a user would, and checks what it leaves.
 # Usage: tutorials.sh SOURCE_DIR BIN_DIR CASE
 set -u
@@ -26,6 +27,12 @@ if [ "$case" = stirredTank ]; then
     sed -i 's/^spacing .*/spacing         { h 0.025; }/' system/pointCloudDict
     sed -i 's/^maxDeltaT .*/maxDeltaT       0.004;/' system/controlDict
     sed -i 's/^endTime .*/endTime         1.5;/' system/controlDict
+fi
+if [ "$case" = standingWave ]; then
+    # The coarse version: h 0.04, steps of at most 4 ms, two periods (the tutorial: h 0.025, 2 ms, three; about a
+    # minute). Its figures are checked below against its own measured values.
+    sed -i 's/^spacing .*/spacing         { h 0.04; }/' system/pointCloudDict
+    sed -i 's/^maxDeltaT .*/maxDeltaT       0.004;/; s/^endTime .*/endTime         2.4;/' system/controlDict
 fi
 ./Allrun > Allrun.out 2>&1 || { echo "FAILED: Allrun of $case"; cat Allrun.out; cat log.* 2>/dev/null | tail -20; exit 1; }
 cat Allrun.out
@@ -157,6 +164,22 @@ if [ "$case" = movingTank3D ]; then
     below "${carriage:-1}" 0.02 || { echo "FAILED: the water leaves the carriage at $carriage m/s"; failures=$((failures + 1)); }
     below "${dv:-1}" 0.03 || { echo "FAILED: volume change $dv > 0.03"; failures=$((failures + 1)); }
     echo "movingTank3D: slope off a/g by $slope %, swirl $swirl m/s, against the carriage $carriage m/s, volume change $dv"
+fi
+if [ "$case" = standingWave ]; then
+    # The wave is in the initial velocity (setCloudFields): linear theory's period within 3 % (measured -1.75 %), the
+    # first half-cycle's amplitude within 10 % (measured -3.8 %; the damping of 4 ms steps follows), the volume
+    # within 0.5 % (measured 8.0e-4); the start's projection leaves the analytic field within 10 % (measured 2.7e-3
+    # of 0.058 m/s, at a surface point beside a wall).
+    checks=$((checks + 4))
+    period=$(awk '/^standing wave:/ { for (i = 1; i <= NF; i++) if ($i == "%)") { v = substr($(i - 1), 2) + 0; print (v < 0 ? -v : v) } }' Allrun.out)
+    amplitude=$(awk '/^amplitude:/ { for (i = 1; i <= NF; i++) if ($i == "and") { v = substr($(i - 2), 2) + 0; print (v < 0 ? -v : v) } }' Allrun.out)
+    dv=$(awk '/largest volume change/ { print $4 }' Allrun.out)
+    change=$(awk '/^Initial velocity/ { for (i = 1; i <= NF; i++) if ($i == "up" && $(i + 1) == "to") last = $(i + 2); print last }' Allrun.out)
+    below "${period:-100}" 3 || { echo "FAILED: period $period % off linear theory (> 3 %)"; failures=$((failures + 1)); }
+    below "${amplitude:-100}" 10 || { echo "FAILED: first amplitude $amplitude % off (> 10 %)"; failures=$((failures + 1)); }
+    below "${dv:-1}" 5e-3 || { echo "FAILED: volume change $dv > 5e-3"; failures=$((failures + 1)); }
+    below "${change:-1}" 6e-3 || { echo "FAILED: the start's projection changed the wave's velocity by $change m/s (> 6e-3)"; failures=$((failures + 1)); }
+    echo "standingWave: period off by $period %, first amplitude off by $amplitude %, volume change $dv, projection change $change m/s"
 fi
 if [ "$case" = wavemaker ]; then
     # The coarse version (above) of Biesel's wave heights at the two periods; the tutorial's own figures (h 0.02,

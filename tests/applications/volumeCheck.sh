@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # volumeCheck as a user runs it, on a tiny still-water run (the hydrostatic tutorial, coarse, two writes):
 # every option, the exit code of -tolerance (0 within, 2 beyond), agreement with the run's conservation
 # monitor, and bad input (exit 1, one "--> FATAL ERROR:" line naming what was expected).

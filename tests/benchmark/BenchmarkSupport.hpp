@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // BenchmarkSupport: what every benchmark program shares: a monotonic clock and the machine's load
 // (printed beside the figures, since these machines are shared and noisy).
 #pragma once

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Benchmarks measure speed; they are built with the suite but never run as timed tests.
 # `make benchmark` builds them in Release with -march=native (build-benchmark/) and runs tests/benchmark/run.
 conflux_executable(benchmarkPointGeneration SOURCES pointGeneration.cpp LIBS cloud nanoflann::nanoflann)

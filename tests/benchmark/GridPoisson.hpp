@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // GridPoisson: the finite-difference Poisson matrix (2D 5-point, 3D 7-point, homogeneous Dirichlet,
 // interior unknowns of an n^dim grid), the anchor every GFDM pressure solve is timed against.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Benchmark: how well an AMG hierarchy preconditions the GFDM Poisson matrix of a cloud whose points changed
 // since it was built, through LinearSolver's row keys (the residual of a point goes to its old row, new
 // points get Jacobi), against a fresh hierarchy of the new matrix; the measurement behind maxNewRowShare.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Benchmark: writing and reading cloud.vtp (VTK XML PolyData, appended raw binary) per point, in 3D
 // with two fields (volume, velocity), against a baseline measured in the same run: copying the same
 // bytes to a file and back with plain streams (what the disk and page cache allow).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Benchmark: FluidComplex::build (Delaunay triangulation, admissible complex, open faces, fans,
 // flags, normals; METHOD.md §6.2) in ns per point, 2D and 3D, on water in a tank (walls on the bottom
 // and the sides, free surface on top), against the bare CGAL Delaunay triangulation of the same

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Benchmark: the cost per point of a GFDM pressure solve, phase by phase, against the anchor measured in
 // the same run: hypre on the 5-point (2D) / 7-point (3D) Poisson matrix of about the same size, with the
 // same solver (GMRES + BoomerAMG, ‖b − A x‖/‖b‖ = 1e-8). Problem: −Δu = −f on the unit square / cube

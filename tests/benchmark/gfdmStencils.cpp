@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Benchmark: per-point cost of the neighbour search (k-d tree build, supports query) and of the GFDM
 // stencils (every operator of a point: ∂x, ∂y(, ∂z), Laplacian, and at wall points ∂n and the
 // embedded-Neumann Laplacian), on generated unit-square / unit-cube clouds in the generator's Morton

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Benchmark: points generated per second by pointCloudGenerate's algorithm, 2D and 3D, against a
 // baseline measured in the same run on the same points (a static k-d tree build plus one nearest-
 // neighbour query per point), so the ratio survives a noisy, shared machine.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Benchmark: the Poisson anchor the GFDM pressure solve is compared with. Finite-difference Poisson
 // (2D 5-point, 3D 7-point, homogeneous Dirichlet, interior unknowns) solved by LinearSolver with
 // GMRES + BoomerAMG to ‖b − A x‖/‖b‖ = 1e-8, the settings of performance-notes B4. Per unknown it

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Benchmark: what an STL surface costs against the analytic shape it approximates, a sphere of radius
 // 0.1 m tessellated as a UV sphere of 100488 triangles (at least 1e5), all measured in the same run:
 //   1. loading it: readStl alone, and TriangulatedSurface (reading, welding, checks, features, AABB trees);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Verification of the GFDM operators and the Poisson solve on generated (Slak–Kosec) clouds:
 //   (a) every operator reproduces quadratics to round-off, at interior and boundary points;
 //   (b) max and RMS errors of the gradient and the Laplacian of a smooth non-polynomial function;

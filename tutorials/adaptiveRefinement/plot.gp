@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Adaptive refinement: the number of points and the volume and mass errors over time (the paper's Fig. 4).
 #     gnuplot plot.gp  ->  refinement.png
 set terminal pngcairo size 1200,450 noenhanced

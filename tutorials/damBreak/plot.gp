@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Dam break: the surge front and the column height against Martin & Moyce (1952), and the fluid
 # volume over time, for the volume-corrected run (.) and the standard one (standard/).
 # Run by Allrun:  gnuplot plot.gp   ->  front.png, volume.png, budget.png

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # 3D dam break: the surge front and the column height against Martin & Moyce (1952), and the fluid
 # volume over time. Run by Allrun:  gnuplot -e "validation='DIR'" plot.gp  ->  front.png, volume.png
 # (DIR: tutorials/damBreak/validation, the experiment's tables)

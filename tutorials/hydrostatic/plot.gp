@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Still water: free-surface height and volume over time.   gnuplot plot.gp  ->  surface.png
 set terminal pngcairo size 900,500 noenhanced
 set grid

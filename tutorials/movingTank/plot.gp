@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The accelerating tank: the surface slope in the tank's frame against a/g, and the volume.   gnuplot plot.gp -> slope.png
 set terminal pngcairo size 900,500 noenhanced
 set grid

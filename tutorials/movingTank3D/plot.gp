@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The turning tank on the accelerating carriage: the surface slope in the carriage frame against a/g, and the volume.   gnuplot plot.gp -> slope.png
 set terminal pngcairo size 900,500 noenhanced
 set grid

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The stirred tank: the surface near the wall and near the axis, the rise between them against the solid-body
 # rotation's, and the volume.   gnuplot plot.gp -> stirring.png
 omega = 4

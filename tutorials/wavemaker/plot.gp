@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Piston wavemaker: the surface elevation 1.3 m from the piston against Biesel's wave height.   gnuplot plot.gp -> waves.png
 set terminal pngcairo size 1000,600 noenhanced
 set grid

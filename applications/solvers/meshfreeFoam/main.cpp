@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // meshfreeFoam: Lagrangian meshfree (GFDM) solver for incompressible free-surface flow, 2D and 3D.
 //
 //     pointCloudGenerate -case damBreak      # the initial cloud 0/cloud.vtp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // massReport: how much representative mass is where, and does the mass budget close.
 //
 //     massReport -case damBreak                                 # system/massRegions if present, every time

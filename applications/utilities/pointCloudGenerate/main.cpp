@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // pointCloudGenerate: the initial point cloud of a case.
 //
 //     pointCloudGenerate -case damBreak            # system/pointCloudDict -> 0/cloud.vtp, cloud.pvd

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ExpectedVolume: controlDict's conservation volumeExpected, else <t>/uniform/time, else the initial volume.
 #include "ExpectedVolume.hpp"
 

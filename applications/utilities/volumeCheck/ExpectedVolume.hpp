@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ExpectedVolume: the volume the fluid should have at a time, found the way the run's `conservation`
 // monitor finds it (flow/FunctionObjects.hpp), so volumeCheck's ε_V of delaunayDual is the monitor's
 // volumeError:

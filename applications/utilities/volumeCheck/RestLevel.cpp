@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RestLevel: the tank from pointCloudDict and constant/g; the median free-surface height.
 #include "RestLevel.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RestLevel: the rest-height volume of the paper's §7.2 — the height of the fluid at rest times the
 // width of the tank (its floor area in 3D) — which does not depend on any numerical volume definition.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // volumeCheck: how much fluid volume is there, by every volume definition, against what there should be.
 //
 //     volumeCheck -case damBreak                         # every written time, every definition

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // CloudIO: bit-exact round trips, the file contract as VTK sees it, atomic writes, bad input, cloud.pvd.
 #include "cloud/CloudIO.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Cloud: ids, named fields, and removal / reordering keeping every column in step.
 #include "cloud/Cloud.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Clouds shared by the fluid-complex and volume tests: a tank partly filled with water (2D and 3D),
 // a disk and a ball of free fluid, extra dry wall points above the water, and random jitter.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // FluidComplex (METHOD.md §6.2, §6.3, §6.5, §7.6): free surface, normals, wall activation, contact
 // line, isolated points and the structure of the complex, on generated clouds (validation-data.md §H.3).
 #include "FluidComplexTestSupport.hpp"

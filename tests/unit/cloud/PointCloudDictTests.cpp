@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // system/pointCloudDict: the tutorial-style dictionary is read, and bad input names the file, line and key.
 #include "cloud/PointGenerator.hpp"
 #include "core/Log.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Point generation acceptance: spacing, holes, refinement, normals, counts, bad input (issue: suite foundation),
 // and whole walls (the dry parts of the tank discretised too).
 #include "cloud/CloudQuality.hpp"

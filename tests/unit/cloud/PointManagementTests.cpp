@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Point management (METHOD.md §7.1-7.3, §7.6): fresh clouds are left alone, close pairs merge, holes and
 // stretched surfaces are filled, points are kept inside the walls, bad settings are rejected.
 #include "cloud/PointManagement.hpp"

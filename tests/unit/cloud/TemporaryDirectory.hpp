@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // TemporaryDirectory: a fresh, empty directory per test, removed with everything in it afterwards.
 //
 // Usage:

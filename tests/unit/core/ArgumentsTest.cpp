@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Arguments and runMain: OpenFOAM-style command lines.
 #include "TestSupport.hpp"
 

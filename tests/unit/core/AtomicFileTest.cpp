@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // writeAtomically: the target is replaced whole or not at all.
 #include "TestSupport.hpp"
 

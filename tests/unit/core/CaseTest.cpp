@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Case: paths, time names and time directories.
 #include "TestSupport.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The dictionary syntax: every element of the subset we read, and every syntax error.
 #include "TestSupport.hpp"
 

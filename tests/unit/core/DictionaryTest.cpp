@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Dictionary: typed look-ups, their errors, editing and writing back.
 #include "TestSupport.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Keys and TypeTable: declared keys, checking, defaults and the annotated default dictionary.
 #include "TestSupport.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Log and Error: the formats that scripts and users read.
 #include "TestSupport.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // PhaseTimers: exclusive time per phase, point-step costs, and the table.
 #include "TestSupport.hpp"
 

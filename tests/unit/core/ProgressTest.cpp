@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Progress: the progress line, its rate limit and the ETA.
 #include "TestSupport.hpp"
 

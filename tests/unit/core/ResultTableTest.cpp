@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ResultTable: the .dat format of DESIGN "Data on disk", the console table, column look-up; gnuplotQuoted.
 #include "core/ResultTable.hpp"
 

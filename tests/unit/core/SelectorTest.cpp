@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Selector: run-time selection by `type`, with a tiny family of animals.
 #include "TestSupport.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Helpers shared by the core unit tests: a fresh temporary directory and exception capture.
 #pragma once
 

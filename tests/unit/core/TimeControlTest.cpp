@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // TimeControl: controlDict parsing, the adjustable step, write times, latestTime and restarts.
 #include "TestSupport.hpp"
 

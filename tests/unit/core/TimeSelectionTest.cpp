@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // TimeSelection: -time lists and ranges, -latestTime, the default "all", and every bad-input path.
 #include "core/TimeSelection.hpp"
 

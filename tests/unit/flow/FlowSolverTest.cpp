@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The solver on small cases built in a temporary directory, stepped as meshfreeFoam's main does:
 // still water (validation-data.md §E) with frozen and with moving points, a short dam break, restart.
 #include "FlowTestSupport.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Small solver cases for the flow tests: a case directory in a temporary folder (core's TempDir;
 // dictionaries from strings, the cloud from the real generator) and a runner stepping the solver as meshfreeFoam does.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // FunctionObjects: conservation, extent and probes on a hand-made cloud; files, headers, bad input.
 #include "flow/FunctionObjects.hpp"
 

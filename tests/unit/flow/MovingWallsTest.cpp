@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Walls that move (Boundaries.hpp, constant/geometry): exact moving-tank solutions (validation-data §K) and
 // the bad input of moving cases.
 #include "FlowTestSupport.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The pressure systems' AMG hierarchies re-used across steps whose points changed (LinearSolver's row keys)
 // and shared by the projection within a step, on the start of tutorials/damBreak (coarser): the flow must be
 // the one of fresh hierarchies to the solver tolerance, and the rebuild rules must hold in the time loop. The

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A curved container from an STL file: the generated wall points lie on the tessellation (within its distance from
 // the true cylinder), and still water in it stays at rest to the hydrostatic tutorial's tolerances.
 #include "FlowTestSupport.hpp"

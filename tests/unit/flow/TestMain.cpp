@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The flow tests share one MpiSession: MPI can be initialised only once per process.
 #include "core/Log.hpp"
 #include "linearSolvers/MpiSession.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Thin walls (fluidSide both): a plate of zero thickness from an STL file keeps the fluid on its two sides apart —
 // different water levels on either side stay hydrostatic, and a dam break against it never reaches the dry side.
 #include "FlowTestSupport.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The volume correction of the paper's §6 with the sign of METHOD §10.3: a drop at rest (no gravity)
 // whose points were squeezed (or stretched) by 1 % after its representative masses were set must get its
 // volume back within a few steps, without moving otherwise; Σ m̂ stays exact.

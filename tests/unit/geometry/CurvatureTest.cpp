@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Shape::curvature: the derivative of the outward unit normal along the boundary, against finite differences of
 // normal() along boundary tangents, for every shape with curved or flat pieces; CSG and placed shapes carry it.
 #include "GeometryTestSupport.hpp"

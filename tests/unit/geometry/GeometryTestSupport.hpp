@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Shared helpers of the geometry tests: random points, dense boundary samples and the brute-force
 // property checks every primitive goes through.
 #pragma once

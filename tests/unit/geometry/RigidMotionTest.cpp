@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Prescribed rigid motions (RigidMotion.hpp), moving bodies (Bodies.hpp) and moved shapes (PlacedShape.hpp):
 // every motion's velocity and acceleration are the time derivatives of its placement, composition follows
 // the product rule, tables reproduce what they sample, and bad input names its file, line and keyword.

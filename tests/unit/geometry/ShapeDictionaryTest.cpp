@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Shapes built from dictionaries: every type, the aliases, and every bad-input path.
 #include "GeometryTestSupport.hpp"
 

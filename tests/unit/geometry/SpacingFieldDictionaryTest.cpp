@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // SpacingField built from its `spacing` dictionary.
 #include "GeometryTestSupport.hpp"
 

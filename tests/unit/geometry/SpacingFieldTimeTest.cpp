@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // SpacingField in time: refinement zones whose h follows a table (adaptive refinement, paper §7.1).
 #include "GeometryTestSupport.hpp"
 

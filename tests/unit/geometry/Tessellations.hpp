@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tessellations: STL surfaces of known shapes for the tests (box, icosphere, cylinder, plate), outward oriented.
 //
 // Usage:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // STL surfaces as shapes: the file formats, the checks, and the shapes against the analytic ones they tessellate.
 #include "../cloud/TemporaryDirectory.hpp"
 #include "GeometryTestSupport.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Gradients of smooth non-polynomial functions converge at second order on generated clouds, and the
 // Laplacian is (almost) an M-matrix row by row (METHOD.md §3.3, validation-data.md §H.1).
 #include "GfdmTestSupport.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // system/gfdmSchemes: the header's snippet, defaults, -printDict text and every bad-input path
 // (issue: GFDM operators, item 2).
 #include "core/Error.hpp"

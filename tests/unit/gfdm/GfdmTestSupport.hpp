@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Helpers shared by the gfdm unit tests: generated clouds in the unit square/cube, quadratic test
 // functions with exact derivatives, and the relative error measure of the stencil tests.
 #pragma once

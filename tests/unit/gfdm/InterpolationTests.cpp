@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Interpolation at arbitrary locations reproduces quadratics, follows the fallback chain and refuses
 // empty regions (issue: GFDM operators, item 2).
 #include "GfdmTestSupport.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Neighbour search against brute force: supports, symmetric pairs, arbitrary queries, rebuild (issue:
 // GFDM operators, item 1).
 #include "GfdmTestSupport.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fallback chain of METHOD.md §3.2: widened support, linear basis for gradients, isolated points
 // (reported), and the QR route for badly conditioned neighbourhoods (issue: GFDM operators, item 2).
 #include "GfdmTestSupport.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Every stored operator reproduces every quadratic (METHOD.md §3.1, verification ladder step 1), at
 // interior and boundary points, in 2D and 3D, also on widened supports (issue: GFDM operators, item 2); the
 // linear fit's gradient is exact for linear fields and is the weighted least-squares fit.

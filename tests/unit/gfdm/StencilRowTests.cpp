@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Boundary rows (METHOD.md §3.4-3.5): the embedded-Neumann Laplacian is the minimum-norm stencil with
 // a virtual neighbour, and every row kind (PDE, Dirichlet, Neumann, Robin; embedded and row
 // replacement) is satisfied by quadratics with exact data (issue: GFDM operators, item 2).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Defined by hand rather than with conflux_unit_test: the tests need their own main (one MpiSession for
 # the whole process, around gtest), so they link GTest::gtest without gtest_main. They also call hypre
 # directly to test the return-code wrapper.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Re-using an AMG hierarchy for a matrix whose rows are another set of unknowns (LinearSolver's row keys):
 // the model is the 5-point Poisson (or convection-diffusion) operator on a subset of a grid's points, the
 // grid index being the row's key, so that points can leave the set and others join it, as in a cloud.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Helpers shared by the linearSolvers tests: exception capture from the core tests' support.
 #pragma once
 

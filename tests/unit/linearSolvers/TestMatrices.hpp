@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Model matrices for the linearSolvers tests: finite-difference Poisson and upwind convection-diffusion
 // on the unit square or cube, homogeneous Dirichlet boundaries, interior unknowns only (as in
 // performance-notes B4), and a smooth exact solution with its right-hand side b = A u.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RegionMasses and MassLedger: the total and per-region masses against a brute-force sum, closed
 // regions (boundary points count), every region type, the header's Usage snippet, and bad input.
 #include "masses/RegionMasses.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Representative masses (the paper's §5, METHOD §10.1-10.2): one adaptation sweep conserves the total to
 // round-off, never makes a mass negative, drives ρV - m̂ down; added points take their share, flagged points
 // give theirs away, frozen points keep theirs; ρ̂ of consistent masses is ρ.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Boundary areas A_i (METHOD.md §9.4): summed over the points they are the perimeter / surface area
 // of the fluid, split into its wetted wall and its open (free-surface, outflow) part.
 #include "VolumeTestSupport.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Delaunay-dual point volumes (METHOD.md §9.2): totals against exact areas and volumes
 // (validation-data.md §H.3), frozen volumes of isolated points, dry walls, the `volume` dictionary.
 #include "../cloud/FluidComplexTestSupport.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Every volume definition (METHOD.md §9) against the exact volume of four shapes at three resolutions:
 // the ε_V table (definition × shape × resolution, with the cost per point), the exact cells of a
 // lattice, the shared rule for isolated and dry points, and each definition's own keys and errors.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // What the volume tests share: every definition by its dictionary, totals, and a lattice tank (a
 // regular grid of points, where the exact cell of every point is known).
 #pragma once
