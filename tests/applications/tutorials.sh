@@ -166,17 +166,17 @@ if [ "$case" = movingTank3D ]; then
     echo "movingTank3D: slope off a/g by $slope %, swirl $swirl m/s, against the carriage $carriage m/s, volume change $dv"
 fi
 if [ "$case" = standingWave ]; then
-    # The wave is in the initial velocity (setCloudFields): linear theory's period within 3 % (measured -1.75 %), the
-    # first half-cycle's amplitude within 10 % (measured -3.8 %; the damping of 4 ms steps follows), the volume
-    # within 0.5 % (measured 8.0e-4); the start's projection leaves the analytic field within 10 % (measured 2.7e-3
-    # of 0.058 m/s, at a surface point beside a wall).
+    # The wave is in the initial velocity (setCloudFields), the paper's method on: linear theory's period within 3 %
+    # (measured +0.31 %), the first period's amplitude within 5 % (measured +0.6 %), the volume within 0.5 %
+    # (measured 1.6e-3); the start's projection leaves the analytic field within 10 % (measured 2.7e-3 of 0.058 m/s,
+    # at a surface point beside a wall).
     checks=$((checks + 4))
     period=$(awk '/^standing wave:/ { for (i = 1; i <= NF; i++) if ($i == "%)") { v = substr($(i - 1), 2) + 0; print (v < 0 ? -v : v) } }' Allrun.out)
     amplitude=$(awk '/^amplitude:/ { for (i = 1; i <= NF; i++) if ($i == "and") { v = substr($(i - 2), 2) + 0; print (v < 0 ? -v : v) } }' Allrun.out)
     dv=$(awk '/largest volume change/ { print $4 }' Allrun.out)
     change=$(awk '/^Initial velocity/ { for (i = 1; i <= NF; i++) if ($i == "up" && $(i + 1) == "to") last = $(i + 2); print last }' Allrun.out)
     below "${period:-100}" 3 || { echo "FAILED: period $period % off linear theory (> 3 %)"; failures=$((failures + 1)); }
-    below "${amplitude:-100}" 10 || { echo "FAILED: first amplitude $amplitude % off (> 10 %)"; failures=$((failures + 1)); }
+    below "${amplitude:-100}" 5 || { echo "FAILED: first amplitude $amplitude % off (> 5 %)"; failures=$((failures + 1)); }
     below "${dv:-1}" 5e-3 || { echo "FAILED: volume change $dv > 5e-3"; failures=$((failures + 1)); }
     below "${change:-1}" 6e-3 || { echo "FAILED: the start's projection changed the wave's velocity by $change m/s (> 6e-3)"; failures=$((failures + 1)); }
     echo "standingWave: period off by $period %, first amplitude off by $amplitude %, volume change $dv, projection change $change m/s"
