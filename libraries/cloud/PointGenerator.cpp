@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -678,7 +679,39 @@ PointCloudSpec<D> withoutOverlappedBodies(const PointCloudSpec<D>& spec) {
 } // namespace
 
 template <int D>
+double estimatedFluidPoints(const PointCloudSpec<D>& spec) {
+    const AxisBox<D> b = spec.fluid->bounds();
+    if (b.empty() || !b.finite()) return 0; // the generator says what is wrong with such a region
+    constexpr int n = 48;
+    const Vec<D> cell = (b.max - b.min) / n;
+    const double cellVolume = cell.prod();
+    double points = 0;
+    std::array<int, D> k{};
+    for (;;) {
+        Vec<D> x;
+        for (int d = 0; d < D; ++d) x[d] = b.min[d] + (k[d] + 0.5) * cell[d];
+        if (spec.fluid->inside(x)) points += cellVolume / std::pow(spec.spacingRatio * spec.spacing(x), D);
+        int d = 0;
+        while (d < D && ++k[d] == n) k[d++] = 0;
+        if (d == D) break;
+    }
+    return points;
+}
+
+template <int D>
 Cloud<D> generatePointCloud(const PointCloudSpec<D>& spec) {
+    // A spacing far too fine for the region (h 1e-5 in the dam break: 5e8 points) grew memory by 15 MB/s with no
+    // word: estimate first.
+    const double estimate = estimatedFluidPoints(spec);
+    if (estimate > spec.maxPoints) {
+        std::ostringstream got;
+        got.precision(2);
+        got << "about " << estimate << " fluid points (the fluid's volume over (spacingRatio h)^" << D
+            << "); raise maxPoints in pointCloudDict to generate them anyway";
+        throw InputError(spec.spacingWhere, "spacing", "a spacing that asks for at most maxPoints = " +
+                                                           std::to_string(static_cast<long long>(spec.maxPoints)) + " points",
+                         got.str());
+    }
     const PointCloudSpec<D> clipped = withoutOverlappedBodies(spec);
     return Generator<D>(clipped).run();
 }
@@ -718,6 +751,9 @@ const Keys& pointCloudDictKeys() {
         k.integer("seed", "random seed of the advancing front (pointCloudGenerate -seed overrides it)")
             .defaultValue("1")
             .min(0);
+        k.scalar("maxPoints", "the most fluid points the spacing may ask for (estimated before generating)")
+            .defaultValue("2e7")
+            .min(1);
         return k;
     }();
     return keys;
@@ -737,6 +773,8 @@ PointCloudSpec<D> readPointCloudSpec(const Dictionary& dict) {
     spec.spacingRatio = d.get<double>("spacingRatio");
     spec.candidates = d.get<int>("candidates");
     spec.seed = static_cast<std::uint64_t>(d.get<long>("seed"));
+    spec.maxPoints = d.get<double>("maxPoints");
+    spec.spacingWhere = d.whereOf("spacing");
     for (const Dictionary* w : d.dictList("walls")) {
         WallSurface<D> wall;
         wall.name = w->get<std::string>("name");
@@ -765,6 +803,8 @@ template const Keys& pointCloudDictKeys<2>();
 template const Keys& pointCloudDictKeys<3>();
 template PointCloudSpec<2> readPointCloudSpec<2>(const Dictionary&);
 template PointCloudSpec<3> readPointCloudSpec<3>(const Dictionary&);
+template double estimatedFluidPoints<2>(const PointCloudSpec<2>&);
+template double estimatedFluidPoints<3>(const PointCloudSpec<3>&);
 template Cloud<2> generatePointCloud<2>(const PointCloudSpec<2>&);
 template Cloud<3> generatePointCloud<3>(const PointCloudSpec<3>&);
 

@@ -67,7 +67,15 @@ struct PointCloudSpec {
     int candidates = 15;        ///< candidates per expanded point (2D; ≈ 4–5× more in 3D)
     std::uint64_t seed = 1;
     SourceLocation fluidWhere; ///< for error messages
+    double maxPoints = 2e7;      ///< the most fluid points the spacing may ask for (estimatedFluidPoints)
+    SourceLocation spacingWhere;
 };
+
+/// About how many fluid points the spacing asks for: ∫ dV / (spacingRatio h(x))^D over the fluid, sampled on
+/// a 48^D grid of its bounds (within a factor of about 1.5 for the generator's packing; wall points not
+/// counted). pointCloudGenerate stops with an InputError at `spacing` beyond maxPoints.
+template <int D>
+double estimatedFluidPoints(const PointCloudSpec<D>& spec);
 
 /// The declared keys of system/pointCloudDict in D dimensions (dimension itself included).
 template <int D>

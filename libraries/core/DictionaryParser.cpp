@@ -382,6 +382,7 @@ private:
     // A `{ ... }` starting at the next lexeme, read as a dictionary token in the current scope.
     Token subDict(Source& src, const std::string& name, const std::string& key) {
         const Lexeme& open = src.take();
+        const Nesting nesting(*this, src, open, key);
         Dictionary sub(name, src.at(open));
         scopes_.push_back(&sub);
         parseEntries(src, sub, &open, key);
@@ -396,6 +397,7 @@ private:
     // `( item ... )` after `open`: numbers, words, strings, lists, dictionaries and `$name` expansions.
     Token list(Source& src, const Lexeme& open, const std::string& key, const std::string& name) {
         using T = Lexeme::Type;
+        const Nesting nesting(*this, src, open, key);
         Token t;
         t.kind = Token::Kind::list;
         t.where = src.at(open);
@@ -517,6 +519,24 @@ private:
 
     std::vector<Included> chain_;     ///< files being read, outermost first (recursive #include check)
     std::vector<Dictionary*> scopes_; ///< dictionaries being built, outermost first ($name look-up)
+
+    // Dictionaries and lists are read recursively: a file nesting them thousands deep (a 40 KB file of
+    // `a { a { ...`) overflowed the stack. No case needs more than a handful of levels.
+    static constexpr int maxNesting = 100;
+    int depth_ = 0;
+    struct Nesting {
+        Nesting(DictionaryParser& p, const Source& src, const Lexeme& open, const std::string& key) : parser(p) {
+            if (parser.depth_ >= maxNesting)
+                throw InputError(src.at(open), key.empty() ? std::string("nesting") : key,
+                                 "dictionaries and lists nested at most " + std::to_string(maxNesting) + " levels deep",
+                                 "a deeper one");
+            ++parser.depth_;
+        }
+        ~Nesting() { --parser.depth_; }
+        Nesting(const Nesting&) = delete;
+        Nesting& operator=(const Nesting&) = delete;
+        DictionaryParser& parser;
+    };
 };
 
 Dictionary Dictionary::readFile(const fs::path& file) {

@@ -113,6 +113,14 @@ TimeControl::TimeControl(const Case& c, const Dictionary& controlDict) {
     settings_.adjustTimeStep = d.get<bool>("adjustTimeStep");
     settings_.maxCo = d.get<double>("maxCo");
     settings_.maxDeltaT = d.get<double>("maxDeltaT");
+    // A fixed step far too small for the run (deltaT 1e-300 ran silently for ever): at most 1e9 steps.
+    if (!settings_.adjustTimeStep) {
+        const double steps = (settings_.endTime - startTimeKey) / settings_.deltaT;
+        if (!(steps <= 1e9))
+            throw InputError(d.whereOf("deltaT"), "deltaT",
+                             "a fixed step (adjustTimeStep no) that reaches endTime in at most 1e9 steps",
+                             number(settings_.deltaT) + ": " + number(steps) + " steps from startTime " + number(startTimeKey));
+    }
     const std::string control = d.get<std::string>("writeControl");
     settings_.writeControl = control == "timeStep"  ? WriteControl::timeStep
                              : control == "runTime" ? WriteControl::runTime

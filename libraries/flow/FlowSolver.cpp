@@ -76,6 +76,7 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
     const Dictionary pointCloudDict = case_.readSystem("pointCloudDict");
     geometry_ = readPointCloudSpec<D>(pointCloudDict);
     readState(time_.startTime());
+    startIndex_ = time_.timeIndex();
     settings_ = readFlowSettings<D>(case_, cloud_.wallPatches());
     boundaries_ = std::make_unique<Boundaries<D>>(settings_.wallConditions, settings_.wallConditionsAt,
                                                   cloud_.wallPatches(), geometry_.walls,
@@ -199,6 +200,11 @@ template <int D>
 void FlowSolver<D>::readState(double startTime) {
     const auto file = case_.timeDir(startTime) / "cloud.vtp";
     cloud_ = readCloud<D>(file);
+    // A time written after the fluid was lost (or a cloud file emptied by hand) leaves nothing to step: say so
+    // instead of running on no points (the per-step log indexed the fastest of none).
+    if (cloud_.empty())
+        throw InputError::syntax({file.string(), 0}, "the cloud has no points: nothing to run from (was the fluid lost before "
+                                                     "this time was written? start from an earlier time)");
     for (const char* name : {velocityName, accelerationName})
         if (!cloud_.hasVectorField(name)) cloud_.vectorField(name);
     for (const char* name : {pressureName, dynamicPressureName, volumeName, divergenceName})
@@ -752,6 +758,14 @@ void FlowSolver<D>::write() {
 template <int D>
 void FlowSolver<D>::fail(const std::string& what) {
     std::string message = what + " at time " + Case::timeName(time_.time());
+    // A failure in the run's first step: the state it started from is the start folder itself, as the user
+    // made it (a generated 0/cloud.vtp): writing the solver's version of it over that would change the input
+    // of the next run (its normals, fields, a uniform/time that turns it into a restart).
+    if (lastGood_ && lastGood_->valid && lastGood_->timeIndex == startIndex_) {
+        message += "; in the run's first step: " + case_.timeDir(lastGood_->time).string() +
+                   " is left as it was, to start again from";
+        throw RuntimeError(message);
+    }
     if (lastGood_ && lastGood_->valid) {
         writeState(lastGood_->cloud, lastGood_->time, lastGood_->timeIndex, lastGood_->deltaT, lastGood_->deltaT0);
         message += "; the last good state was written to " + case_.timeDir(lastGood_->time).string();

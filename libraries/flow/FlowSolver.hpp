@@ -138,6 +138,7 @@ private:
     void updateSmoothingLengths();
     void initialiseMasses();
     void startState();
+    std::int64_t startIndex_ = 0; ///< the time index the run started from (its first step's last good state)
     void handOverMasses(std::size_t firstAdded, const std::vector<bool>& remove);
     template <class Takes>
     void giveToNearest(const NeighbourSearch<D>& search, std::size_t i, Takes&& takes);

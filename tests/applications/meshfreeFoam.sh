@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # meshfreeFoam as a user runs it: a good case runs to endTime and writes its times; bad input stops with
 # exit code 1 and one "--> FATAL ERROR:" line naming the file, the line and what was expected; a solve
-# that does not converge writes the last good time and exits 1. Never a crash.
+# that does not converge writes the last good time (none in the first step) and exits 1. Never a crash.
 # Usage: meshfreeFoam.sh SOURCE_DIR BIN_DIR
 set -u
 src="$1"; bin="$2"
@@ -72,12 +72,17 @@ newCase diverging
 sed -i "s/tolerance       1e-10;/tolerance 1e-15; maxIter 1; directFallback no;/" "$work/diverging/system/gfdmSolution"
 expectFailure diverging "hydrostatic pressure solve did not converge (relative residual" "at time 0"
 
-# A solve that fails after the first step: the state the step started from is written, then exit 1.
+# A solve that fails in the run's first step, after the start: exit 1, and the start folder is left as the user
+# made it (issue 28's probe: the solver's version of the state was written over the generated 0/cloud.vtp, its
+# normals and fields changed, and a uniform/time turned it into a restart). A failure in a later step writes the
+# state that step started from (FlowSolver::fail).
 newCase divergingLater
 sed -i 's/^nu .*/nu 1e-3;/' "$work/divergingLater/constant/transportProperties"
 echo 'velocity { solver bicgstab; preconditioner jacobi; tolerance 1e-15; maxIter 1; }' >> "$work/divergingLater/system/gfdmSolution"
-expectFailure divergingLater "viscous predictor solve did not converge" "last good state"
-check "divergingLater wrote the last good state" test -s "$work/divergingLater/0/uniform/time"
+cp "$work/divergingLater/0/cloud.vtp" "$work/divergingLater.cloud"
+expectFailure divergingLater "viscous predictor solve did not converge" "in the run's first step: .*0 is left as it was"
+check "divergingLater left 0/cloud.vtp as generated" cmp -s "$work/divergingLater/0/cloud.vtp" "$work/divergingLater.cloud"
+check "divergingLater wrote no 0/uniform/time" test ! -e "$work/divergingLater/0/uniform/time"
 
 newCase correctionWithoutMasses
 echo 'volumeCorrection { enabled yes; }' >> "$work/correctionWithoutMasses/system/gfdmSolution"

@@ -123,3 +123,34 @@ TEST_F(PointCloudDict, UnknownWallPointsValueNamesTheValidOnes) {
     EXPECT_NE(e.find("wetted"), std::string::npos) << e;
     EXPECT_NE(e.find("dry"), std::string::npos) << e;
 }
+
+// Issue 28's probe: h 1e-5 in the dam break (about 5e8 points) ran for ever, memory growing by 15 MB/s; now the
+// estimate stops it before generating, at the spacing's line. The estimate is within 25 % of the fluid points the
+// generator makes (measured: 477 against 407 at h 0.01, 1.17: the estimate counts the surface's points as
+// interior ones, and the surface layer is sparser).
+TEST_F(PointCloudDict, ASpacingThatAsksForMoreThanMaxPointsIsAnError) {
+    std::string text = damBreak;
+    const auto spec = readPointCloudSpec<2>(Dictionary::readString(text, "system/pointCloudDict"));
+    EXPECT_EQ(spec.maxPoints, 2e7);
+    const Cloud<2> c = generatePointCloud(spec);
+    const double fluid = static_cast<double>(c.size() - c.count(PointKind::wall));
+    const double estimate = estimatedFluidPoints(spec);
+    EXPECT_NEAR(estimate / fluid, 1.0, 0.25);
+
+    text.replace(text.find("h 0.01;"), 7, "h 1e-5;");
+    const auto fine = readPointCloudSpec<2>(Dictionary::readString(text, "system/pointCloudDict"));
+    std::string m;
+    try {
+        generatePointCloud(fine);
+    } catch (const InputError& e) {
+        m = e.what();
+    }
+    EXPECT_NE(m.find("system/pointCloudDict:4: keyword 'spacing': expected a spacing that asks for at most maxPoints = "
+                     "20000000 points, got about 4.8e+08 fluid points"),
+              std::string::npos)
+        << m;
+    text.replace(text.find("h 1e-5;"), 7, "h 0.001;");
+    EXPECT_NO_THROW(readPointCloudSpec<2>(Dictionary::readString(text + "maxPoints 1e6;", "system/pointCloudDict")));
+    const auto capped = readPointCloudSpec<2>(Dictionary::readString(text + "maxPoints 1e4;", "system/pointCloudDict"));
+    EXPECT_THROW(generatePointCloud(capped), InputError);
+}

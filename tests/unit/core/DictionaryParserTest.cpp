@@ -307,3 +307,33 @@ TEST(DictionaryParser, RejectsAnUnknownDirective) {
     const std::string msg = inputError([] { Dictionary::readString("\n#includeEtc \"x\"\n", "pointCloudDict"); });
     EXPECT_TRUE(contains(msg, "pointCloudDict:2: unknown directive '#includeEtc'")) << msg;
 }
+
+namespace {
+
+// `a { a { ... 1; } }` n levels deep, and the list `a ((((...))));` likewise.
+std::string nestedDictionaries(int n) {
+    std::string text;
+    for (int k = 0; k < n - 1; ++k) text += "a {\n";
+    text += "a 1;\n";
+    for (int k = 0; k < n - 1; ++k) text += "}\n";
+    return text;
+}
+std::string nestedLists(int n) {
+    return "a " + std::string(static_cast<std::size_t>(n), '(') + "1" + std::string(static_cast<std::size_t>(n), ')') + ";";
+}
+
+} // namespace
+
+// Issue 28's probe: 10 000 levels crashed the parser (the stack); now a clear error at the level that is too deep.
+TEST(DictionaryParser, NestingDeeperThanAHundredLevelsIsAnError) {
+    EXPECT_NO_THROW(Dictionary::readString(nestedDictionaries(101), "deep"));  // 100 sub-dictionaries
+    EXPECT_NO_THROW(Dictionary::readString(nestedLists(100), "deep"));
+    std::string m = inputError([] { Dictionary::readString(nestedDictionaries(10000), "deep"); });
+    EXPECT_NE(m.find("deep:101: keyword 'a': expected dictionaries and lists nested at most 100 levels deep, got a deeper one"),
+              std::string::npos)
+        << m;
+    m = inputError([] { Dictionary::readString(nestedLists(20000), "deep"); });
+    EXPECT_NE(m.find("deep:1: keyword 'a': expected dictionaries and lists nested at most 100 levels deep"), std::string::npos) << m;
+    m = inputError([] { Dictionary::readString("a ( " + nestedDictionaries(101) + " );", "deep"); });
+    EXPECT_NE(m.find("nested at most 100 levels deep"), std::string::npos) << m;
+}

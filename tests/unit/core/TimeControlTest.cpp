@@ -118,6 +118,8 @@ TEST(TimeControl, RejectsEveryBadInputWithFileAndLine) {
         {"endTime 0;", {"controlDict:3:", "endTime", "> startTime (0)"}},
         {"startTime 2;\nendTime 1;", {"controlDict:4:", "endTime", "> startTime (2)"}},
         {"endTime 1; deltaT 0;", {"controlDict:3:", "deltaT", "> 0"}},
+        {"endTime 1; deltaT 1e-300; adjustTimeStep no;",
+         {"controlDict:3:", "deltaT", "reaches endTime in at most 1e9 steps", "1e+300 steps from startTime 0"}},
         {"endTime 1; maxCo 0;", {"controlDict:3:", "maxCo", "in (0, 1]"}},
         {"endTime 1; maxCo 1.5;", {"controlDict:3:", "maxCo", "in (0, 1]"}},
         {"endTime 1; maxDeltaT -1;", {"controlDict:3:", "maxDeltaT", "> 0"}},

@@ -243,6 +243,22 @@ TEST(Restart, FromSprayAloneFallsFreely) {
     EXPECT_EQ(restartFromThreePoints({Vec<2>(0.1, 0.15), Vec<2>(0.25, 0.15), Vec<2>(0.4, 0.15)}, false), 0u);
 }
 
+// Issue 28's probe: a restart from a time whose cloud has no points crashed (the log line indexed the fastest
+// point of none); now an InputError naming the file.
+TEST(Restart, FromACloudWithoutPointsIsAnError) {
+    TestCase c(stillWaterCloud(0.05), control(0.01, 0.01), solution("secondOrder"));
+    Cloud<2> empty;
+    empty.wallPatches() = {"tank"};
+    writeCloud(empty, c.path() / "0" / "cloud.vtp", 0.0);
+    std::string message;
+    try {
+        SolverRun<2> run(c);
+    } catch (const InputError& e) {
+        message = e.what();
+    }
+    EXPECT_NE(message.find("0/cloud.vtp: the cloud has no points: nothing to run from"), std::string::npos) << message;
+}
+
 // The column of tutorials/damBreak3D over its first 10 steps. The wall points of the side walls beyond the
 // column carry p_hyd = 0 (aboveWater): with Neumann rows there GMRES stalled at a relative residual of 6e-2
 // after 300 iterations on every step and left the system to the LU. The water-line wall points whose rows have
