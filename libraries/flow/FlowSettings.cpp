@@ -86,6 +86,12 @@ const Keys& gfdmSolutionKeys() {
                                              "this many h is skipped (a near-null mode of the pressure matrix)")
             .defaultValue("0.5")
             .positive();
+        correction.scalar("surfaceDisplacement", "method displacement: the free-surface points also move along their "
+                                                 "normals by this share of the volume they ask (their rows hold q = 0, "
+                                                 "so the solve does not deliver it; 0: off, as the paper)")
+            .defaultValue("0")
+            .min(0)
+            .max(2);
         correction.scalar("tolerance", "relative residual of the artificial-pressure solve (method displacement): "
                                        "a point is asked at most gamma of its volume per step, so the volume needs "
                                        "only a few digits of it")
@@ -170,6 +176,7 @@ FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::str
     s.correction.gamma = correction.get<double>("gamma");
     s.correction.maxDisplacement = correction.get<double>("maxDisplacement");
     s.correction.tolerance = correction.get<double>("tolerance");
+    s.correction.surfaceDisplacement = correction.get<double>("surfaceDisplacement");
     s.correction.method = correction.get<std::string>("method") == "pressure" ? CorrectionMethod::pressure
                                                                                 : CorrectionMethod::displacement;
     if (s.correction.enabled && !s.masses.enabled)

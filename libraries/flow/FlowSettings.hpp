@@ -10,7 +10,8 @@
 //     pointManagement     { enabled yes; rMin 0.2; rMax 0.45; }   // METHOD §7
 //     volume              { type delaunayDual; }          // the point volume (libraries/volumes)
 //     representativeMass  { enabled no; alphaK 2; smoothing yes; }    // the paper's §5 (libraries/masses)
-//     volumeCorrection    { enabled no; gamma 0.01; method displacement; maxDisplacement 0.5; tolerance 1e-4; }
+//     volumeCorrection    { enabled no; gamma 0.01; method displacement; maxDisplacement 0.5; tolerance 1e-4;
+//                           surfaceDisplacement 0; }
 //                                        // §6 (needs representativeMass); maxDisplacement in h (skip beyond)
 //     walls               { tank { type slip; } }         // one entry per wall patch: slip | noSlip | movingWall
 //     pressure            { solver gmres; preconditioner boomerAMG; tolerance 1e-8; }
@@ -57,6 +58,9 @@ struct VolumeCorrectionSettings {
     /// relative residual of the artificial-pressure solve: the displacement asks at most gamma of a point's
     /// volume per step, so a few digits of it are all the volume needs
     double tolerance = 1e-4;
+    /// method displacement: the free-surface points also move along their normals by this share of the volume
+    /// they ask (FlowSolver::displaceSurface; 0: off)
+    double surfaceDisplacement = 0;
 };
 
 template <int D>

@@ -11,6 +11,8 @@
 #include "flow/FlowFieldNames.hpp"
 #include "masses/RepresentativeMasses.hpp"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -276,6 +278,57 @@ void FlowSolver<D>::movePoints() {
     report_.massLost = 0;
 }
 
+// Where the movement changes the volume (volumeBudget): the simplices of the last step's complex (the one its
+// volume was measured on) at the moved points, by whether they have a free-surface corner, else a wall corner,
+// else neither. With static walls their sum is the flux of the moved free surface (the wall points stay put);
+// the rest of the movement's change is the complex's: simplices that become or stop being admissible, and flips.
+template <int D>
+void FlowSolver<D>::measureMovementOfSimplices() {
+    volumeChanges_.movementAtSurface = volumeChanges_.movementAtWalls = volumeChanges_.movementInside = 0;
+    lastSimplices_.clear();
+    const FluidComplex<D>& last = lastDisplaced_ ? displacedComplex_ : complex_;
+    if (!lastGood_->valid || last.size() != cloud_.size()) return;
+    const auto& x0 = lastGood_->cloud.positions();
+    const auto& x1 = cloud_.positions();
+    const auto& kinds = lastGood_->cloud.kinds();
+    for (const Simplex<D>& t : last.simplices()) {
+        std::array<std::uint32_t, D + 1> sorted = t.vertices;
+        std::sort(sorted.begin(), sorted.end());
+        lastSimplices_.push_back(sorted);
+        Eigen::Matrix<double, D, D> a0, a1;
+        for (int c = 0; c < D; ++c) {
+            a0.col(c) = x0[t.vertices[c + 1]] - x0[t.vertices[0]];
+            a1.col(c) = x1[t.vertices[c + 1]] - x1[t.vertices[0]];
+        }
+        const double d0 = a0.determinant();
+        const double change = (a1.determinant() * (d0 > 0 ? 1 : -1) - std::abs(d0)) / (D == 2 ? 2.0 : 6.0);
+        bool surface = false, wall = false;
+        for (std::uint32_t c : t.vertices) {
+            surface = surface || kinds[c] == PointKind::freeSurface;
+            wall = wall || kinds[c] == PointKind::wall;
+        }
+        (surface ? volumeChanges_.movementAtSurface : wall ? volumeChanges_.movementAtWalls : volumeChanges_.movementInside) += change;
+    }
+    std::sort(lastSimplices_.begin(), lastSimplices_.end());
+}
+
+// The simplices the moved complex has and the last one had not, whose corners were all free-surface points in
+// the last step: gaps that closed (surfaces that met, air they enclosed), volume without mass (volumeBudget).
+template <int D>
+void FlowSolver<D>::measureClosedGaps() {
+    volumeChanges_.closedGaps = 0;
+    if (!lastGood_->valid) return;
+    const auto& kinds = lastGood_->cloud.kinds();
+    for (const Simplex<D>& t : complex_.simplices()) {
+        bool bridging = true;
+        for (std::uint32_t c : t.vertices) bridging = bridging && c < kinds.size() && kinds[c] == PointKind::freeSurface;
+        if (!bridging) continue;
+        std::array<std::uint32_t, D + 1> v = t.vertices;
+        std::sort(v.begin(), v.end());
+        if (!std::binary_search(lastSimplices_.begin(), lastSimplices_.end(), v)) volumeChanges_.closedGaps += t.size;
+    }
+}
+
 // 2-4. Walls, Delaunay complex, free surface (METHOD §6, §7.6).
 template <int D>
 void FlowSolver<D>::updateFluid() {
@@ -291,11 +344,13 @@ void FlowSolver<D>::updateFluid() {
         complex_.hideWallPoints(hiddenWalls_);
     }
     ScopedPhase phase(timers_, "triangulation");
+    if (measureVolumeChanges_) measureMovementOfSimplices();
     complex_.setWallCrossing(boundaries_->thinWalls());
     complex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
     classifyFreeSurface(cloud_, complex_);
     if (measureVolumeChanges_) { // volume: where the last step ended
         volumeChanges_.movement = complex_.volume() - volumeChanges_.volume;
+        measureClosedGaps();
         volumeChanges_.management = volumeChanges_.correction = 0;
     }
 }
@@ -311,7 +366,12 @@ void FlowSolver<D>::handOverMasses(std::size_t firstAdded, const std::vector<boo
     const std::vector<double> target(cloud_.size(), 0.0);
     NeighbourSearch<D> search(cloud_.positions());
     search.setWallCrossing(boundaries_->thinWalls()); // no mass flows through a plate
-    const NeighbourLists pairs = search.pairs(cloud_.h());
+    // Only the deleted and added points exchange here: their pairs are all the exchange needs (all pairs cost
+    // 2 µs per point-step in the 3D dam break, a tenth of the step).
+    std::vector<char> involved(cloud_.size(), 0);
+    for (std::size_t i = 0; i < cloud_.size(); ++i) involved[i] = role[i] == MassRole::flagged || role[i] == MassRole::added;
+    NeighbourLists pairs;
+    search.pairsOf(cloud_.h(), involved, pairs);
     const MassExchange<D> exchange(cloud_.positions(), cloud_.h(), pairs, settings_.masses.alphaK);
     exchange.adapt(role, target, m, false);
     // A deleted point without a neighbour with mass in its support (spray next to a dry wall) gives its
@@ -537,13 +597,40 @@ template <int D>
 void FlowSolver<D>::correctVolume() {
     const bool moved = displaceForVolume();
     if (!measureVolumeChanges_) return;
+    measureAsked();
     volumeChanges_.volume = complex_.volume();
+    lastDisplaced_ = moved;
     if (moved) {
         ScopedPhase phase(timers_, "triangulation");
         displacedComplex_.hideWallPoints(complex_.hiddenWallPoints()); // after management: the complex's own
         displacedComplex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
         volumeChanges_.correction = displacedComplex_.volume() - complex_.volume();
         volumeChanges_.volume = displacedComplex_.volume();
+    }
+}
+
+// What this step's correction asked (Eq. 25, clamped), split by the rows that hold it: the Poisson solve
+// delivers the asks of the rows that carry the divergence; free-surface and water-line rows hold q = 0 and wall
+// rows a Neumann condition, so theirs arrive only through their neighbours (or surfaceDisplacement). And the
+// volume the masses say is missing, Σ m̂/ρ - Σ V over the fluid, before the correction.
+template <int D>
+void FlowSolver<D>::measureAsked() {
+    volumeChanges_.asked = volumeChanges_.askedAtSurface = volumeChanges_.askedAtWalls = volumeChanges_.deficit = 0;
+    if (!settings_.masses.enabled) return;
+    const auto& V = cloud_.scalarField(volumeName);
+    const auto& m = cloud_.scalarField(massName);
+    for (std::size_t i = 0; i < cloud_.size(); ++i)
+        if (inFluid_[i] && !isolated_[i]) volumeChanges_.deficit += m[i] / settings_.rho - V[i];
+    if (!settings_.correction.enabled) return;
+    const std::vector<double> e = volumeChangeAsked();
+    for (std::size_t k = 0; k < e.size(); ++k) {
+        const std::size_t i = active_->toFull[k];
+        const double asked = e[k] * V[i];
+        volumeChanges_.asked += asked;
+        if (active_->dirichlet[k] || active_->contactLine[k])
+            volumeChanges_.askedAtSurface += asked;
+        else if (cloud_.kinds()[i] == PointKind::wall)
+            volumeChanges_.askedAtWalls += asked;
     }
 }
 
@@ -567,6 +654,7 @@ bool FlowSolver<D>::displaceForVolume() {
     // projection of that step had to cap the corrections of dozens of points (a wall point at the column's
     // water line had p_dyn = -1.1 MPa against 1 kPa around). Moving points by 20 h threw the column up the
     // wall. No volume error asks that much of one step (gamma bounds it), so the step is skipped.
+    if (settings_.correction.surfaceDisplacement > 0) displaceSurface(dx);
     double largest = 0;
     for (std::size_t k = 0; k < dx.size(); ++k) {
         const std::size_t i = active_->toFull[k];
@@ -583,6 +671,39 @@ bool FlowSolver<D>::displaceForVolume() {
         if (isFluidKind(cloud_.kinds()[i])) x[i] += dx[k];
     }
     return true;
+}
+
+// surfaceDisplacement: the free-surface rows of the artificial-pressure solve hold q = 0, so it does not deliver
+// what the surface points ask (in the dam break about half of all asks, in a film nearly all). Each surface point
+// is moved along its outward normal by its asked volume over its share of the surface, e V_i / (Σ |F| / D over its
+// free-surface faces F), scaled by surfaceDisplacement; never towards a wall within h (a tip pushed that close to
+// the floor got a near-singular stencil: 11 m/s in one step, dam break seed 4).
+template <int D>
+void FlowSolver<D>::displaceSurface(std::vector<Vec<D>>& dx) const {
+    const std::vector<double> e = volumeChangeAsked();
+    std::vector<double> share(cloud_.size(), 0.0);
+    for (const OpenFace<D>& f : complex_.openFaces())
+        if (!f.onWall)
+            for (std::uint32_t i : f.vertices) share[i] += f.size / D;
+    const auto& V = cloud_.scalarField(volumeName);
+    for (std::size_t k = 0; k < dx.size(); ++k) {
+        const std::size_t i = active_->toFull[k];
+        if (!active_->dirichlet[k] || !isFluidKind(cloud_.kinds()[i]) || share[i] <= 0) continue;
+        const Vec<D>& n = complex_.surfaceNormal(i);
+        if (n.squaredNorm() == 0) continue;
+        Vec<D> d = (settings_.correction.surfaceDisplacement * e[k] * V[i] / share[i]) * n;
+        const Vec<D>& xi = cloud_.positions()[i];
+        const double h = cloud_.h()[i];
+        for (const WallSurface<D>& w : boundaries_->walls()) {
+            if (std::abs(w.shape->signedDistanceBound(xi)) >= h) continue; // a lower bound on the distance
+            const Vec<D> towards = w.shape->closestPoint(xi) - xi;
+            const double distance = towards.norm();
+            if (distance >= h || distance == 0) continue;
+            const double into = d.dot(towards) / distance;
+            if (into > 0) d -= (into / distance) * towards;
+        }
+        dx[k] += d;
+    }
 }
 
 template <int D>

@@ -50,6 +50,7 @@
 #include "gfdm/Stencils.hpp"
 #include "volumes/VolumeDefinition.hpp"
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -144,6 +145,10 @@ private:
     void giveToNearest(const NeighbourSearch<D>& search, std::size_t i, Takes&& takes);
     std::vector<double> volumeChangeAsked() const;
     bool displaceForVolume(); ///< the artificial displacement of correctVolume; whether it moved points
+    void displaceSurface(std::vector<Vec<D>>& dx) const; ///< surfaceDisplacement's part of the displacement
+    void measureMovementOfSimplices(); ///< volumeChanges_'s movementAtSurface, ...AtWalls, ...Inside
+    void measureClosedGaps();          ///< volumeChanges_'s closedGaps (after the complex of the moved points)
+    void measureAsked();      ///< volumeChanges_'s asked volumes and deficit (measured runs only)
 
     const Case& case_;
     TimeControl& time_;
@@ -159,6 +164,8 @@ private:
     std::vector<char> hiddenWalls_; ///< wall points covered by a moving wall (Boundaries::hiddenWallPoints)
     double initialVolume_ = 0;
     bool measureVolumeChanges_ = false;
+    std::vector<std::array<std::uint32_t, D + 1>> lastSimplices_; ///< the last complex's, sorted corners (measured runs)
+    bool lastDisplaced_ = false; ///< the last step's volume was measured on displacedComplex_ (measured runs)
     VolumeChanges volumeChanges_;    ///< this step's, when measured (volume: after the last completed step)
     FluidComplex<D> displacedComplex_; ///< the complex after the correction's displacement, when measured
     StepReport report_;

@@ -278,16 +278,34 @@ template <int D> void VolumeBudget<D>::execute(const FlowFields<D>& f) {
         const double start = c.volume - c.movement - c.management - c.correction;
         std::ostringstream first;
         first << std::setprecision(9) << start;
-        this->setHeader({"volume", "movement", "management", "correction"},
+        this->setHeader({"volume", "movement", "management", "correction", "movementAtSurface", "movementAtWalls",
+                         "movementInside", "closedGaps", "asked", "askedAtSurface", "askedAtWalls", "deficit"},
                         {"the fluid complex's volume after each step and the sums since the start of its changes by the "
                          "movement, the point management and the volume correction [m^3] (m^2 in 2D): volume = " +
-                         first.str() + " + movement + management + correction"});
+                         first.str() + " + movement + management + correction",
+                         "movementAtSurface, movementAtWalls, movementInside: the sums of the parts of movement the last "
+                         "step's simplices (with a free-surface corner, else a wall corner, else neither) account for at the "
+                         "moved points; the rest of movement is the complex's change of its simplices; closedGaps: of it, the "
+                         "simplices that appeared with every corner a free-surface point of the last step",
+                         "asked, askedAtSurface, askedAtWalls: the sums since the start of the volume the correction asked "
+                         "(sum of e_i V_i, Eq. 25 clamped) and of its parts asked of free-surface / water-line rows and of "
+                         "wall rows; deficit: this step's sum of m/rho - V over the fluid, before its correction"});
     }
     sums_.volume = c.volume;
     sums_.movement += c.movement;
     sums_.management += c.management;
     sums_.correction += c.correction;
-    this->writeRow(f.time, {sums_.volume, sums_.movement, sums_.management, sums_.correction});
+    sums_.movementAtSurface += c.movementAtSurface;
+    sums_.movementAtWalls += c.movementAtWalls;
+    sums_.movementInside += c.movementInside;
+    sums_.closedGaps += c.closedGaps;
+    sums_.asked += c.asked;
+    sums_.askedAtSurface += c.askedAtSurface;
+    sums_.askedAtWalls += c.askedAtWalls;
+    sums_.deficit = c.deficit;
+    this->writeRow(f.time, {sums_.volume, sums_.movement, sums_.management, sums_.correction, sums_.movementAtSurface,
+                            sums_.movementAtWalls, sums_.movementInside, sums_.closedGaps, sums_.asked, sums_.askedAtSurface,
+                            sums_.askedAtWalls, sums_.deficit});
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -62,8 +62,19 @@
 //    other columns sum since the start of this run how the step's phases changed it: the movement (with
 //    keepInsideWalls and the new h), the point management (merges, near-wall deletions, added points) and
 //    the volume correction's displacement, so that volume = volume(t0) + movement + management +
-//    correction (the second header line gives volume(t0)). The solver measures these only when this
-//    function object is listed, at the cost of one more Delaunay complex per corrected step.
+//    correction (the second header line gives volume(t0)). Then `movementAtSurface movementAtWalls
+//    movementInside`: the sums of the parts of movement that the last step's simplices account for at the moved
+//    points, by whether a simplex has a free-surface corner, else a wall corner, else neither (with static walls
+//    their total is the moved free surface's flux; movement minus the three is the complex's change of its
+//    simplices: gaps that close or open, flips), and `closedGaps`: the sum of the simplices that appeared with
+//    every corner a free-surface point of the last step (surfaces that met, air they enclosed: volume without
+//    mass). Then, for the paper's method, `asked askedAtSurface askedAtWalls deficit`: the sums since the start
+//    of what the correction asked (Σ e_i V_i with e_i the clamped (ρ̂_i - ρ)/ρ of Eq. 25) and of the parts asked
+//    of free-surface and water-line rows and of wall rows (whose rows in the Poisson solve hold q = 0 or a
+//    Neumann condition instead: correction / asked is the share delivered), and this step's deficit Σ m̂/ρ - Σ V
+//    over the fluid before its correction (what the masses say is missing; 0 without representative masses). The
+//    solver measures these only when this function object is listed, at the cost of one more Delaunay complex per
+//    corrected step.
 //
 // Notes: units SI (m, m³, kg, s). Bad input throws InputError with file:line (unknown type listing the
 // valid ones, an axis not of the dimension, a location with the wrong number of components, a field
@@ -102,6 +113,18 @@ struct VolumeChanges {
     double movement = 0;   ///< the points' move, keepInsideWalls and the new h
     double management = 0; ///< merges, near-wall deletions and added points
     double correction = 0; ///< the volume correction's displacement
+    /// The part of movement that the last complex's simplices account for at the moved points, by whether they
+    /// have a free-surface corner, else a wall corner, else neither (the rest of movement: simplices that become
+    /// or stop being admissible, and flips)
+    double movementAtSurface = 0, movementAtWalls = 0, movementInside = 0;
+    /// of the complex's own part of movement: the simplices that appeared with every corner a free-surface point
+    /// of the last step (gaps that closed, air enclosed)
+    double closedGaps = 0;
+    /// What the step's correction asked, Σ e_i V_i (Eq. 25, clamped; either method), and the parts of it asked of
+    /// free-surface and water-line rows and of wall rows (the Poisson solve's rows there hold q = 0 or a Neumann
+    /// condition, not the ask)
+    double asked = 0, askedAtSurface = 0, askedAtWalls = 0;
+    double deficit = 0; ///< Σ m̂/ρ - Σ V over the fluid before the correction (representative masses; else 0)
 };
 
 /// What a function object sees after a completed time step.

@@ -269,6 +269,34 @@ template <int D> void NeighbourSearch<D>::pairs(const std::vector<double>& h, Ne
     excludeAcrossWalls(walls_, positions_, reach, out);
 }
 
+template <int D>
+void NeighbourSearch<D>::pairsOf(const std::vector<double>& h, const std::vector<char>& involved, NeighbourLists& out) const {
+    checkSizes(h.size(), size());
+    checkSizes(involved.size(), size());
+    const std::size_t n = size();
+    const double hMax = h.empty() ? 0.0 : *std::max_element(h.begin(), h.end());
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> found;
+    std::vector<std::uint32_t> near;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!involved[i]) continue;
+        within(positions_[i], std::sqrt(0.5 * (h[i] * h[i] + hMax * hMax)), near);
+        for (std::uint32_t j : near) {
+            if (j == i || (involved[j] && j < i)) continue; // a pair of two involved points: found from the lower
+            if ((positions_[j] - positions_[i]).squaredNorm() <= 0.5 * (h[i] * h[i] + h[j] * h[j]))
+                found.emplace_back(static_cast<std::uint32_t>(i), j);
+        }
+    }
+    out.offsets.assign(n + 1, 0);
+    for (const auto& [i, j] : found) ++out.offsets[i + 1], ++out.offsets[j + 1];
+    for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
+    out.indices.resize(out.offsets[n]);
+    std::vector<std::size_t> next(out.offsets.begin(), out.offsets.end() - 1);
+    for (const auto& [i, j] : found) {
+        out.indices[next[i]++] = j;
+        out.indices[next[j]++] = i;
+    }
+}
+
 template <int D> NeighbourLists NeighbourSearch<D>::pairs(const std::vector<double>& h) const {
     NeighbourLists out;
     pairs(h, out);

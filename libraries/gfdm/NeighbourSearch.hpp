@@ -84,6 +84,10 @@ public:
     /// points (mass transfer); i itself is not listed. Reuses the capacity of `out`; h as for supports().
     void pairs(const std::vector<double>& h, NeighbourLists& out) const;
     NeighbourLists pairs(const std::vector<double>& h) const;
+    /// The pairs of pairs() that have an involved point (involved[i] != 0): an involved point's list is its
+    /// whole P_i, another point's lists only its involved partners (symmetric still). For exchanges in which
+    /// only a few points take part (the masses of deleted and added points), at the cost of their queries.
+    void pairsOf(const std::vector<double>& h, const std::vector<char>& involved, NeighbourLists& out) const;
 
 private:
     struct Impl;

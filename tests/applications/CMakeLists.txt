@@ -13,6 +13,7 @@ add_test(NAME volumeCheck.optionsToleranceAndBadInput
 add_test(NAME licence.gplFileAndSpdxIdentifiers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/licence.sh ${CONFLUX_ROOT})
 add_test(NAME setCloudFields.thrownDropAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setCloudFields.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME film.layerAndInclineBothMethods COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/film.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME massReport.optionsToleranceAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/massReport.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)
 # The speed-versus-error report (make report): the tutorial READMEs' blocks against report/README.md, and the

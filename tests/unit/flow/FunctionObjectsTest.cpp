@@ -243,24 +243,33 @@ TEST(FunctionObjects, VolumeBudgetSumsTheStepsChangesAndNeedsThem) {
     } catch (const RuntimeError& e) {
         EXPECT_TRUE(contains(e.what(), "budget")) << e.what();
     }
-    VolumeChanges step{0.0201, -0.0002, 0.0001, 0.0002}; // from 0.02
+    VolumeChanges step{0.0201, -0.0002, 0.0001, 0.0002, -0.0001, 0.00002, -0.00003, 0.00001, 0.0003, 0.0001, 0.00005, 0.0004}; // from 0.02
     FlowFields<2> f = r.fields(0.001);
     f.volumeChanges = &step;
     functions.execute(f);
-    step = {0.0198, -0.0004, 0.0001, 0.0}; // from 0.0201
+    step = {0.0198, -0.0004, 0.0001, 0.0, -0.0002, 0.0, 0.0, 0.00002, 0.0002, 0.0, 0.0, 0.0005}; // from 0.0201
     f.time = 0.002;
     functions.execute(f);
     const std::vector<std::string> text = lines(datFile(dir, "budget", "0"));
-    ASSERT_EQ(text.size(), 4u);
-    EXPECT_EQ(text[0], "# time volume movement management correction");
+    ASSERT_EQ(text.size(), 6u);
+    EXPECT_EQ(text[0], "# time volume movement management correction movementAtSurface movementAtWalls movementInside "
+                       "closedGaps asked askedAtSurface askedAtWalls deficit");
     EXPECT_TRUE(contains(text[1], "volume = 0.02 + movement + management + correction")) << text[1];
-    const std::vector<double> row = numbers(text[3]);
-    ASSERT_EQ(row.size(), 5u);
+    const std::vector<double> row = numbers(text[5]);
+    ASSERT_EQ(row.size(), 13u);
     EXPECT_DOUBLE_EQ(row[0], 0.002);
     EXPECT_DOUBLE_EQ(row[1], 0.0198);
     EXPECT_NEAR(row[2], -0.0006, 1e-15);
     EXPECT_NEAR(row[3], 0.0002, 1e-15);
     EXPECT_NEAR(row[4], 0.0002, 1e-15);
+    EXPECT_NEAR(row[5], -0.0003, 1e-15); // movementAtSurface: summed
+    EXPECT_NEAR(row[6], 0.00002, 1e-15);
+    EXPECT_NEAR(row[7], -0.00003, 1e-15);
+    EXPECT_NEAR(row[8], 0.00003, 1e-15); // closedGaps: summed
+    EXPECT_NEAR(row[9], 0.0005, 1e-15);  // asked: summed
+    EXPECT_NEAR(row[10], 0.0001, 1e-15);
+    EXPECT_NEAR(row[11], 0.00005, 1e-15);
+    EXPECT_NEAR(row[12], 0.0005, 1e-15); // deficit: this step's
     EXPECT_FALSE(FunctionObjects<2>(Case(dir.path()), nullptr, 0, 0.02).needVolumeChanges());
 }
 

@@ -5,6 +5,7 @@
 #include "FlowTestSupport.hpp"
 
 #include "cloud/InitialFields.hpp"
+#include "flow/FunctionObjects.hpp"
 
 #include <gtest/gtest.h>
 
@@ -131,6 +132,35 @@ TEST(InitialVelocity, ADivergentVelocityIsProjectedAtTheStart) {
     // points (linear fits; 4 % of the speed there, 0.05 m/s).
     EXPECT_LE(interior, 7e-14);
     EXPECT_LE(surface, 4e-3);
+}
+
+// volumeBudget's split of the movement: in the plane strain v = (x/2, -y/2) (divergence-free, so the start's
+// projection keeps it), a first-order move x + dt v maps every simplex linearly, and its area changes by
+// det(I + dt ∇v) - 1 = -dt²/4 exactly: the last complex's simplices at the moved points must say so, all of it
+// in the simplices with a surface corner and those without, none at walls (a free drop).
+TEST(VolumeBudget, TheMovedSimplicesOfAStrainedDropShrinkByTheMapsDeterminant) {
+    const double dt = 2e-3;
+    TestCase c(dropCloud(2, 0.01, 0.1),
+               "startFrom latestTime; endTime 1; deltaT " + std::to_string(dt) +
+                   "; adjustTimeStep no; writeControl timeStep; writeInterval 100;\n"
+                   "functions { budget { type volumeBudget; } }\n",
+               "movement firstOrder;\n" + solution, "rho 1000; nu 1e-6;", "value (0 0);");
+    setFields<2>(c, "defaultFieldValues { velocity (\"x/2\" \"-y/2\"); }");
+    SolverRun<2> run(c);
+    const double v0 = run.solver().complex().volume();
+    run.step();
+    const auto* budget = dynamic_cast<const VolumeBudget<2>*>(run.functions().find("budget"));
+    ASSERT_NE(budget, nullptr);
+    const VolumeChanges& sums = budget->sums();
+    const double simplices = sums.movementAtSurface + sums.movementAtWalls + sums.movementInside;
+    // Measured: 1.000000000 dt²/4 of the volume (to 1e-9 of it), 8 % of it in the simplices with a surface corner;
+    // the movement as a whole (the complex after the move) the same.
+    EXPECT_NEAR(simplices / v0, -dt * dt / 4, 1e-10 * dt * dt);
+    EXPECT_EQ(sums.movementAtWalls, 0.0);
+    EXPECT_LT(sums.movementAtSurface, 0.0);
+    EXPECT_LT(sums.movementInside, 0.0);
+    std::printf("    simplices %.9e of dt^2/4 (surface %.3e, inside %.3e), movement %.3e\n", -simplices / v0 / (dt * dt / 4),
+                sums.movementAtSurface / v0, sums.movementInside / v0, sums.movement / v0);
 }
 
 // A dye of the user's own in still water whose h shrinks in a zone (hole filling adds points): the new points

@@ -4,8 +4,11 @@
 // volume back within a few steps, without moving otherwise; Σ m̂ stays exact.
 #include "FlowTestSupport.hpp"
 
+#include "flow/FunctionObjects.hpp"
+
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <numeric>
@@ -86,23 +89,65 @@ TEST(VolumeCorrection, VolumeBudgetPutsTheRecoveryInTheCorrectionColumn) {
     ASSERT_NE(b, nullptr);
     const VolumeChanges& sums = b->sums();
     const double v0 = run.solver().initialVolume(); // the unsqueezed drop's, from 0/uniform/time
-    std::printf("    squeezed by %.2e; sums: movement %.2e, management %.2e, correction %.2e (of V0)\n",
-                squeezed / v0 - 1, sums.movement / v0, sums.management / v0, sums.correction / v0);
+    std::printf("    squeezed by %.2e; sums: movement %.2e, management %.2e, correction %.2e, asked %.2e (at the surface "
+                "%.2e, at walls %.2e), deficit at the end %.2e (of V0)\n",
+                squeezed / v0 - 1, sums.movement / v0, sums.management / v0, sums.correction / v0, sums.asked / v0,
+                sums.askedAtSurface / v0, sums.askedAtWalls / v0, sums.deficit / v0);
     EXPECT_NEAR(sums.volume, squeezed + sums.movement + sums.management + sums.correction, 1e-14 * v0);
     EXPECT_NEAR(sums.correction / v0, 1 - squeezed / v0, 1e-3);
     EXPECT_LE(std::abs(sums.movement) + std::abs(sums.management), 1e-3 * v0);
+    // What was asked: 1.10e-2 V0 for 1.00e-2 delivered (0.9e-3 of it at the surface, whose rows hold q = 0), and
+    // the deficit the masses saw at the end 3.5e-7 V0.
+    EXPECT_GE(sums.asked, sums.correction);
+    EXPECT_LE(sums.asked, 1.2 * sums.correction);
+    EXPECT_GT(sums.askedAtSurface, 0.0);
+    EXPECT_EQ(sums.askedAtWalls, 0.0); // a free drop
+    EXPECT_LE(std::abs(sums.deficit), 1e-5 * v0);
     // The file: the same sums in its last row, volume(t0) in its header.
     std::ifstream in(c.path() / "postProcessing" / "budget" / "0" / "budget.dat");
     std::string header, comment, line, last;
     std::getline(in, header);
     std::getline(in, comment);
     while (std::getline(in, line)) last = line;
-    EXPECT_EQ(header, "# time volume movement management correction");
+    EXPECT_EQ(header, "# time volume movement management correction movementAtSurface movementAtWalls movementInside "
+                      "closedGaps asked askedAtSurface askedAtWalls deficit");
     std::istringstream row(last);
-    double t, volume, movement, management, correction;
-    row >> t >> volume >> movement >> management >> correction;
+    double t, volume, movement, management, correction, atSurface, atWalls, inside, closedGaps, asked, askedAtSurface,
+        askedAtWalls, deficit;
+    row >> t >> volume >> movement >> management >> correction >> atSurface >> atWalls >> inside >> closedGaps >> asked >>
+        askedAtSurface >> askedAtWalls >> deficit;
+    EXPECT_EQ(closedGaps, 0.0); // a drop at rest
+    EXPECT_NEAR(asked, sums.asked, 1e-8 * std::abs(sums.asked));
+    EXPECT_NEAR(deficit, sums.deficit, 1e-8 * v0);
     EXPECT_NEAR(correction, sums.correction, 1e-8 * std::abs(sums.correction));
     EXPECT_NEAR(volume, sums.volume, 1e-8 * sums.volume);
+}
+
+// surfaceDisplacement: the squeezed drop's free-surface points ask as its interior does, but their rows of the
+// artificial-pressure solve hold q = 0; moved along their normals by what they ask, the drop gets more of its
+// volume back in the first step (delivered / asked from the budget's columns).
+TEST(VolumeCorrection, SurfaceDisplacementDeliversWhatTheSurfacePointsAsk) {
+    const auto firstStep = [](double surface) {
+        std::string solution = corrected;
+        solution.replace(solution.find("volumeCorrection { enabled yes; }"), std::string("volumeCorrection { enabled yes; }").size(),
+                         "volumeCorrection { enabled yes; surfaceDisplacement " + std::to_string(surface) + "; }");
+        TestCase c(dropCloud, control(0.05, 1) + "functions { budget { type volumeBudget; } }\n", solution,
+                   "rho 1000; nu 1e-6;", "value (0 0);");
+        squeeze(c, 0.99);
+        SolverRun<2> run(c);
+        run.step();
+        const VolumeChanges& sums = dynamic_cast<const VolumeBudget<2>*>(run.functions().find("budget"))->sums();
+        return std::array<double, 3>{sums.correction / sums.asked, sums.askedAtSurface / sums.asked,
+                                     sums.volume / run.solver().initialVolume() - 1};
+    };
+    const auto off = firstStep(0), on = firstStep(1);
+    std::printf("    delivered / asked in the first step: %.3f without, %.3f with (surface rows ask %.3f of it); volume "
+                "error after it (the complex's, after the correction) %.2e and %.2e\n", off[0], on[0], off[1], off[2], on[2]);
+    // Measured: 0.927 without, 0.999 with (the surface rows ask 0.071 of it); the volume after it -8.7e-4 and
+    // -1.7e-4 off V0 (squeezed by 1e-2).
+    EXPECT_NEAR(off[0], 0.927, 0.02);
+    EXPECT_NEAR(on[0], 1.0, 0.02);
+    EXPECT_LT(std::abs(on[2]), 0.3 * std::abs(off[2]));
 }
 
 TEST(VolumeCorrection, StepAskingMoreThanMaxDisplacementIsSkipped) {

@@ -155,6 +155,39 @@ TEST(NeighbourSearch, SymmetricPairsMatchBruteForceAndAreSymmetricIn3D) {
     expectPairsMatchBruteForce(randomCloud<3>(2500, 0.08, 0.25, 7));
 }
 
+// pairsOf: exactly the pairs of pairs() with an involved point, listed at both ends, and nothing else.
+template <int D> void expectPairsOfMatchPairs(const RandomCloud<D>& c, unsigned every) {
+    NeighbourSearch<D> search(c.x);
+    const NeighbourLists all = search.pairs(c.h);
+    std::vector<char> involved(c.x.size(), 0);
+    std::size_t nInvolved = 0;
+    for (std::size_t i = 0; i < involved.size(); i += every) involved[i] = 1, ++nInvolved;
+    NeighbourLists some;
+    search.pairsOf(c.h, involved, some);
+    ASSERT_EQ(some.size(), c.x.size());
+    std::size_t entries = 0;
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+        std::vector<std::uint32_t> expected;
+        for (std::uint32_t j : all[i])
+            if (involved[i] || involved[j]) expected.push_back(j);
+        std::sort(expected.begin(), expected.end());
+        ASSERT_EQ(sorted(some[i]), expected) << "point " << i;
+        entries += expected.size();
+    }
+    EXPECT_EQ(some.entries(), entries);
+    EXPECT_GT(nInvolved, 10u);
+    if (every > 1)
+        EXPECT_LT(some.entries(), all.entries()); // a meaningful test: not every pair
+    else
+        EXPECT_EQ(some.entries(), all.entries());
+}
+
+TEST(NeighbourSearch, PairsOfInvolvedPointsAreThePairsThatHaveOne) {
+    expectPairsOfMatchPairs(randomCloud<2>(2000, 0.02, 0.1, 6), 17);
+    expectPairsOfMatchPairs(randomCloud<3>(2500, 0.08, 0.25, 7), 3);
+    expectPairsOfMatchPairs(randomCloud<2>(500, 0.05, 0.05, 9), 1); // all involved: pairs() itself
+}
+
 TEST(NeighbourSearch, WithinFindsExactlyThePointsInsideThePlainRadius) {
     const auto c = randomCloud<3>(3000, 0.1, 0.1, 8);
     NeighbourSearch<3> search(c.x);
