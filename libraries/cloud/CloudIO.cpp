@@ -34,6 +34,7 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <numeric>
@@ -188,9 +189,68 @@ template <int D> vtkSmartPointer<vtkPolyData> toPolyData(const Cloud<D>& cloud, 
 // VTK 9.1's reader dereferences the array it failed to create when a `type` attribute is not a type
 // name, and misreads string arrays under an unknown header_type: a damaged or hand-edited header
 // would crash the program rather than fail. So the XML structure is parsed and checked first; the
-// parser stops where the appended binary data begins, so this costs little even for large files.
-// (Bytes damaged inside the binary block sizes or offsets can still crash VTK's string-array reader;
-// with atomic writes such files come only from a failing disk or a hex editor.)
+// parser stops where the appended binary data begins, so this costs little even for large files; then the
+// appended blocks' byte counts are checked against the file and the header (checkAppendedBlocks). (Bytes
+// damaged inside a block, not its count, still reach VTK: with atomic writes such files come only from a
+// failing disk or a hex editor.)
+// The appended raw blocks, each a byte count (UInt32 or UInt64, in the file's byte order) and the bytes: VTK's
+// reader trusts the counts, so a count that lies (a header_type or byte_order changed without the data, a
+// truncated file) made it read past its buffers and crash. Each count must fit the file, end where the next
+// block begins (VTK writes them one after the other; a UInt32 header_type over UInt64 counts passes every size
+// test but this one), and where the header says how many values an array holds (points, point data, field
+// data), equal their bytes.
+template <class Block>
+void checkAppendedBlocks(const fs::path& file, const SourceLocation& where, vtkXMLDataElement* root,
+                         vtkXMLDataElement* appended, std::int64_t start, std::vector<Block> blocks) {
+    if (blocks.empty()) return;
+    std::sort(blocks.begin(), blocks.end(), [](const Block& a, const Block& b) { return a.offset < b.offset; });
+    const std::string failure = "cannot read the cloud as VTK XML PolyData: ";
+    if (!appended || start <= 0)
+        throw InputError::syntax(where, failure + "arrays refer to appended data, but the file has no <AppendedData> "
+                                                  "(a truncated file?)");
+    const char* encoding = appended->GetAttribute("encoding");
+    // Compressed or base64 blocks have other headers: VTK checks those itself.
+    if (root->GetAttribute("compressor") || (encoding && std::string(encoding) != "raw")) return;
+    const char* headerType = root->GetAttribute("header_type");
+    const int headerBytes = headerType && std::string(headerType) == "UInt64" ? 8 : 4;
+    const char* byteOrder = root->GetAttribute("byte_order");
+    const bool bigEndian = byteOrder && std::string(byteOrder) == "BigEndian";
+    std::error_code ec;
+    const auto fileSize = static_cast<std::int64_t>(fs::file_size(file, ec));
+    std::ifstream is(file, std::ios::binary);
+    for (std::size_t n = 0; n < blocks.size(); ++n) {
+        const Block& b = blocks[n];
+        const std::int64_t at = start + b.offset;
+        std::array<unsigned char, 8> raw{};
+        if (b.offset < 0 || at + headerBytes > fileSize || !is.seekg(at) ||
+            !is.read(reinterpret_cast<char*>(raw.data()), headerBytes))
+            throw InputError::syntax(where, failure + "array '" + b.name + "': its data at offset " +
+                                                std::to_string(b.offset) + " lies beyond the end of the file (" +
+                                                std::to_string(fileSize) + " bytes): a truncated file");
+        std::uint64_t count = 0;
+        for (int k = 0; k < headerBytes; ++k) {
+            const int byte = bigEndian ? k : headerBytes - 1 - k; // the most significant first
+            count = (count << 8) | raw[static_cast<std::size_t>(byte)];
+        }
+        const std::string says = "array '" + b.name + "': its block says " + std::to_string(count) + " bytes";
+        if (count > static_cast<std::uint64_t>(fileSize - at - headerBytes))
+            throw InputError::syntax(where, failure + says + ", but the file has " +
+                                                std::to_string(fileSize - at - headerBytes) +
+                                                " after it (a truncated file, or a header_type or byte_order that "
+                                                "does not match the data)");
+        if (b.bytes >= 0 && count != static_cast<std::uint64_t>(b.bytes))
+            throw InputError::syntax(where, failure + says + ", the header's sizes give " + std::to_string(b.bytes) +
+                                                " (a NumberOfPoints, header_type or byte_order that does not match "
+                                                "the data)");
+        const std::int64_t end = b.offset + headerBytes + static_cast<std::int64_t>(count);
+        if (n + 1 < blocks.size() && end != blocks[n + 1].offset)
+            throw InputError::syntax(where, failure + says + ": it ends at offset " + std::to_string(end) +
+                                                ", but array '" + blocks[n + 1].name + "' starts at " +
+                                                std::to_string(blocks[n + 1].offset) +
+                                                " (a header_type or byte_order that does not match the data)");
+    }
+}
+
 void checkHeader(const fs::path& file, const SourceLocation& where, VtkMessageCapture& messages) {
     const std::string failure = "cannot read the cloud as VTK XML PolyData: ";
     std::ifstream is(file, std::ios::binary);
@@ -215,20 +275,53 @@ void checkHeader(const fs::path& file, const SourceLocation& where, VtkMessageCa
 
     static const std::array<const char*, 11> types = {"Int8",  "UInt8",  "Int16",   "UInt16",  "Int32", "UInt32",
                                                       "Int64", "UInt64", "Float32", "Float64", "String"};
-    std::vector<vtkXMLDataElement*> pending = {root};
+    static const std::array<int, 11> typeSizes = {1, 1, 2, 2, 4, 4, 8, 8, 4, 8, 0};
+    // Each appended array with its declared size in bytes (-1: not known from the header, as for strings
+    // and cell arrays): the number of tuples is the piece's NumberOfPoints for point data and points, the
+    // array's NumberOfTuples in field data.
+    struct Block {
+        std::string name;
+        std::int64_t offset = 0;
+        std::int64_t bytes = -1;
+    };
+    std::vector<Block> blocks;
+    vtkXMLDataElement* appended = nullptr;
+    std::vector<std::pair<vtkXMLDataElement*, std::int64_t>> pending = {{root, -1}}; // element, tuples of its arrays
     while (!pending.empty()) {
-        vtkXMLDataElement* e = pending.back();
+        auto [e, tuples] = pending.back();
         pending.pop_back();
         const std::string name = e->GetName() ? e->GetName() : "";
+        if (name == "AppendedData") appended = e;
         if (name == "DataArray" || name == "Array") {
             const std::string type = attribute(e, "type");
-            if (std::none_of(types.begin(), types.end(), [&](const char* t) { return type == t; }))
+            const auto known = std::find_if(types.begin(), types.end(), [&](const char* t) { return type == t; });
+            if (known == types.end())
                 throw InputError::syntax(where, failure + "array '" + attribute(e, "Name") +
                                                     "' has the unknown type \"" + type + "\"");
+            long long offset = 0, count = 0, components = 1;
+            if (attribute(e, "format") == "appended" && e->GetScalarAttribute("offset", offset)) {
+                Block b{attribute(e, "Name"), offset, -1};
+                const int size = typeSizes[static_cast<std::size_t>(known - types.begin())];
+                e->GetScalarAttribute("NumberOfComponents", components);
+                if (e->GetScalarAttribute("NumberOfTuples", count)) tuples = count;
+                if (size > 0 && tuples >= 0) b.bytes = tuples * components * size;
+                blocks.push_back(b);
+            }
         }
-        for (int i = 0; i < e->GetNumberOfNestedElements(); ++i)
-            pending.push_back(e->GetNestedElement(i));
+        std::int64_t nested = -1;
+        long long points = 0;
+        if (name == "Piece" && e->GetScalarAttribute("NumberOfPoints", points)) nested = points;
+        for (int i = 0; i < e->GetNumberOfNestedElements(); ++i) {
+            vtkXMLDataElement* child = e->GetNestedElement(i);
+            const std::string childName = child->GetName() ? child->GetName() : "";
+            // Point data and points have one tuple per point; cells (Verts ...) and field data say their own.
+            std::int64_t t = -1;
+            if (name == "Piece" && (childName == "PointData" || childName == "Points")) t = nested;
+            if ((name == "PointData" || name == "Points") && tuples >= 0) t = tuples;
+            pending.push_back({child, t});
+        }
     }
+    checkAppendedBlocks(file, where, root, appended, parser->GetAppendedDataPosition(), blocks);
 }
 
 vtkSmartPointer<vtkPolyData> readPolyData(const fs::path& file, bool withPointData) {

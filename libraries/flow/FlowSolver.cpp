@@ -558,11 +558,15 @@ void FlowSolver<D>::solveFlow() {
         fail(os.str());
     }
     report_.divergenceError = maxV > 0 ? maxDiv / maxV : 0;
-    if (report_.points > 0 && active_->toFull.empty())
-        Log::warning("at t = " + std::to_string(time_.time()) + " no point takes part in the flow any more: " +
-                     (report_.isolated > 0 ? "the " + std::to_string(report_.isolated) +
-                                                 " fluid points left are spray and move ballistically"
-                                           : std::string("no fluid is left (its last points were merged or deleted)")));
+    // A run whose fluid is gone cannot be right (issue 28's probe: fixed steps of 0.05 s lost the dam break's
+    // water by t = 0.3 and the run wrote empty time folders to the end and exited 0): stop with an error.
+    if (report_.points > 0 && active_->toFull.empty()) {
+        if (report_.isolated == 0)
+            fail("no fluid is left: its last points were merged or deleted (the volume error is 100 %; a time step "
+                 "too large for the flow loses it so: see deltaT and maxCo in system/controlDict)");
+        Log::warning("at t = " + std::to_string(time_.time()) + " no point takes part in the flow any more: the " +
+                     std::to_string(report_.isolated) + " fluid points left are spray and move ballistically");
+    }
     report_.points = active_->toFull.size();
     report_.freeSurface = 0;
     for (std::size_t k = 0; k < active_->toFull.size(); ++k) report_.freeSurface += active_->dirichlet[k] != 0;

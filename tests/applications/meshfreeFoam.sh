@@ -84,6 +84,16 @@ expectFailure divergingLater "viscous predictor solve did not converge" "in the 
 check "divergingLater left 0/cloud.vtp as generated" cmp -s "$work/divergingLater/0/cloud.vtp" "$work/divergingLater.cloud"
 check "divergingLater wrote no 0/uniform/time" test ! -e "$work/divergingLater/0/uniform/time"
 
+# A run whose fluid is gone stops with an error (issue 28's probe: fixed steps of 0.05 s lose the dam break's water
+# by t = 0.3 s, and the run wrote empty time folders to its end and exited 0).
+cp -r "$src/tutorials/damBreak" "$work/fluidGone"
+rm -rf "$work/fluidGone"/[0-9]* "$work/fluidGone"/log.* "$work/fluidGone/postProcessing"
+sed -i 's/^\( *h  *\)[0-9.e-]*;/\10.016;/' "$work/fluidGone/system/pointCloudDict"
+sed -i 's/^deltaT .*/deltaT 0.05;/; s/^adjustTimeStep .*/adjustTimeStep no;/; s/^endTime .*/endTime 1;/' "$work/fluidGone/system/controlDict"
+"$bin/pointCloudGenerate" -case "$work/fluidGone" -noReport > "$work/fluidGone.generate" 2>&1
+expectFailure fluidGone "no fluid is left: its last points were merged or deleted" "deltaT and maxCo"
+check "fluidGone wrote no time folder at its end time" test ! -e "$work/fluidGone/1"
+
 newCase correctionWithoutMasses
 echo 'volumeCorrection { enabled yes; }' >> "$work/correctionWithoutMasses/system/gfdmSolution"
 expectFailure correctionWithoutMasses "gfdmSolution:" "representativeMass { enabled yes; }"

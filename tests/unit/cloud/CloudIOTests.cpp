@@ -356,6 +356,58 @@ TEST(CloudIO, ReadsFilesThatParaViewWroteCompressedInline) {
     EXPECT_EQ(readCloudTime(theirs), 2.0);
 }
 
+// Appended raw files with 32-bit block counts or in big-endian byte order, as VTK writes them, read as ours.
+TEST(CloudIO, ReadsAppendedFilesWithUInt32CountsOrBigEndianBytes) {
+    TemporaryDirectory dir;
+    const Cloud<3> written = finiteCloud<3>(300, 5);
+    const fs::path ours = dir.path() / "ours.vtp";
+    writeCloud(written, ours, 1.5);
+    for (const bool bigEndian : {false, true}) {
+        const fs::path theirs = dir.path() / (bigEndian ? "big.vtp" : "uint32.vtp");
+        auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
+        writer->SetInputData(readWithVtk(ours));
+        writer->SetFileName(theirs.c_str());
+        writer->SetDataModeToAppended();
+        writer->EncodeAppendedDataOff();
+        writer->SetCompressorTypeToNone();
+        writer->SetHeaderTypeToUInt32();
+        if (bigEndian) writer->SetByteOrderToBigEndian();
+        ASSERT_EQ(writer->Write(), 1);
+        EXPECT_NE(slurp(theirs).find(bigEndian ? "byte_order=\"BigEndian\"" : "header_type=\"UInt32\""), std::string::npos);
+        expectBitExact(written, readCloud<3>(theirs));
+    }
+}
+
+// A header_type or byte_order edited without the data (issue 28's probe: VTK's reader crashed), a count that
+// lies, a NumberOfPoints that does not fit the arrays: errors naming the file and the array, not a crash.
+TEST(CloudIO, AppendedBlocksThatDoNotFitTheHeaderAreAnInputErrorRatherThanACrash) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(finiteCloud<2>(50, 6), file, 0.0);
+    const std::string text = slurp(file);
+    const auto edited = [&](const std::string& from, const std::string& to) {
+        std::string damaged = text;
+        const auto at = damaged.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        if (at != std::string::npos) damaged.replace(at, from.size(), to);
+        spit(file, damaged);
+    };
+    edited("header_type=\"UInt64\"", "header_type=\"UInt32\"");
+    expectInputError([&] { readCloud<2>(file); }, file, "array 'dimension': its block says 4 bytes: it ends at offset 8");
+    expectInputError([&] { readCloudDimension(file); }, file, "header_type or byte_order that does not match");
+    edited("byte_order=\"LittleEndian\"", "byte_order=\"BigEndian\"");
+    expectInputError([&] { readCloud<2>(file); }, file, "array 'dimension': its block says 288230376151711744 bytes");
+    edited("NumberOfPoints=\"50\"", "NumberOfPoints=\"49\"");
+    expectInputError([&] { readCloud<2>(file); }, file, "the header's sizes give");
+    // The count of the first block (the dimension, 4 bytes) made to say 5.
+    std::string lying = text;
+    const auto data = lying.find('_', lying.find("<AppendedData"));
+    ASSERT_NE(data, std::string::npos);
+    lying[data + 1] = 5;
+    spit(file, lying);
+    expectInputError([&] { readCloud<2>(file); }, file, "array 'dimension': its block says 5 bytes");
+}
+
 TEST(CloudIO, DimensionAndTimeAreReadFromFieldData) {
     TemporaryDirectory dir;
     const fs::path file2 = dir.path() / "two.vtp";
