@@ -4,9 +4,12 @@
 
 #include "core/Error.hpp"
 
+#include <algorithm>
+#include <cerrno>
 #include <fstream>
 #include <system_error>
 
+#include <signal.h>
 #include <unistd.h>
 
 namespace conflux {
@@ -53,6 +56,73 @@ void writeAtomically(const fs::path& target, const std::function<void(std::ostre
 
     fs::rename(temp, target, ec);
     if (ec) throw discard("rename failed: " + ec.message());
+}
+
+void writeDirectoryAtomically(const fs::path& dir, const std::function<void(const fs::path&)>& filler) {
+    std::error_code ec;
+    if (fs::exists(dir, ec)) {
+        filler(dir);
+        return;
+    }
+    fs::path temp = dir;
+    temp += ".tmp." + std::to_string(::getpid());
+    fs::remove_all(temp, ec);
+    fs::create_directories(temp, ec);
+    if (ec) throw RuntimeError("cannot create the directory '" + temp.string() + "': " + ec.message());
+    try {
+        filler(temp);
+    } catch (...) {
+        std::error_code ignored;
+        fs::remove_all(temp, ignored);
+        throw;
+    }
+    fs::rename(temp, dir, ec);
+    if (ec) {
+        std::error_code ignored;
+        fs::remove_all(temp, ignored);
+        throw RuntimeError("cannot write '" + dir.string() + "': rename of '" + temp.string() + "' failed: " + ec.message());
+    }
+}
+
+namespace {
+
+// The pid of a `<name>.tmp.<pid>` entry, or 0.
+long temporaryPid(const fs::path& p) {
+    const std::string name = p.filename().string();
+    const auto at = name.rfind(".tmp.");
+    if (at == std::string::npos || at + 5 >= name.size()) return 0;
+    long pid = 0;
+    for (std::size_t i = at + 5; i < name.size(); ++i) {
+        if (name[i] < '0' || name[i] > '9') return 0;
+        pid = pid * 10 + (name[i] - '0');
+        if (pid > 1L << 30) return 0;
+    }
+    return pid;
+}
+
+bool processAlive(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM; }
+
+} // namespace
+
+std::vector<fs::path> removeStaleTemporaries(const fs::path& root) {
+    std::vector<fs::path> removed, candidates;
+    std::error_code ec;
+    for (fs::directory_iterator it(root, ec), end; !ec && it != end; it.increment(ec)) {
+        candidates.push_back(it->path());
+        std::error_code inner;
+        if (it->is_directory(inner) && temporaryPid(it->path()) == 0)
+            for (fs::directory_iterator sub(it->path(), inner), subEnd; !inner && sub != subEnd; sub.increment(inner))
+                candidates.push_back(sub->path());
+    }
+    for (const fs::path& p : candidates) {
+        const long pid = temporaryPid(p);
+        if (pid <= 0 || pid == ::getpid() || processAlive(pid)) continue;
+        std::error_code gone;
+        fs::remove_all(p, gone);
+        if (!gone) removed.push_back(p);
+    }
+    std::sort(removed.begin(), removed.end());
+    return removed;
 }
 
 } // namespace conflux

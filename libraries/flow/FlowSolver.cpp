@@ -66,6 +66,9 @@ struct FlowSolver<D>::Snapshot {
 
 template <int D>
 FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCase), time_(time) {
+    // What a killed run left half written: temporary files and time folders of a process that is gone.
+    for (const std::filesystem::path& p : removeStaleTemporaries(case_.root()))
+        Log::warning("removed " + p.string() + ", left by an interrupted write");
     const Dictionary pointCloudDict = case_.readSystem("pointCloudDict");
     geometry_ = readPointCloudSpec<D>(pointCloudDict);
     readState(time_.startTime());
@@ -88,6 +91,9 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
 
     // The state at the start time: the fluid, its volumes and the hydrostatic pressure.
     const bool restarted = std::filesystem::exists(case_.timeDir(time_.startTime()) / "uniform" / "time");
+    if (!restarted && time_.startTime() > 0)
+        Log::warning(case_.timeDir(time_.startTime()).string() + " has no uniform/time: the run starts from its cloud as a "
+                     "new run (its time-step history and expected volume start afresh)");
     updateSmoothingLengths();
     updateFluid();
     updateVolumes();
@@ -645,7 +651,8 @@ bool FlowSolver<D>::displaceForVolume() {
     if (!settings_.correction.enabled || settings_.correction.method != CorrectionMethod::displacement) return false;
     ScopedPhase phase(timers_, "volume correction");
     std::vector<Vec<D>> dx;
-    report_.artificial = active_->solveArtificialDisplacement(volumeChangeAsked(), settings_.correction.tolerance, dx);
+    const std::vector<double> asked = volumeChangeAsked();
+    report_.artificial = active_->solveArtificialDisplacement(asked, settings_.correction.tolerance, dx);
     // The system is the projection's; when the Krylov solver fails on it, the matrix has a near-null mode
     // (3D dam break: an odd-even mode on close pairs of points near the floor), and its exact solution
     // moved points by 26 h. The correction is only asked of this step, so it waits for the next one.
@@ -658,7 +665,7 @@ bool FlowSolver<D>::displaceForVolume() {
     // projection of that step had to cap the corrections of dozens of points (a wall point at the column's
     // water line had p_dyn = -1.1 MPa against 1 kPa around). Moving points by 20 h threw the column up the
     // wall. No volume error asks that much of one step (gamma bounds it), so the step is skipped.
-    if (settings_.correction.surfaceDisplacement > 0) displaceSurface(dx);
+    if (settings_.correction.surfaceDisplacement > 0) displaceSurface(asked, dx);
     double largest = 0;
     for (std::size_t k = 0; k < dx.size(); ++k) {
         const std::size_t i = active_->toFull[k];
@@ -683,8 +690,7 @@ bool FlowSolver<D>::displaceForVolume() {
 // free-surface faces F), scaled by surfaceDisplacement; never towards a wall within h (a tip pushed that close to
 // the floor got a near-singular stencil: 11 m/s in one step, dam break seed 4).
 template <int D>
-void FlowSolver<D>::displaceSurface(std::vector<Vec<D>>& dx) const {
-    const std::vector<double> e = volumeChangeAsked();
+void FlowSolver<D>::displaceSurface(const std::vector<double>& e, std::vector<Vec<D>>& dx) const {
     std::vector<double> share(cloud_.size(), 0.0);
     for (const OpenFace<D>& f : complex_.openFaces())
         if (!f.onWall)
@@ -731,17 +737,20 @@ double FlowSolver<D>::stableDeltaT() const {
 template <int D>
 void FlowSolver<D>::writeState(const Cloud<D>& cloud, double time, std::int64_t timeIndex, double deltaT,
                                double deltaT0) const {
-    const auto dir = case_.timeDir(time);
-    std::filesystem::create_directories(dir / "uniform");
-    writeCloud(cloud, dir / "cloud.vtp", time);
-    writeAtomically(dir / "uniform" / "time", [&](std::ostream& os) {
-        char line[320];
-        std::snprintf(line, sizeof line,
-                      "FoamFile { version 2.0; format ascii; class dictionary; object time; }\n"
-                      "time           %.17g;\ntimeIndex      %lld;\ndeltaT         %.17g;\ndeltaT0        %.17g;\n"
-                      "volumeExpected %.17g;\n",
-                      time, static_cast<long long>(timeIndex), deltaT, deltaT0, initialVolume_);
-        os << line;
+    // A new time folder appears whole (cloud and uniform/time) or not at all, so a restart from latestTime never
+    // meets a cloud without its time-step history.
+    writeDirectoryAtomically(case_.timeDir(time), [&](const std::filesystem::path& dir) {
+        std::filesystem::create_directories(dir / "uniform");
+        writeCloud(cloud, dir / "cloud.vtp", time);
+        writeAtomically(dir / "uniform" / "time", [&](std::ostream& os) {
+            char line[320];
+            std::snprintf(line, sizeof line,
+                          "FoamFile { version 2.0; format ascii; class dictionary; object time; }\n"
+                          "time           %.17g;\ntimeIndex      %lld;\ndeltaT         %.17g;\ndeltaT0        %.17g;\n"
+                          "volumeExpected %.17g;\n",
+                          time, static_cast<long long>(timeIndex), deltaT, deltaT0, initialVolume_);
+            os << line;
+        });
     });
     writePvd(case_.root());
 }

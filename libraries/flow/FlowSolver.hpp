@@ -145,7 +145,8 @@ private:
     void giveToNearest(const NeighbourSearch<D>& search, std::size_t i, Takes&& takes);
     std::vector<double> volumeChangeAsked() const;
     bool displaceForVolume(); ///< the artificial displacement of correctVolume; whether it moved points
-    void displaceSurface(std::vector<Vec<D>>& dx) const; ///< surfaceDisplacement's part of the displacement
+    /// surfaceDisplacement's part of the displacement, for the asks e (volumeChangeAsked)
+    void displaceSurface(const std::vector<double>& e, std::vector<Vec<D>>& dx) const;
     void measureMovementOfSimplices(); ///< volumeChanges_'s movementAtSurface, ...AtWalls, ...Inside
     void measureClosedGaps();          ///< volumeChanges_'s closedGaps (after the complex of the moved points)
     void measureAsked();      ///< volumeChanges_'s asked volumes and deficit (measured runs only)

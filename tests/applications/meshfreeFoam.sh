@@ -28,14 +28,29 @@ expectFailure() {
 }
 
 newCase good
+# What a run killed while writing left (issue 28's probe: never cleaned): removed, and said so.
+mkdir -p "$work/good/0.005.tmp.536870912" && echo half > "$work/good/0.005.tmp.536870912/cloud.vtp"
+echo half > "$work/good/0/cloud.vtp.tmp.536870912"
 "$bin/meshfreeFoam" -case "$work/good" > "$work/good.out" 2>&1
 check "good case exits 0" test $? -eq 0
+check "good case removes a killed run's temporary time folder" test ! -e "$work/good/0.005.tmp.536870912"
+check "good case removes a killed run's temporary cloud" test ! -e "$work/good/0/cloud.vtp.tmp.536870912"
+check "good case says what it removed" grep -q "removed .*0.005.tmp.536870912, left by an interrupted write" "$work/good.out"
+check "good case leaves no temporary behind" test -z "$(find "$work/good" -name '*.tmp.*')"
 check "good case writes 0.01/cloud.vtp" test -s "$work/good/0.01/cloud.vtp"
 check "good case writes 0.02/uniform/time" test -s "$work/good/0.02/uniform/time"
 check "good case writes the conservation monitor" test -s "$work/good/postProcessing/conservation/0/conservation.dat"
 check "good case logs the cost table" grep -q "µs/point-step" "$work/good.out"
 check "conservation.dat names its columns" grep -q "^# time nPoints volume volumeExpected volumeError mass massExpected massError" \
     "$work/good/postProcessing/conservation/0/conservation.dat"
+
+# A time folder without uniform/time (made by hand, or by an older Conflux killed between the two files) starts
+# a new run from its cloud, and the log says so.
+cp -r "$work/good" "$work/noUniform"
+rm -rf "$work/noUniform/0.02" "$work/noUniform/0.01/uniform"
+"$bin/meshfreeFoam" -case "$work/noUniform" > "$work/noUniform.out" 2>&1
+check "a time without uniform/time runs" test $? -eq 0
+check "a time without uniform/time is said to start afresh" grep -q "0.01 has no uniform/time: the run starts from its cloud" "$work/noUniform.out"
 
 # A second run continues from the latest time (nothing to do at endTime: it says so and exits 0).
 "$bin/meshfreeFoam" -case "$work/good" > "$work/good2.out" 2>&1
