@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// FlowSolver's volume correction (steps 12-14 of Algorithm 2: the asks of Eq. 25, the artificial displacement,
+// surfaceDisplacement's part) and what volumeBudget measures of it (what the correction asked, the deficit).
+#include "flow/FlowSolver.hpp"
+
+#include "flow/ActiveSystem.hpp"
+#include "flow/Boundaries.hpp"
+#include "flow/FlowFieldNames.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace conflux {
+
+using namespace flowFields;
+
+// Eq. 25 with a symmetric clamp (METHOD §10.3): the relative volume change clamp((ρ̂ - ρ)/ρ, -γ, γ) asked
+// of each active point this step; ρ̂ > ρ means the points hold more mass than their volume should, so they
+// must spread.
+template <int D>
+std::vector<double> FlowSolver<D>::volumeChangeAsked() const {
+    const auto& rhoHat = cloud_.scalarField(densityName);
+    const double gamma = settings_.correction.gamma;
+    std::vector<double> e(active_->toFull.size(), 0.0);
+    for (std::size_t k = 0; k < e.size(); ++k) {
+        const double r = rhoHat[active_->toFull[k]];
+        if (r > 0) e[k] = std::clamp((r - settings_.rho) / settings_.rho, -gamma, gamma);
+    }
+    return e;
+}
+
+// 12-14. Volume correction (§6.2, METHOD §10.3): the artificial displacement moves the fluid points after
+// the flow step without touching velocity or pressure; wall points stay where they are.
+template <int D>
+void FlowSolver<D>::correctVolume() {
+    const bool moved = displaceForVolume();
+    if (!measureVolumeChanges_) return;
+    measureAsked();
+    volumeChanges_.volume = complex_.volume();
+    lastDisplaced_ = moved;
+    if (moved) {
+        ScopedPhase phase(timers_, "triangulation");
+        displacedComplex_.hideWallPoints(complex_.hiddenWallPoints()); // after management: the complex's own
+        displacedComplex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
+        volumeChanges_.correction = displacedComplex_.volume() - complex_.volume();
+        volumeChanges_.volume = displacedComplex_.volume();
+    }
+}
+
+// What this step's correction asked (Eq. 25, clamped), split by the rows that hold it: the Poisson solve
+// delivers the asks of the rows that carry the divergence; free-surface and water-line rows hold q = 0 and wall
+// rows a Neumann condition, so theirs arrive only through their neighbours (or surfaceDisplacement). And the
+// volume the masses say is missing, Σ m̂/ρ - Σ V over the fluid, before the correction.
+template <int D>
+void FlowSolver<D>::measureAsked() {
+    volumeChanges_.asked = volumeChanges_.askedAtSurface = volumeChanges_.askedAtWalls = volumeChanges_.deficit = 0;
+    if (!settings_.masses.enabled) return;
+    const auto& V = cloud_.scalarField(volumeName);
+    const auto& m = cloud_.scalarField(massName);
+    for (std::size_t i = 0; i < cloud_.size(); ++i)
+        if (inFluid_[i] && !isolated_[i]) volumeChanges_.deficit += m[i] / settings_.rho - V[i];
+    if (!settings_.correction.enabled) return;
+    const std::vector<double> e = volumeChangeAsked();
+    for (std::size_t k = 0; k < e.size(); ++k) {
+        const std::size_t i = active_->toFull[k];
+        const double asked = e[k] * V[i];
+        volumeChanges_.asked += asked;
+        if (active_->dirichlet[k] || active_->contactLine[k])
+            volumeChanges_.askedAtSurface += asked;
+        else if (cloud_.kinds()[i] == PointKind::wall)
+            volumeChanges_.askedAtWalls += asked;
+    }
+}
+
+template <int D>
+bool FlowSolver<D>::displaceForVolume() {
+    report_.maxDisplacement = 0;
+    report_.artificial = SolveResult{};
+    if (!settings_.correction.enabled || settings_.correction.method != CorrectionMethod::displacement) return false;
+    ScopedPhase phase(timers_, "volume correction");
+    std::vector<Vec<D>> dx;
+    const std::vector<double> asked = volumeChangeAsked();
+    report_.artificial = active_->solveArtificialDisplacement(asked, settings_.correction.tolerance, dx);
+    // The system is the projection's; when the Krylov solver fails on it, the matrix has a near-null mode
+    // (3D dam break: an odd-even mode on close pairs of points near the floor), and its exact solution
+    // moved points by 26 h. The correction is only asked of this step, so it waits for the next one.
+    if (!report_.artificial.converged) {
+        ++report_.correctionsSkipped;
+        return false;
+    }
+    // A converged solve can carry the same mode: the dam break at h = 0.008 asks at most 0.15 h in 99.9 % of
+    // its steps, but 14 steps of 20 runs (seeds 1-10, both movements) asked 0.3-20 h, each where the
+    // projection of that step had to cap the corrections of dozens of points (a wall point at the column's
+    // water line had p_dyn = -1.1 MPa against 1 kPa around). Moving points by 20 h threw the column up the
+    // wall. No volume error asks that much of one step (gamma bounds it), so the step is skipped.
+    if (settings_.correction.surfaceDisplacement > 0) displaceSurface(asked, dx);
+    double largest = 0;
+    for (std::size_t k = 0; k < dx.size(); ++k) {
+        const std::size_t i = active_->toFull[k];
+        if (isFluidKind(cloud_.kinds()[i])) largest = std::max(largest, dx[k].norm() / cloud_.h()[i]);
+    }
+    if (largest > settings_.correction.maxDisplacement) {
+        ++report_.correctionsSkipped;
+        return false;
+    }
+    report_.maxDisplacement = largest;
+    auto& x = cloud_.positions();
+    for (std::size_t k = 0; k < dx.size(); ++k) {
+        const std::size_t i = active_->toFull[k];
+        if (isFluidKind(cloud_.kinds()[i])) x[i] += dx[k];
+    }
+    return true;
+}
+
+// surfaceDisplacement: the free-surface rows of the artificial-pressure solve hold q = 0, so it does not deliver
+// what the surface points ask (in the dam break about half of all asks, in a film nearly all). Each surface point
+// is moved along its outward normal by its asked volume over its share of the surface, e V_i / (Σ |F| / D over its
+// free-surface faces F), scaled by surfaceDisplacement; never towards a wall within h (a tip pushed that close to
+// the floor got a near-singular stencil: 11 m/s in one step, dam break seed 4).
+template <int D>
+void FlowSolver<D>::displaceSurface(const std::vector<double>& e, std::vector<Vec<D>>& dx) const {
+    std::vector<double> share(cloud_.size(), 0.0);
+    for (const OpenFace<D>& f : complex_.openFaces())
+        if (!f.onWall)
+            for (std::uint32_t i : f.vertices) share[i] += f.size / D;
+    const auto& V = cloud_.scalarField(volumeName);
+    for (std::size_t k = 0; k < dx.size(); ++k) {
+        const std::size_t i = active_->toFull[k];
+        if (!active_->dirichlet[k] || !isFluidKind(cloud_.kinds()[i]) || share[i] <= 0) continue;
+        const Vec<D>& n = complex_.surfaceNormal(i);
+        if (n.squaredNorm() == 0) continue;
+        Vec<D> d = (settings_.correction.surfaceDisplacement * e[k] * V[i] / share[i]) * n;
+        const Vec<D>& xi = cloud_.positions()[i];
+        const double h = cloud_.h()[i];
+        for (const WallSurface<D>& w : boundaries_->walls()) {
+            if (std::abs(w.shape->signedDistanceBound(xi)) >= h) continue; // a lower bound on the distance
+            const Vec<D> towards = w.shape->closestPoint(xi) - xi;
+            const double distance = towards.norm();
+            if (distance >= h || distance == 0) continue;
+            const double into = d.dot(towards) / distance;
+            if (into > 0) d -= (into / distance) * towards;
+        }
+        dx[k] += d;
+    }
+}
+
+#define CONFLUX_FLOW_SOLVER_VOLUME(D)                                                                            \
+    template std::vector<double> FlowSolver<D>::volumeChangeAsked() const;                                       \
+    template void FlowSolver<D>::correctVolume();                                                                 \
+    template void FlowSolver<D>::measureAsked();                                                                  \
+    template bool FlowSolver<D>::displaceForVolume();                                                             \
+    template void FlowSolver<D>::displaceSurface(const std::vector<double>&, std::vector<Vec<D>>&) const;
+CONFLUX_FLOW_SOLVER_VOLUME(2)
+CONFLUX_FLOW_SOLVER_VOLUME(3)
+#undef CONFLUX_FLOW_SOLVER_VOLUME
+
+} // namespace conflux
