@@ -31,6 +31,14 @@ if(CONFLUX_NATIVE)
   endif()
 endif()
 
+# make test-sanitize: AddressSanitizer and UndefinedBehaviorSanitizer over the whole suite (build-sanitize/).
+# Every undefined behaviour is fatal (-fno-sanitize-recover), so a report fails the test that caused it.
+option(CONFLUX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(CONFLUX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nanoflann REQUIRED)

@@ -7,6 +7,8 @@
 #   make benchmark  Release build with -march=native in build-benchmark/, then the benchmarks
 #   make report     build + the speed-versus-error report (report/README.md; coarse, <= 30 min on 2 cores;
 #                   FULL=1: the tutorials' own resolutions and end times)
+#   make test-sanitize  deps + an AddressSanitizer/UndefinedBehaviorSanitizer build in build-sanitize/, then
+#                   all tests under it (any sanitizer report fails its test)
 #   make clean      remove build directories and tutorial results
 
 BUILD     ?= build
@@ -14,7 +16,7 @@ BUILDTYPE ?= Release
 JOBS      ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all build deps configure test run benchmark report clean
+.PHONY: all build deps configure test test-sanitize run benchmark report clean
 
 all: build
 
@@ -31,6 +33,17 @@ build: configure
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 900
 
+# Sanitized runs are 2-4 times slower: a longer per-test timeout. Leaks are reported (etc/sanitizers/lsan.supp
+# lists the third-party libraries' by-design ones); an error makes the process exit 1, failing its test.
+SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/etc/sanitizers/lsan.supp:print_suppressions=0 \
+	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+test-sanitize: deps
+	@if [ ! -f build-sanitize/CMakeCache.txt ]; then \
+	    cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONFLUX_SANITIZE=ON $(CMAKE_FLAGS); fi
+	@cmake --build build-sanitize -j $(JOBS)
+	@$(SANITIZE_ENV) ctest --test-dir build-sanitize --output-on-failure -j $(JOBS) --timeout 3600
+
 run: build
 	@cd tutorials/hydrostatic && ./Allclean && ./Allrun
 	@cd tutorials/damBreak && ./Allclean && ./Allrun
@@ -44,5 +57,5 @@ benchmark: deps
 	@tests/benchmark/run build-benchmark
 
 clean:
-	rm -rf $(BUILD) build-benchmark
+	rm -rf $(BUILD) build-benchmark build-sanitize
 	@if [ -x tutorials/Allclean ]; then tutorials/Allclean; fi

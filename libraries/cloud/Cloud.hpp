@@ -18,6 +18,7 @@
 #include "geometry/Shape.hpp"
 
 #include <cstdint>
+#include <algorithm>
 #include <map>
 #include <string>
 #include <vector>
@@ -82,6 +83,9 @@ public:
     std::size_t count(PointKind kind) const;
     /// The next id add() would assign.
     std::int64_t nextId() const { return nextId_; }
+    /// Let add() assign ids from `next` on (never below one in use): a restart continues the run's ids, which
+    /// may lie beyond the largest id left in its cloud (the points that had it were merged away).
+    void continueIdsFrom(std::int64_t next) { nextId_ = std::max(nextId_, next); }
 
 private:
     std::vector<Vector> positions_;

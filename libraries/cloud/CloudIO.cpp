@@ -621,7 +621,14 @@ template <int D> void writeCloud(const Cloud<D>& cloud, const fs::path& file, do
         // copies the whole file three more times (string-stream growth, str(), GetOutputString):
         // several times slower for a million points. The bytes are the same.
         writer->setStream(os);
-        runWriter(writer, poly);
+        try {
+            runWriter(writer, poly);
+        } catch (const RuntimeError&) {
+            // VTK's own message is a dump of its pipeline request; the stream's failure is the cause to name
+            // (writeAtomically adds the system's reason: a size limit, a full disk).
+            if (!os) throw RuntimeError("cannot write the cloud: the output stream failed");
+            throw;
+        }
         if (!os) throw RuntimeError("cannot write the cloud: the output stream failed");
     });
 }

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <csignal>
 #include <iostream>
 
 namespace conflux {
@@ -213,6 +214,9 @@ long Arguments::integer(const std::string& name) const {
 }
 
 int runMain(Arguments& args, int argc, const char* const* argv, const std::function<int(const Arguments&)>& body) {
+    // A file-size limit (ulimit -f) would kill the process by SIGXFSZ with no word; ignored, the write that
+    // passes the limit fails with EFBIG instead, and the writer stops with that cause (core/AtomicFile).
+    std::signal(SIGXFSZ, SIG_IGN);
     try {
         if (!args.parse(argc, argv)) return 0;
         return body(args);

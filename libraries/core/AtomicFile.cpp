@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <system_error>
 
@@ -28,10 +29,16 @@ void writeAtomically(const fs::path& target, const std::function<void(std::ostre
     fs::path temp = target;
     temp += ".tmp." + std::to_string(::getpid());
 
-    auto discard = [&](const std::string& why) {
+    // The system's reason for a failed stream (the stream itself only says that it failed): a file-size limit
+    // (EFBIG, with SIGXFSZ ignored: see runMain), a full disk (ENOSPC), a folder made read-only (EACCES).
+    // Taken only when the stream did fail: errno is not cleared by the calls that succeed.
+    errno = 0;
+    auto discard = [&](const std::string& why, bool streamFailed = false) {
+        const int cause = streamFailed ? errno : 0;
         std::error_code ignored;
         fs::remove(temp, ignored);
-        return RuntimeError("cannot write '" + name + "': " + why);
+        return RuntimeError("cannot write '" + name + "': " + why +
+                            (cause != 0 ? std::string(" (") + std::strerror(cause) + ")" : std::string()));
     };
 
     {
@@ -40,18 +47,19 @@ void writeAtomically(const fs::path& target, const std::function<void(std::ostre
         try {
             writer(os);
         } catch (const std::exception& e) {
+            const bool failed = os.fail();
             os.close();
-            throw discard(e.what());
+            throw discard(e.what(), failed);
         } catch (...) {
             os.close();
             throw discard("the writer failed");
         }
         if (!os.good()) {
             os.close();
-            throw discard("the output stream failed while writing");
+            throw discard("the output stream failed while writing", true);
         }
-        os.close();
-        if (os.fail()) throw discard("closing the file failed");
+        os.close(); // flushes the last buffer: where a full disk or a size limit often shows
+        if (os.fail()) throw discard("closing the file failed", true);
     }
 
     fs::rename(temp, target, ec);
@@ -71,6 +79,10 @@ void writeDirectoryAtomically(const fs::path& dir, const std::function<void(cons
     if (ec) throw RuntimeError("cannot create the directory '" + temp.string() + "': " + ec.message());
     try {
         filler(temp);
+    } catch (const std::exception& e) {
+        std::error_code ignored;
+        fs::remove_all(temp, ignored);
+        throw RuntimeError("the time folder '" + dir.string() + "' was not written (nothing of it is left): " + e.what());
     } catch (...) {
         std::error_code ignored;
         fs::remove_all(temp, ignored);

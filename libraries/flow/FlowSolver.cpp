@@ -107,11 +107,15 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
     if (!restarted) startState();
     if (!restarted) initialVolume_ = complex_.volume();
     volumeChanges_.volume = complex_.volume();
-    if (settings_.masses.enabled) {
-        if (!restarted || !cloud_.hasScalarField(massName)) initialiseMasses();
+    // A restart continues with the masses and densities as written: adapting them once more here (the smoothing
+    // moves a few per cent between neighbours) made a restarted dam break differ from the uninterrupted run in
+    // its first step. A restart that turns the masses on starts them as a new run does.
+    if (settings_.masses.enabled && (!restarted || !cloud_.hasScalarField(massName))) {
+        initialiseMasses();
         updateMasses();
     }
     report_.points = active_->toFull.size();
+    startSolversAfresh(); // the first step as a restart from this time would begin it (write())
 }
 
 // The pressure and the acceleration at the start of a run. Fluid at rest: the hydrostatic pressure, and the
@@ -213,6 +217,7 @@ void FlowSolver<D>::readState(double startTime) {
         const Dictionary d = readUniformTime(uniform);
         time_.restore(d.get<double>("time"), d.get<long>("timeIndex"), d.get<double>("deltaT"), d.get<double>("deltaT0"));
         initialVolume_ = d.get<double>("volumeExpected");
+        if (d.has("nextId")) cloud_.continueIdsFrom(d.get<long>("nextId")); // older time folders lack it
         Log::info("Restart from " + file.string() + " (time index " + std::to_string(d.get<long>("timeIndex")) + ")");
     }
 }
@@ -617,8 +622,9 @@ void FlowSolver<D>::writeState(const Cloud<D>& cloud, double time, std::int64_t 
             std::snprintf(line, sizeof line,
                           "FoamFile { version 2.0; format ascii; class dictionary; object time; }\n"
                           "time           %.17g;\ntimeIndex      %lld;\ndeltaT         %.17g;\ndeltaT0        %.17g;\n"
-                          "volumeExpected %.17g;\n",
-                          time, static_cast<long long>(timeIndex), deltaT, deltaT0, initialVolume_);
+                          "volumeExpected %.17g;\nnextId         %lld;\n",
+                          time, static_cast<long long>(timeIndex), deltaT, deltaT0, initialVolume_,
+                          static_cast<long long>(cloud.nextId()));
             os << line;
         });
     });
@@ -629,6 +635,17 @@ template <int D>
 void FlowSolver<D>::write() {
     ScopedPhase phase(timers_, "I/O");
     writeState(cloud_, time_.time(), time_.timeIndex(), time_.deltaT(), time_.deltaT0());
+    startSolversAfresh();
+}
+
+// A run restarted from a written time starts its linear solvers without AMG hierarchies: so that it continues
+// as the uninterrupted run does, the latter starts afresh after each write too (with reuseSetup > 1 its next
+// matrix would have been preconditioned by the hierarchy of an earlier one, and the restarted run's results
+// differed from it by the solvers' tolerance from its first step on). One more set-up per written time.
+template <int D>
+void FlowSolver<D>::startSolversAfresh() {
+    active_->pressureSolver.requestSetup();
+    active_->velocitySolver.requestSetup();
 }
 
 template <int D>

@@ -134,6 +134,7 @@ private:
     void viscousPredictor(std::vector<Vec<D>>& predicted);
     void projection(const std::vector<Vec<D>>& predicted);
     void fail(const std::string& what);
+    void startSolversAfresh(); ///< the next matrices get fresh AMG hierarchies (see write())
     void writeState(const Cloud<D>& cloud, double time, std::int64_t timeIndex, double deltaT, double deltaT0) const;
     /// h of every fluid point from the spacing field at the current time (refinement zones may vary).
     void updateSmoothingLengths();

@@ -9,7 +9,9 @@
 #include "gfdm/NeighbourSearch.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <iomanip>
 #include <limits>
@@ -195,8 +197,12 @@ template <int D> void FunctionObject<D>::writeRow(double time, const std::vector
     std::string row = formatted(time);
     for (double v : values)
         row += ' ' + formatted(v);
+    errno = 0;
     out_ << row << '\n' << std::flush;
-    if (!out_) throw RuntimeError("function object " + name_ + ": writing " + file_.string() + " failed");
+    // With the system's reason (a file-size limit, a full disk): a run whose monitors stop is stopped.
+    if (!out_)
+        throw RuntimeError("function object " + name_ + ": writing " + file_.string() + " failed" +
+                           (errno != 0 ? std::string(" (") + std::strerror(errno) + ")" : std::string()));
 }
 
 // ---------------------------------------------------------------------------------------------
