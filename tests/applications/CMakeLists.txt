@@ -8,6 +8,7 @@ endforeach()
 add_test(NAME stl.tanksAsStlFilesAndBadInput COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stl.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME meshfreeFoam.runRestartAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/meshfreeFoam.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME meshfreeFoam.claimedStops COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/claims.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME volumeCheck.optionsToleranceAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/volumeCheck.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME licence.gplFileAndSpdxIdentifiers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/licence.sh ${CONFLUX_ROOT})

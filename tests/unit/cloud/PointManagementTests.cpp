@@ -396,6 +396,16 @@ TEST(PointManagementSettings, ParsesTheHeaderSnippet) {
     EXPECT_DOUBLE_EQ(defaults.rMin, PointManagementSettings{}.rMin);
     EXPECT_DOUBLE_EQ(defaults.wallDistance, PointManagementSettings{}.wallDistance);
     EXPECT_DOUBLE_EQ(defaults.rMax, PointManagementSettings{}.rMax);
+    // The snippet's wallDistance is the default: values other than the defaults, or an ignored key would pass.
+    const PointManagementSettings other = readPointManagementSettings(
+        Dictionary::readString("pointManagement { rMin 0.15; wallDistance 0.35; rMax 0.4; }\n", "system/gfdmSolution")
+            .subDict("pointManagement"));
+    EXPECT_DOUBLE_EQ(other.rMin, 0.15);
+    EXPECT_DOUBLE_EQ(other.wallDistance, 0.35);
+    EXPECT_DOUBLE_EQ(other.rMax, 0.4);
+    EXPECT_NE(other.rMin, PointManagementSettings{}.rMin);
+    EXPECT_NE(other.wallDistance, PointManagementSettings{}.wallDistance);
+    EXPECT_NE(other.rMax, PointManagementSettings{}.rMax);
 }
 
 TEST(PointManagementSettings, RejectsRMinNotBelowRMaxAtItsFileAndLine) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 using namespace conflux;
+using conflux::test::contains;
 using conflux::test::TempDir;
 
 namespace {
@@ -38,10 +39,13 @@ std::string names(const TimeSelection& s) {
     return out;
 }
 
+/// The InputError's message; it must name the option -time and the command line as its place.
 std::string errorOf(const TimeCase& c, std::vector<std::string> options) {
     try {
         c.select(std::move(options));
     } catch (const InputError& e) {
+        EXPECT_EQ(e.keyword(), "-time") << e.what();
+        EXPECT_EQ(e.where().str(), "command line") << e.what();
         return e.what();
     }
     return "(no error)";
@@ -100,5 +104,14 @@ TEST(TimeSelection, ACaseWithoutTimesIsAnInputError) {
     addTimeOptions(args);
     const char* argv[] = {"test"};
     args.parse(1, argv);
-    EXPECT_THROW(selectTimes(Case(empty.path()), args, "cloud.vtp"), InputError);
+    try {
+        selectTimes(Case(empty.path()), args, "cloud.vtp");
+        ADD_FAILURE() << "a case without times accepted";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(e.keyword(), "-case") << what;
+        EXPECT_TRUE(contains(what, "cloud.vtp")) << what;
+        EXPECT_TRUE(contains(what, "pointCloudGenerate")) << what;
+        EXPECT_TRUE(contains(what, empty.path().string())) << what;
+    }
 }

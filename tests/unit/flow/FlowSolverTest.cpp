@@ -9,7 +9,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
+#include <utility>
 
 namespace conflux::test {
 namespace {
@@ -40,7 +43,10 @@ TEST(StillWater, FrozenPointsStayAtRestUnderTheExactHydrostaticPressure) {
     SolverRun<2> run(c);
     run.steps(5);
     const Cloud<2>& cloud = run.solver().cloud();
-    EXPECT_LE(maxFluidSpeed(cloud), 1e-8 * std::sqrt(gravity * depth));
+    // Measured (build/tests/flowTests --gtest_filter='StillWater*', the lines printed): 4.9e-15 m/s and the pressure
+    // within 1.9e-13 of rho g H (README: at rest); bounds 10x.
+    std::printf("    after 5 steps: fastest point %.2e m/s\n", maxFluidSpeed(cloud));
+    EXPECT_LE(maxFluidSpeed(cloud), 5e-14);
     const double rho = 1000;
     double worst = 0;
     std::size_t where = 0;
@@ -55,7 +61,8 @@ TEST(StillWater, FrozenPointsStayAtRestUnderTheExactHydrostaticPressure) {
         const double e = std::abs(p[i] - exact) / (rho * gravity * depth);
         if (e > worst) worst = e, where = i;
     }
-    EXPECT_LE(worst, 1e-6) << "at point " << where << " (" << cloud.positions()[where].transpose() << "), kind "
+    std::printf("    pressure within %.2e of rho g (H - y)\n", worst);
+    EXPECT_LE(worst, 2e-12) << "at point " << where << " (" << cloud.positions()[where].transpose() << "), kind "
                            << toString(cloud.kinds()[where]);
 }
 
@@ -80,8 +87,10 @@ TEST(StillWater3D, FrozenPointsStayAtRestUnderTheExactHydrostaticPressure) {
         if (!run.solver().complex().isFluid(i)) continue;
         worst = std::max(worst, std::abs(p[i] - 1000 * gravity * (depth3 - cloud.positions()[i].y())) / (1000 * gravity * depth3));
     }
-    EXPECT_LE(fastest, 1e-8 * std::sqrt(gravity * depth3));
-    EXPECT_LE(worst, 1e-6);
+    // Measured: 4.5e-14 m/s and the pressure within 6.7e-12 of rho g H (the README's figures); bounds 10x.
+    std::printf("    after 5 steps: fastest point %.2e m/s, pressure within %.2e of rho g (H - y)\n", fastest, worst);
+    EXPECT_LE(fastest, 4.5e-13);
+    EXPECT_LE(worst, 6.7e-11);
 }
 
 // 3D still water with moving points, the acceptance lines of the 2D test below, over 1 s at a fixed step of
@@ -90,7 +99,6 @@ TEST(StillWater3D, FrozenPointsStayAtRestUnderTheExactHydrostaticPressure) {
 // vertical edges by about 1.08 per step: here 0.12 m/s, the surface 1.0 mm off and 1.5 % of the volume gone
 // after 1 s. With the linear fit's gradient (Stencils::gradientPreferringLinearFit): 5.7e-8 m/s, 4e-11 m, 9e-10.
 TEST(StillWater3D, MovingPointsStayAtRestAndKeepSurfaceAndVolume) {
-    const double h = 0.02, depth3 = 0.05;
     TestCase c("dimension 3; spacing { h 0.02; } spacingRatio 0.37;\n"
                "fluid { type box; min (0 0 0); max (0.1 0.05 0.06); }\n"
                "walls ( { name tank; shape { type box; min (0 0 0); max (0.1 0.08 0.06); } fluidSide inside; "
@@ -112,10 +120,14 @@ TEST(StillWater3D, MovingPointsStayAtRestAndKeepSurfaceAndVolume) {
     const Cloud<3>& cloud = run.solver().cloud();
     double fastest = 0;
     for (const Vec<3>& v : cloud.vectorField("velocity")) fastest = std::max(fastest, v.norm());
+    const double dTop = std::abs(surfaceHeight() - top0), dV = std::abs(run.solver().complex().volume() / v0 - 1);
+    std::printf("    after 1 s: fastest point %.2e m/s, surface moved %.2e m, volume changed by %.2e\n", fastest, dTop, dV);
+    // Measured: 5.6e-8 m/s, 3.6e-11 m, 8.9e-10 (the README cites 5.7e-8, 4e-11, 9e-10); bounds 10x the README's
+    // (validation-data §E asks only 1e-3 sqrt(gH) = 7e-4 m/s, 0.1 dx = 7.4e-4 m and 1e-3).
     EXPECT_NEAR(run.solver().fields().time, 1.0, 1e-12);
-    EXPECT_LE(fastest, 1e-3 * std::sqrt(gravity * depth3));
-    EXPECT_LE(std::abs(surfaceHeight() - top0), 0.1 * 0.37 * h);
-    EXPECT_LE(std::abs(run.solver().complex().volume() / v0 - 1), 1e-3);
+    EXPECT_LE(fastest, 5.7e-7);
+    EXPECT_LE(dTop, 4e-10);
+    EXPECT_LE(dV, 9e-9);
 }
 
 TEST(StillWater, MovingPointsStayAtRestAndKeepSurfaceAndVolume) {
@@ -126,10 +138,15 @@ TEST(StillWater, MovingPointsStayAtRestAndKeepSurfaceAndVolume) {
     double top0 = run.highestFluidPoint();
     run.toEnd();
     const Cloud<2>& cloud = run.solver().cloud();
+    const double dTop = std::abs(run.highestFluidPoint() - top0), dV = std::abs(run.solver().complex().volume() / v0 - 1);
+    std::printf("    after 1 s: fastest point %.2e m/s, surface moved %.2e m, volume changed by %.2e\n", maxFluidSpeed(cloud),
+                dTop, dV);
+    // Measured: 1.1e-11 m/s, the surface 4.8e-14 m, the volume 1.3e-13 (README: at rest); bounds 10x (validation-data
+    // §E asks only 1e-3 sqrt(gH), 0.1 dx and 1e-3).
     EXPECT_NEAR(run.solver().fields().time, 1.0, 1e-12);
-    EXPECT_LE(maxFluidSpeed(cloud), 1e-3 * std::sqrt(gravity * depth));
-    EXPECT_LE(std::abs(run.highestFluidPoint() - top0), 0.1 * 0.37 * h);
-    EXPECT_LE(std::abs(run.solver().complex().volume() / v0 - 1), 1e-3);
+    EXPECT_LE(maxFluidSpeed(cloud), 1.1e-10);
+    EXPECT_LE(dTop, 5e-13);
+    EXPECT_LE(dV, 1.3e-12);
 }
 
 // A restart reads the representative masses back instead of setting m̂ = ρV again: masses changed in the
@@ -342,6 +359,48 @@ TEST(StillWater, RaisedSurfacePointIsPulledBack) {
     const auto& v = run.solver().cloud().vectorField("velocity");
     EXPECT_LT(v[corner].y(), 0.0);
     EXPECT_LT(v[middle].y(), 0.0);
+}
+
+// README (walls as objects): `noSlip` is v = 0, `slip` takes the wall's normal velocity and keeps the fluid's
+// tangential one. The first sloshing mode of the tank, v = A (-cosh(ky) sin(kx), sinh(ky) cos(kx)) with k = pi/L
+// and A = 0.05 m/s (as tutorials/standingWave, whose walls are slip), run 3 steps under each: with noSlip every
+// wall point has v = 0 exactly while the water moves; with slip the wetted walls slide (so the noSlip check is not
+// vacuous). Measured (h 0.04): slip, the fastest wall point 0.156 m/s; noSlip 0 exactly; the water's fastest point
+// 0.17 m/s in both.
+std::pair<double, double> fastestWallAndFluid(const std::string& wallType) {
+    TestCase c(stillWaterCloud(0.04), control(1.0, 1.0),
+               "movement secondOrder; walls { tank { type " + wallType + "; } }\n"
+               "pressure { solver gmres; preconditioner boomerAMG; tolerance 1e-12; }\n");
+    const auto file = c.path() / "0" / "cloud.vtp";
+    Cloud<2> cloud = readCloud<2>(file);
+    const double k = 3.14159265358979 / 0.5, a = 0.05;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (cloud.kinds()[i] == PointKind::wall) continue;
+        const Vec<2>& x = cloud.positions()[i];
+        cloud.vectorField("velocity")[i] = a * Vec<2>(-std::cosh(k * x.y()) * std::sin(k * x.x()),
+                                                      std::sinh(k * x.y()) * std::cos(k * x.x()));
+    }
+    writeCloud(cloud, file, 0.0);
+    SolverRun<2> run(c);
+    run.steps(3);
+    const Cloud<2>& after = run.solver().cloud();
+    double wall = 0, fluid = 0;
+    for (std::size_t i = 0; i < after.size(); ++i) {
+        const double speed = after.vectorField("velocity")[i].norm();
+        if (after.kinds()[i] == PointKind::wall) wall = std::max(wall, speed);
+        else fluid = std::max(fluid, speed);
+    }
+    std::printf("    %s walls: fastest wall point %.3g m/s, fastest fluid point %.3g m/s\n", wallType.c_str(), wall, fluid);
+    return {wall, fluid};
+}
+
+TEST(Walls, NoSlipHoldsEveryWallPointAtRestWhileSlipLetsTheWaterSlide) {
+    const auto [noSlipWall, noSlipFluid] = fastestWallAndFluid("noSlip");
+    const auto [slipWall, slipFluid] = fastestWallAndFluid("slip");
+    EXPECT_EQ(noSlipWall, 0.0);
+    EXPECT_GT(noSlipFluid, 0.1);
+    EXPECT_GT(slipWall, 0.1);
+    EXPECT_GT(slipFluid, 0.1);
 }
 
 } // namespace

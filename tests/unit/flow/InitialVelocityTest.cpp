@@ -11,6 +11,7 @@
 
 #include <Eigen/Cholesky>
 
+#include <cstdio>
 #include <map>
 #include <sstream>
 
@@ -71,19 +72,56 @@ void expectRigidFall(double h, const Vec<D>& v0, const Vec<D>& g, int steps, dou
         dx = std::max(dx, (cloud.positions()[i] - expected).norm());
         dv = std::max(dv, (cloud.vectorField("velocity")[i] - (v0 + t * g)).norm());
     }
+    std::printf("    %dD after %d steps (t = %.3f s): positions within %.1e m, velocities within %.1e m/s\n", D, steps, t, dx,
+                dv);
     EXPECT_GT(t, 0.05);
     EXPECT_LE(dx, positionTolerance) << "after " << steps << " steps, t = " << t;
     EXPECT_LE(dv, velocityTolerance) << "after " << steps << " steps, t = " << t;
 }
 
 // Measured: 2D (309 points) positions within 1.3e-15 m and velocities within 1.7e-14 m/s after 100 steps
-// (t = 0.21 s); 3D (588 points, h 0.04) 1.0e-15 m and 1.4e-14 m/s after 40 (t = 0.12 s).
+// (t = 0.21 s); 3D (588 points, h 0.04) 1.0e-15 m and 1.4e-14 m/s after 40 (t = 0.12 s). Bounds within 10x.
 TEST(InitialVelocity, AThrownDropFallsAsARigidBody2D) {
-    expectRigidFall<2>(0.02, Vec<2>(1.5, 0.5), Vec<2>(0, -9.81), 100, 1e-14, 2e-13);
+    expectRigidFall<2>(0.02, Vec<2>(1.5, 0.5), Vec<2>(0, -9.81), 100, 1e-14, 1.4e-13);
 }
 
 TEST(InitialVelocity, AThrownDropFallsAsARigidBody3D) {
-    expectRigidFall<3>(0.04, Vec<3>(1.5, 0.5, -0.25), Vec<3>(0, -9.81, 0), 40, 1e-14, 2e-13);
+    expectRigidFall<3>(0.04, Vec<3>(1.5, 0.5, -0.25), Vec<3>(0, -9.81, 0), 40, 1e-14, 1.4e-13);
+}
+
+// movement firstOrder (M1, x^{n+1} = x^n + dt v^n; README: `movement secondOrder|firstOrder|frozen`): the thrown
+// drop follows explicit Euler's path, behind the parabola by g Σ dt_n²/2 exactly (v^n = v0 + g t_n), where second
+// order (above) is exact. 50 steps (t = 0.097 s): the lag is 1.16e-3 m (measured: every point within 3.4e-16 m of
+// it, the velocities within 6.3e-15 m/s of v0 + g t: the line printed); bounds 9x.
+TEST(InitialVelocity, AThrownDropWithFirstOrderMovementLagsTheParabolaByHalfGTimesTheSumOfSquaredSteps) {
+    const Vec<2> v0(1.5, 0.5), g(0, -9.81);
+    TestCase c(dropCloud(2, 0.02, 0.075), control(1.0, 1.0), "movement firstOrder;\n" + solution, "rho 1000; nu 1e-6;",
+               "value (0 -9.81);");
+    setFields<2>(c, "defaultFieldValues { velocity (1.5 0.5); }");
+    const std::map<std::int64_t, Vec<2>> x0 = positionsById(readCloud<2>(c.path() / "0" / "cloud.vtp"));
+    SolverRun<2> run(c);
+    double sumDt2 = 0;
+    for (int k = 0; k < 50; ++k) {
+        run.step();
+        sumDt2 += run.time().deltaT() * run.time().deltaT();
+    }
+    const Cloud<2>& cloud = run.solver().cloud();
+    ASSERT_EQ(cloud.size(), x0.size()) << "no point added or merged";
+    const double t = run.time().time();
+    const Vec<2> lag = -0.5 * sumDt2 * g;
+    double dx = 0, dv = 0, dSecondOrder = 0;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const Vec<2> parabola = x0.at(cloud.ids()[i]) + t * v0 + 0.5 * t * t * g;
+        dx = std::max(dx, (cloud.positions()[i] - (parabola + lag)).norm());
+        dSecondOrder = std::max(dSecondOrder, (cloud.positions()[i] - parabola).norm());
+        dv = std::max(dv, (cloud.vectorField("velocity")[i] - (v0 + t * g)).norm());
+    }
+    std::printf("    t = %.4f s, lag g sum(dt^2)/2 = %.3e m: positions within %.1e m of it, velocities within %.1e m/s\n", t,
+                lag.norm(), dx, dv);
+    EXPECT_GT(lag.norm(), 1e-3) << "a lag far above the tolerance";
+    EXPECT_NEAR(dSecondOrder, lag.norm(), 3e-15);
+    EXPECT_LE(dx, 3e-15);
+    EXPECT_LE(dv, 6e-14);
 }
 
 // A disc of radius R spinning at ω without gravity: a = -ω² r, p = ρ ω² (r² - R²)/2 (the surface at p = 0).

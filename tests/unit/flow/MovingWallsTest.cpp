@@ -47,7 +47,7 @@ template <int D> std::pair<double, double> deviationAndSurface(const Cloud<D>& c
 
 /// Still water moving with its tank at u for `end` seconds; returns max |v - u|, the surface's change in the tank's
 /// frame and the largest error of a wall point's displacement t u.
-template <int D> void expectGalilean(TestCase& c, const Vec<D>& u, double end, double dx) {
+template <int D> void expectGalilean(TestCase& c, const Vec<D>& u, double end, double velocityBound, double surfaceBound) {
     c.setInitialVelocity<D>(u);
     SolverRun<D> run(c);
     const double top0 = deviationAndSurface(run.solver().cloud(), u).second;
@@ -59,32 +59,34 @@ template <int D> void expectGalilean(TestCase& c, const Vec<D>& u, double end, d
     const auto [dv, top] = deviationAndSurface(cloud, u);
     const double t = run.time().time();
     EXPECT_NEAR(t, end, 1e-12);
-    EXPECT_LT(dv, 1e-6 * std::sqrt(9.81 * 0.1)) << "max |v - U| after " << t << " s";
-    EXPECT_NEAR(top - u[1] * t, top0, 0.1 * dx) << "surface height in the tank's frame";
+    EXPECT_LT(dv, velocityBound) << "max |v - U| after " << t << " s";
+    EXPECT_NEAR(top - u[1] * t, top0, surfaceBound) << "surface height in the tank's frame";
     double wallError = 0;
     std::size_t k = 0;
     for (std::size_t i = 0; i < cloud.size(); ++i)
         if (cloud.kinds()[i] == PointKind::wall)
             wallError = std::max(wallError, (cloud.positions()[i] - walls0[k++] - t * u).norm());
-    EXPECT_LT(wallError, 1e-12);
+    EXPECT_LT(wallError, 1.8e-14); // measured 2.1e-15 (2D) and 1.8e-15 m (3D)
     std::printf("Galilean %dD: max |v - U| %.2e m/s, surface %.2e m, walls %.1e m after %g s (%lld steps)\n", D, dv,
                 top - u[1] * t - top0, wallError, t, static_cast<long long>(run.time().timeIndex()));
 }
 
 } // namespace
 
-// validation-data §K: still water in a tank translating at U stays at rest relative to the tank.
+// validation-data §K: still water in a tank translating at U stays at rest relative to the tank. Measured (the
+// "Galilean" lines; build/tests/flowTests --gtest_filter='MovingTank.*'): 2D 1.24e-8 m/s and the surface 3.9e-11 m,
+// 3D 1.05e-9 m/s and 1.7e-11 m (the README: 1.2e-8 and 1.1e-9 m/s); bounds 10x (validation-data asks 1e-3 sqrt(gH)).
 TEST(MovingTank, StillWaterInATankAtConstantVelocityStaysAtRestRelativeToIt) {
     TestCase c(tank2D(0.04), control(1.0, 0.5), "walls { tank { type movingWall; } }\n" + pressureSolver);
     c.write("constant/geometry", "bodies { tank { motion { type linearMotion; velocity (1 0.2); } } }");
-    expectGalilean<2>(c, Vec<2>(1, 0.2), 1.0, 0.37 * 0.04);
+    expectGalilean<2>(c, Vec<2>(1, 0.2), 1.0, 1.2e-7, 4e-10);
 }
 
 TEST(MovingTank, StillWaterInATankAtConstantVelocityStaysAtRestRelativeToIt3D) {
     TestCase c(tank3D(0.03), control(1.0, 0.5), "walls { tank { type movingWall; } }\n" + pressureSolver,
                "rho 1000; nu 1e-6;", "value (0 -9.81 0);");
     c.write("constant/geometry", "bodies { tank { motion { type linearMotion; velocity (1 0.2 0.5); } } }");
-    expectGalilean<3>(c, Vec<3>(1, 0.2, 0.5), 1.0, 0.37 * 0.03);
+    expectGalilean<3>(c, Vec<3>(1, 0.2, 0.5), 1.0, 1.1e-8, 1.7e-10);
 }
 
 // ---- The fluid's normal acceleration at a moving wall -----------------------------------------------------
@@ -139,9 +141,13 @@ TEST(RotatingTank, SlipWallsTurningAroundStillWaterLeaveItAtRest) {
         fluidSpeed = std::max(fluidSpeed, speed);
         top = std::max(top, cloud.positions()[i].z());
     }
-    EXPECT_NEAR(wallSpeed, 1.2, 1e-9);       // the wall turns (omega R)
-    EXPECT_LT(fluidSpeed, 1e-3 * wallSpeed); // measured 1.4e-4 (h 0.02, 0.5 s)
-    EXPECT_NEAR(top, 0.08, 1e-4);
+    std::printf("turning slip walls: fluid |v|max %.2e m/s, top - 0.08 = %.2e m, volume %+.2e\n", fluidSpeed, top - 0.08,
+                run.solver().complex().volume() / volume0 - 1);
+    // Measured (build/tests/flowTests --gtest_filter='RotatingTank.*'): 9.7e-11 m/s (the README: 1e-10 m/s at h 0.025;
+    // 1.4e-4 at h 0.02 over 0.5 s once), the top 1.1e-12 m off 0.08, the volume +5.3e-4; bounds 10x, the volume 4x.
+    EXPECT_NEAR(wallSpeed, 1.2, 1e-9); // the wall turns (omega R)
+    EXPECT_LT(fluidSpeed, 1e-9);
+    EXPECT_NEAR(top, 0.08, 1e-11);
     EXPECT_NEAR(run.solver().complex().volume() / volume0, 1, 2e-3);
     std::printf("rotating slip tank: fluid |v|max %.2e m/s against the wall's %.2f, surface %.2e m, volume %.2e\n",
                 fluidSpeed, wallSpeed, top - 0.08, run.solver().complex().volume() / volume0 - 1);

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace conflux::test {
 namespace {
@@ -69,7 +70,8 @@ TEST(PressureReuse, HierarchiesReusedAcrossChangingPointsGiveTheFlowOfFreshOnes)
     EXPECT_GE(fresh.setups, fresh.steps);
     EXPECT_LE(reused.setups, (reused.steps + 1 + 3) / 4 + static_cast<int>(reused.freshSetups) + 1);
     // The same points (point management took the same decisions) in the same places and with the same
-    // velocities, to what the tolerance leaves after 37 steps (measured: 6e-15 m and 4e-13 m/s).
+    // velocities, to what the tolerance leaves after 37 steps (measured: 1.7e-14 m and 4.3e-13 m/s, the line printed;
+    // 6e-15 m once; bounds within 10x).
     ASSERT_EQ(fresh.cloud.ids(), reused.cloud.ids());
     const auto& vf = fresh.cloud.vectorField("velocity");
     const auto& vr = reused.cloud.vectorField("velocity");
@@ -79,8 +81,9 @@ TEST(PressureReuse, HierarchiesReusedAcrossChangingPointsGiveTheFlowOfFreshOnes)
         dv = std::max(dv, (vf[i] - vr[i]).norm());
         vmax = std::max(vmax, vf[i].norm());
     }
-    EXPECT_LT(dx, 1e-8 * 0.01);
-    EXPECT_LT(dv, 1e-8 * vmax);
+    std::printf("    reused against fresh hierarchies: positions %.1e m, velocities %.1e m/s (|v|max %.2f m/s)\n", dx, dv, vmax);
+    EXPECT_LT(dx, 1.5e-13);
+    EXPECT_LT(dv, 4e-12);
 }
 
 // The log's "div" (max |div v| h / max |v|) counts the rows where the projection enforces div v = 0. Measured

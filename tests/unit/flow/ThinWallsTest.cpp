@@ -68,11 +68,13 @@ TEST(ThinWall, TwoWaterLevelsOnEitherSideOfAPlateStayHydrostatic) {
     const double error = worstColumnError(run, 0.3, 0.1, points);
     std::printf("two levels beside a plate, 2D: |v|max %.2e m/s, columns off by %.2e Pa at %zu plate points, volume %+.2e\n", vMax,
                 error, points, run.solver().complex().volume() / volume0 - 1);
-    // Measured: 1.3e-8 m/s, 1e-9 Pa; a leak through the plate moves the lower side's surface by cm/s at once.
-    EXPECT_LT(vMax, 1e-6);
+    // Measured (the line printed; build/tests/flowTests --gtest_filter='ThinWall.*'): 1.4e-12 m/s, 5.9e-10 Pa, the
+    // volume -3.3e-14 (1.3e-8 m/s and 1e-9 Pa once); a leak through the plate moves the lower side's surface by
+    // cm/s at once. Bounds 10x.
+    EXPECT_LT(vMax, 1.4e-11);
     EXPECT_GT(points, 10u);
-    EXPECT_LT(error, 1e-3 * 1000 * 9.81 * 0.3);
-    EXPECT_LT(std::abs(run.solver().complex().volume() / volume0 - 1), 1e-8);
+    EXPECT_LT(error, 6e-9);
+    EXPECT_LT(std::abs(run.solver().complex().volume() / volume0 - 1), 3.3e-13);
 }
 
 TEST(ThinWall, APlateSlidingAlongItselfKeepsTheTwoLevelsApart) {
@@ -126,9 +128,10 @@ TEST(ThinWall, TwoWaterLevelsOnEitherSideOfAPlateStayHydrostatic3D) {
     std::size_t points = 0;
     const double error = worstColumnError(run, 0.2, 0.08, points);
     std::printf("two levels beside a plate, 3D: |v|max %.2e m/s, columns off by %.2e Pa at %zu plate points\n", vMax, error, points);
-    EXPECT_LT(vMax, 1e-4);
+    // Measured: 1.1e-11 m/s, 1.5e-9 Pa; bounds 10x.
+    EXPECT_LT(vMax, 1.1e-10);
     EXPECT_GT(points, 10u);
-    EXPECT_LT(error, 1e-3 * 1000 * 9.81 * 0.2);
+    EXPECT_LT(error, 1.5e-8);
 }
 
 TEST(ThinWall, ADamBreakAgainstAPlateNeverReachesTheDrySideBehindIt) {

@@ -59,9 +59,12 @@ void recovers(double area) {
     std::printf("    area x %.2f: volume error after steps 1..10:", area);
     for (double e : errors) std::printf(" %.1e", e);
     std::printf("\n    mass drift %.1e\n", totalMass(run.solver().cloud()) / m0 - 1);
+    // Measured after 10 steps (the lines printed; build/tests/flowTests --gtest_filter='VolumeCorrection.*'): 3.5e-7
+    // squeezed and 3.7e-7 stretched (README: 4e-7), the mass drift 6.7e-16 and 8.9e-16 (README: exact to 1e-15); the
+    // bounds keep a margin of 8 and 5.6.
     EXPECT_GT(std::abs(errors.front()), 0.005) << "the first step measures the squeezed volume";
-    EXPECT_LE(std::abs(errors.back()), 1e-4);
-    EXPECT_NEAR(totalMass(run.solver().cloud()) / m0, 1.0, 1e-12);
+    EXPECT_LE(std::abs(errors.back()), 3e-6);
+    EXPECT_NEAR(totalMass(run.solver().cloud()) / m0, 1.0, 5e-15);
 }
 
 } // namespace

@@ -73,7 +73,8 @@ template <int D, class F, class G, class L> Errors errorsOn(double h, F f, G gra
 }
 
 template <int D, class F, class G, class L>
-void expectSecondOrderGradients(const std::vector<double>& hs, F f, G grad, L lap, double minPositive) {
+void expectSecondOrderGradients(const std::vector<double>& hs, F f, G grad, L lap, double minPositive,
+                                double minLaplacianOrder) {
     std::vector<double> interior, all, laplacian;
     for (double h : hs) {
         const auto t0 = std::chrono::steady_clock::now();
@@ -89,10 +90,13 @@ void expectSecondOrderGradients(const std::vector<double>& hs, F f, G grad, L la
         EXPECT_GE(e.positiveOffDiagonal, minPositive);
     }
     const double orderInterior = observedOrder(hs, interior), orderAll = observedOrder(hs, all);
+    const double orderLaplacian = observedOrder(hs, laplacian);
     std::printf("[ measured ] %dD gradient order: interior %.2f, all points %.2f; Laplacian (interior) %.2f\n", D,
-                orderInterior, orderAll, observedOrder(hs, laplacian));
+                orderInterior, orderAll, orderLaplacian);
     EXPECT_GE(orderInterior, 1.8);
     EXPECT_GE(orderAll, 1.8);
+    EXPECT_GE(orderLaplacian, minLaplacianOrder);
+    for (std::size_t k = 1; k < laplacian.size(); ++k) EXPECT_LT(laplacian[k], laplacian[k - 1]) << "h = " << hs[k];
 }
 
 class Convergence : public ::testing::Test {
@@ -104,11 +108,13 @@ protected:
 } // namespace
 
 // Measured: interior Laplacian off-diagonals 100 % positive in 2D (as METHOD §3.3 reports for c_W = 10,
-// Δx = 0.37 h), 99.1-99.2 % in 3D.
+// Δx = 0.37 h), 99.1-99.2 % in 3D. The Laplacian's largest interior error converges at about first order, as a
+// quadratic basis on an irregular cloud gives second derivatives (measured 0.86 in 2D, 1.58 in 3D, over these h:
+// build/tests/gfdmTests --gtest_filter='Convergence.*'); the bounds 0.7 and 1.3 keep a margin.
 TEST_F(Convergence, GradientConvergesAtSecondOrderIn2D) {
-    expectSecondOrderGradients<2>({0.1, 0.05, 0.025}, f2, gradF2, lapF2, 0.995);
+    expectSecondOrderGradients<2>({0.1, 0.05, 0.025}, f2, gradF2, lapF2, 0.995, 0.7);
 }
 
 TEST_F(Convergence, GradientConvergesAtSecondOrderIn3D) {
-    expectSecondOrderGradients<3>({0.2, 0.14, 0.1}, f3, gradF3, lapF3, 0.98);
+    expectSecondOrderGradients<3>({0.2, 0.14, 0.1}, f3, gradF3, lapF3, 0.98, 1.3);
 }

@@ -7,6 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 using namespace conflux;
 
 namespace {
@@ -96,9 +100,21 @@ TEST_F(GfdmSchemes, RejectsAnUnknownNeumannTreatmentListingTheValidOnes) {
 }
 
 TEST_F(GfdmSchemes, RejectsOtherValuesOutOfRange) {
-    EXPECT_FALSE(errorOf("stencil { basis cubic; }\n").empty());
-    EXPECT_FALSE(errorOf("stencil { widenFactor 1; }\n").empty());
-    EXPECT_FALSE(errorOf("stencil { widenFactor 0.8; }\n").empty());
-    EXPECT_FALSE(errorOf("stencil { maxCondition 1; }\n").empty());
-    EXPECT_FALSE(errorOf("stencil 10;\n").empty());
+    // Each names its keyword and the line of the value (system/gfdmSchemes:3, or :1 for the stencil itself).
+    for (const auto& [text, keyword] : std::vector<std::pair<std::string, std::string>>{
+             {"stencil\n{\n    basis cubic;\n}\n", "basis"},
+             {"stencil\n{\n    widenFactor 1;\n}\n", "widenFactor"},
+             {"stencil\n{\n    widenFactor 0.8;\n}\n", "widenFactor"},
+             {"stencil\n{\n    maxCondition 1;\n}\n", "maxCondition"},
+             {"stencil 10;\n", "stencil"},
+         }) {
+        try {
+            read(text);
+            ADD_FAILURE() << "accepted: " << text;
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.keyword(), keyword) << e.what();
+            EXPECT_EQ(e.where().str(), keyword == "stencil" ? "system/gfdmSchemes:1" : "system/gfdmSchemes:3") << e.what();
+            EXPECT_NE(std::string(e.what()).find(e.where().str()), std::string::npos) << e.what();
+        }
+    }
 }

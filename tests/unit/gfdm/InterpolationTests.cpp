@@ -57,14 +57,14 @@ TEST_F(InterpolationAtPoints, ReproducesQuadraticsAtOffPointLocationsIn2D) {
     std::size_t widened = 0;
     const double e = interpolationError(unitBoxCloud<2>(0.05, true), 0.05, 500, widened);
     std::printf("[ measured ] 2D interpolation: max relative error %.2e (%zu of 500 widened)\n", e, widened);
-    EXPECT_LE(e, 1e-10);
+    EXPECT_LE(e, 1.5e-14); // measured 1.6e-15 (build/tests/gfdmTests --gtest_filter='InterpolationAtPoints.*')
 }
 
 TEST_F(InterpolationAtPoints, ReproducesQuadraticsAtOffPointLocationsIn3D) {
     std::size_t widened = 0;
     const double e = interpolationError(unitBoxCloud<3>(0.25, false), 0.25, 300, widened);
     std::printf("[ measured ] 3D interpolation: max relative error %.2e (%zu of 300 widened)\n", e, widened);
-    EXPECT_LE(e, 1e-10);
+    EXPECT_LE(e, 1e-14); // measured 9.9e-16
 }
 
 TEST_F(InterpolationAtPoints, InterpolatesVectorFieldsComponentwise) {

@@ -176,7 +176,7 @@ TEST(LocalFitNumerics, TakesTheQrRouteForNearlyDegenerateNeighbourhoods) {
                           relativeError(lap, columns, phi, q.laplacian())});
     }
     std::printf("[ measured ] QR route: max relative error %.2e\n", worst);
-    EXPECT_LE(worst, 1e-10); // measured ~1e-16
+    EXPECT_LE(worst, 1e-15); // measured 1.0e-16 (build/tests/gfdmTests --gtest_filter='LocalFitNumerics.*')
 
     // Exactly on the circle the problem is singular: rejected.
     for (auto& p : x)

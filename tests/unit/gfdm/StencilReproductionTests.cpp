@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -18,9 +20,13 @@ using namespace conflux::test;
 
 namespace {
 
-// Measured maxima (relative to the scale round-off acts on, see relativeError): 1e-15 at interior and
-// 2e-14 at boundary points, 2D and 3D, widened or not; the issue's bound keeps a margin of 10^4.
-constexpr double tolerance = 1e-10;
+// Measured maxima (relative to the scale round-off acts on, see relativeError; the [ measured ] lines of
+// build/tests/gfdmTests --gtest_filter='StencilReproduction.*'): 1.6e-15 at interior points, 2.6e-14 at boundary
+// points and 1.4e-14 in the embedded Neumann rows (3D, widened), 2D and 3D, widened or not; the linear fit's
+// gradient 5.1e-14 (2D linear fields). The bounds keep a margin of 6-10 (issue 28: within 10x of what is measured).
+constexpr double interiorTolerance = 1e-14;
+constexpr double boundaryTolerance = 2e-13;
+constexpr double linearFitTolerance = 5e-13;
 
 struct Worst {
     double interior = 0, boundary = 0, neumann = 0;
@@ -61,9 +67,9 @@ template <int D> void expectReproduction(const Cloud<D>& cloud, const Stencils<D
     std::printf("[ measured ] %s: max relative error interior %.2e, boundary %.2e, embedded Neumann %.2e "
                 "(%zu points, %zu widened, %zu QR)\n",
                 what, w.interior, w.boundary, w.neumann, cloud.size(), stencils.report().widened, stencils.report().qr);
-    EXPECT_LE(w.interior, tolerance);
-    EXPECT_LE(w.boundary, tolerance);
-    EXPECT_LE(w.neumann, tolerance);
+    EXPECT_LE(w.interior, interiorTolerance);
+    EXPECT_LE(w.boundary, boundaryTolerance);
+    EXPECT_LE(w.neumann, boundaryTolerance);
 }
 
 template <int D> std::size_t boundaryStencilCount(const Stencils<D>& s) {
@@ -203,8 +209,8 @@ template <int D> void expectLinearFitGradients(double h, const char* what) {
     std::printf("[ measured ] %s: linear fields %.1e, against the direct fit %.1e (%zu points, %zu widened)\n", what,
                 worstLinear, worstFit, cloud.size(), widened);
     EXPECT_GT(widened, cloud.size() / 10);
-    EXPECT_LE(worstLinear, tolerance);
-    EXPECT_LE(worstFit, tolerance);
+    EXPECT_LE(worstLinear, linearFitTolerance);
+    EXPECT_LE(worstFit, linearFitTolerance);
 }
 
 TEST_F(StencilReproduction, LinearFitGradientsAreExactForLinearFieldsAndTheWeightedFitIn2D) {
@@ -232,21 +238,35 @@ TEST_F(StencilReproduction, SweepsDifferentiateQuadraticFieldsExactly) {
     const auto gradU = stencils.gradient(u);
     const auto divU = stencils.divergence(u);
     const auto lapU = stencils.laplacian(u);
+    std::array<double, 7> worst{};
     for (std::size_t i = 0; i < cloud.size(); ++i) {
         Eigen::Matrix3d exact;
         for (int a = 0; a < 3; ++a)
             exact.row(a) = q[static_cast<std::size_t>(10 + a)].gradient(x[i]).transpose();
-        ASSERT_LE((gradPhi[i] - exact.row(0).transpose()).norm(), 1e-11);
-        ASSERT_NEAR(dy[i], gradPhi[i][1], 1e-13);
-        ASSERT_NEAR(lapPhi[i], q[10].laplacian(), 1e-10);
-        ASSERT_LE((gradU[i] - exact).norm(), 1e-11);
-        ASSERT_NEAR(divU[i], exact.trace(), 1e-11);
-        ASSERT_LE((lapU[i] - Vec<3>(q[10].laplacian(), q[11].laplacian(), q[12].laplacian())).norm(), 1e-10);
+        worst[0] = std::max(worst[0], (gradPhi[i] - exact.row(0).transpose()).norm());
+        worst[1] = std::max(worst[1], std::abs(dy[i] - gradPhi[i][1]));
+        worst[2] = std::max(worst[2], std::abs(lapPhi[i] - q[10].laplacian()));
+        worst[3] = std::max(worst[3], (gradU[i] - exact).norm());
+        worst[4] = std::max(worst[4], std::abs(divU[i] - exact.trace()));
+        worst[5] = std::max(worst[5], (lapU[i] - Vec<3>(q[10].laplacian(), q[11].laplacian(), q[12].laplacian())).norm());
     }
     std::vector<double> out(cloud.size());
     stencils.apply(Operator::dz, phi, out);
     for (std::size_t i = 0; i < cloud.size(); ++i)
-        ASSERT_NEAR(out[i], gradPhi[i][2], 1e-13);
+        worst[6] = std::max(worst[6], std::abs(out[i] - gradPhi[i][2]));
+    std::printf("[ measured ] sweeps: grad %.1e, dy %.1e, laplacian %.1e, grad u %.1e, div u %.1e, laplacian u %.1e, "
+                "dz into a buffer %.1e\n",
+                worst[0], worst[1], worst[2], worst[3], worst[4], worst[5], worst[6]);
+    // Absolute errors (the quadratics' second derivatives are O(1-10)). Measured: grad 1.6e-13, laplacian 3.7e-12,
+    // grad u 3.4e-13, div u 2.3e-13, laplacian u 6.6e-12 (the [ measured ] line); bounds within 10x. dy and dz are
+    // the same coefficients applied by two routes, measured equal to the bit: 1e-13 allows another summation order.
+    EXPECT_LE(worst[0], 1.5e-12);
+    EXPECT_LE(worst[1], 1e-13);
+    EXPECT_LE(worst[2], 3.5e-11);
+    EXPECT_LE(worst[3], 3e-12);
+    EXPECT_LE(worst[4], 2e-12);
+    EXPECT_LE(worst[5], 6e-11);
+    EXPECT_LE(worst[6], 1e-13);
 }
 
 TEST_F(StencilReproduction, RejectsASearchOverOtherPositionsOrAStaleOne) {

@@ -102,7 +102,7 @@ TEST_F(StencilRows, EmbeddedNeumannLaplacianIsTheMinimumNormStencilWithAVirtualN
     std::printf("[ measured ] embedded Neumann vs independent SVD solution: max difference %.2e (%zu points)\n", worst,
                 checked);
     EXPECT_GT(checked, 50u);
-    EXPECT_LE(worst, 1e-12);
+    EXPECT_LE(worst, 2.5e-13); // measured 2.6e-14 (build/tests/gfdmTests --gtest_filter='StencilRows.*')
 }
 
 TEST_F(StencilRows, NeumannCoefficientIsNonTrivialAtWalls) {

@@ -4,7 +4,21 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <string>
+
 using namespace conflux;
+
+// ctest's linearSolversParallel runs the *OnAnyNumberOfRanks* tests under mpiexec with CONFLUX_TEST_RANKS=2: they
+// must run on that many ranks (two singletons would pass them as the serial case). Without the variable (the
+// serial binary) it is the one rank.
+TEST(Communicator, HasTheRanksCtestStartedOnAnyNumberOfRanks) {
+    const char* asked = std::getenv("CONFLUX_TEST_RANKS");
+    const int ranks = asked ? std::stoi(asked) : 1;
+    const Communicator world = Communicator::world();
+    EXPECT_EQ(world.size(), ranks);
+    EXPECT_EQ(world.sum(1), ranks);
+}
 
 // The test binary runs as one process (no mpirun): the serial case is one rank.
 TEST(Communicator, SerialRunIsOneRankWhoseReductionsAreIdentities) {

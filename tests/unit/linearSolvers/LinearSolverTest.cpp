@@ -448,6 +448,50 @@ TEST(LinearSolverSettings, ParsesTheUsageSnippetOfTheHeader) {
     EXPECT_EQ(s.directFallback, defaults.directFallback);
 }
 
+// Every key set to a value other than its default, so that a key the reader ignored would fail here (the
+// snippet above writes the defaults).
+TEST(LinearSolverSettings, EveryKeyArrivesWhenSetToANonDefaultValue) {
+    const LinearSolverSettings s = readLinearSolverSettings(pressureDict(
+        "solver bicgstab; preconditioner jacobi; tolerance 1e-6; absTolerance 1e-12; maxIter 77; gmresRestart 35; "
+        "coarsening Falgout; interpolation direct; relaxation hybridGaussSeidel; strongThreshold 0.6; "
+        "pMaxElements 2; aggressiveLevels 1; reuseSetup 3; maxNewRowShare 0.1; maxIterationGrowth 2.5; "
+        "directFallback no;"));
+    const LinearSolverSettings d;
+    EXPECT_EQ(s.solver, SolverType::bicgstab);
+    EXPECT_EQ(s.preconditioner, PreconditionerType::jacobi);
+    EXPECT_EQ(s.tolerance, 1e-6);
+    EXPECT_EQ(s.absTolerance, 1e-12);
+    EXPECT_EQ(s.maxIter, 77);
+    EXPECT_EQ(s.gmresRestart, 35);
+    EXPECT_EQ(s.coarsening, AmgCoarsening::Falgout);
+    EXPECT_EQ(s.interpolation, AmgInterpolation::direct);
+    EXPECT_EQ(s.relaxation, AmgRelaxation::hybridGaussSeidel);
+    EXPECT_EQ(s.strongThreshold, 0.6);
+    EXPECT_EQ(s.pMaxElements, 2);
+    EXPECT_EQ(s.aggressiveLevels, 1);
+    EXPECT_EQ(s.reuseSetup, 3);
+    EXPECT_EQ(s.maxNewRowShare, 0.1);
+    EXPECT_EQ(s.maxIterationGrowth, 2.5);
+    EXPECT_FALSE(s.directFallback);
+    // None of the values above is a default (else an ignored key would pass).
+    EXPECT_NE(d.solver, s.solver);
+    EXPECT_NE(d.preconditioner, s.preconditioner);
+    EXPECT_NE(d.tolerance, s.tolerance);
+    EXPECT_NE(d.absTolerance, s.absTolerance);
+    EXPECT_NE(d.maxIter, s.maxIter);
+    EXPECT_NE(d.gmresRestart, s.gmresRestart);
+    EXPECT_NE(d.coarsening, s.coarsening);
+    EXPECT_NE(d.interpolation, s.interpolation);
+    EXPECT_NE(d.relaxation, s.relaxation);
+    EXPECT_NE(d.strongThreshold, s.strongThreshold);
+    EXPECT_NE(d.pMaxElements, s.pMaxElements);
+    EXPECT_NE(d.aggressiveLevels, s.aggressiveLevels);
+    EXPECT_NE(d.reuseSetup, s.reuseSetup);
+    EXPECT_NE(d.maxNewRowShare, s.maxNewRowShare);
+    EXPECT_NE(d.maxIterationGrowth, s.maxIterationGrowth);
+    EXPECT_NE(d.directFallback, s.directFallback);
+}
+
 TEST(LinearSolverSettings, OnlySolverIsRequiredAndTheOptionNamesMapToHypreCodes) {
     const LinearSolverSettings s = readLinearSolverSettings(
         pressureDict("solver bicgstab; coarsening PMIS; interpolation classical; relaxation jacobi; reuseSetup 5;"));

@@ -184,10 +184,15 @@ TEST(RegionMasses, BadEntriesAreInputErrors) {
 TEST(RegionMasses, MismatchedMassesAndRepeatedNamesAreRejected) {
     const Cloud<2> cloud = randomCloud(5, 2);
     const RegionMasses<2> regions(std::vector<MassRegion<2>>{});
-    EXPECT_THROW(regions.measure(cloud, std::vector<double>(4, 1.0)), RuntimeError);
+    EXPECT_NE(messageOf<RuntimeError>([&] { regions.measure(cloud, std::vector<double>(4, 1.0)); })
+                  .find("the cloud has 5 points, the masses 4"),
+              std::string::npos);
     const auto box = std::make_shared<Box<2>>(Vec<2>(0, 0), Vec<2>(1, 1));
-    EXPECT_THROW(regionsOf({{"a", box, "box", {}}, {"a", box, "box", {}}}), std::invalid_argument);
-    EXPECT_THROW(regionsOf({{"a", nullptr, "box", {}}}), std::invalid_argument);
+    EXPECT_NE(messageOf<std::invalid_argument>([&] { regionsOf({{"a", box, "box", {}}, {"a", box, "box", {}}}); })
+                  .find("two regions named 'a'"),
+              std::string::npos);
+    EXPECT_NE(messageOf<std::invalid_argument>([] { regionsOf({{"a", nullptr, "box", {}}}); }).find("'a' has no shape"),
+              std::string::npos);
 }
 
 TEST(MassLedger, ClosureErrorIsRelativeToTheLedger) {
@@ -198,9 +203,11 @@ TEST(MassLedger, ClosureErrorIsRelativeToTheLedger) {
     EXPECT_DOUBLE_EQ(ledger.expected(), 11);
     EXPECT_DOUBLE_EQ(ledger.closureError(11), 0);
     EXPECT_NEAR(ledger.closureError(12.1), 0.1, 1e-15);
-    EXPECT_THROW(ledger.add(-1, 0), RuntimeError);
-    EXPECT_THROW(MassLedger(0).closureError(0), RuntimeError);
-    EXPECT_THROW(MassLedger(std::nan("")), RuntimeError);
+    EXPECT_NE(messageOf<RuntimeError>([&] { ledger.add(-1, 0); }).find("inflow and outflow must be finite and >= 0"),
+              std::string::npos);
+    EXPECT_NE(messageOf<RuntimeError>([] { MassLedger(0).closureError(0); }).find("the expected mass"),
+              std::string::npos);
+    EXPECT_NE(messageOf<RuntimeError>([] { MassLedger(std::nan("")); }).find("is not a mass >= 0"), std::string::npos);
 }
 
 TEST(RegionMasses, KeysServeAsAFunctionObjectTypeAndFromRegionsReadsItsRegions) {

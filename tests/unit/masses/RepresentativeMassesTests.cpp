@@ -177,6 +177,21 @@ TEST(MassSettings, ReadsTheDictionaryWithItsDefaults) {
     EXPECT_TRUE(s.enabled);
     EXPECT_EQ(s.alphaK, 2.0);
     EXPECT_TRUE(s.smoothing);
-    EXPECT_THROW(representativeMassKeys().check(Dictionary::readString("alphaK -1;", "representativeMass"), {.dimension = 2}),
-                 InputError);
+    // Every key at a value other than its default (an ignored key would pass the defaults above).
+    const MassSettings other = readMassSettings(representativeMassKeys().check(
+        Dictionary::readString("enabled yes; alphaK 3.5; smoothing no;", "representativeMass"), {.dimension = 2}));
+    EXPECT_TRUE(other.enabled);
+    EXPECT_EQ(other.alphaK, 3.5);
+    EXPECT_FALSE(other.smoothing);
+    EXPECT_FALSE(readMassSettings(representativeMassKeys().check(Dictionary::readString("", "representativeMass"),
+                                                                 {.dimension = 2}))
+                     .enabled);
+    try {
+        representativeMassKeys().check(Dictionary::readString("enabled yes;\nalphaK -1;", "system/gfdmSolution"),
+                                       {.dimension = 2});
+        ADD_FAILURE() << "alphaK -1 accepted";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.keyword(), "alphaK") << e.what();
+        EXPECT_EQ(e.where().str(), "system/gfdmSolution:2") << e.what();
+    }
 }

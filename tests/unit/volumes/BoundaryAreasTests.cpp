@@ -80,5 +80,12 @@ TEST(BoundaryAreas, RejectAComplexOfAnotherCloud) {
     FluidComplex<2> complex;
     complex.build(c, 0.75);
     const Cloud<2> other = tankCloud<2>(0.05);
-    EXPECT_THROW(boundaryAreas(other, complex), RuntimeError);
+    try {
+        boundaryAreas(other, complex);
+        ADD_FAILURE() << "a complex of another cloud accepted";
+    } catch (const RuntimeError& e) {
+        const std::string expected = "the cloud has " + std::to_string(other.size()) + " points, the complex " +
+                                     std::to_string(c.size());
+        EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
 }

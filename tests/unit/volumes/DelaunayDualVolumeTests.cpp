@@ -132,7 +132,12 @@ TEST(DelaunayDualVolume, RejectsVolumesOfTheWrongSize) {
     FluidComplex<2> complex;
     complex.build(c, 0.75);
     std::vector<double> v(c.size() - 1, 0.0);
-    EXPECT_THROW(DelaunayDualVolume<2>().compute(c, complex, v), RuntimeError);
+    try {
+        DelaunayDualVolume<2>().compute(c, complex, v);
+        ADD_FAILURE() << "volumes of the wrong size accepted";
+    } catch (const RuntimeError& e) {
+        EXPECT_NE(std::string(e.what()).find("the volumes " + std::to_string(c.size() - 1)), std::string::npos) << e.what();
+    }
 }
 
 TEST(VolumeDictionary, SelectsTheDelaunayDualVolume) {
@@ -163,8 +168,21 @@ TEST(VolumeDictionary, RejectsAnUnknownTypeListingTheValidOnes) {
 }
 
 TEST(VolumeDictionary, RejectsAMissingTypeAndUnknownKeys) {
-    const Dictionary noType = Dictionary::readString("volume { }", "fvSolution");
-    EXPECT_THROW(makeVolumeDefinition<3>(noType.subDict("volume")), InputError);
-    const Dictionary extra = Dictionary::readString("volume { type delaunayDual; alpha 1; }", "fvSolution");
-    EXPECT_THROW(makeVolumeDefinition<2>(extra.subDict("volume")), InputError);
+    const Dictionary noType = Dictionary::readString("volume\n{\n}\n", "fvSolution");
+    try {
+        makeVolumeDefinition<3>(noType.subDict("volume"));
+        ADD_FAILURE() << "a volume without a type accepted";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.keyword(), "type") << e.what();
+        EXPECT_EQ(e.where().file, "fvSolution") << e.what();
+        EXPECT_NE(std::string(e.what()).find("delaunayDual"), std::string::npos) << e.what();
+    }
+    const Dictionary extra = Dictionary::readString("volume\n{\n    type delaunayDual;\n    alpha 1;\n}\n", "fvSolution");
+    try {
+        makeVolumeDefinition<2>(extra.subDict("volume"));
+        ADD_FAILURE() << "an unknown key accepted";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.keyword(), "alpha") << e.what();
+        EXPECT_EQ(e.where().str(), "fvSolution:4") << e.what();
+    }
 }

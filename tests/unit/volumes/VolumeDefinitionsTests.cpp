@@ -14,9 +14,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <vector>
 
 using namespace conflux;
 using namespace conflux::test;
@@ -290,7 +292,12 @@ TEST(VolumeDefinitions, EveryDefinitionRejectsVolumesOfTheWrongSize) {
     initialiseMasses(c, complex);
     for (const auto& [type, text] : volumeDictionaries()) {
         std::vector<double> v(c.size() + 1, 0.0);
-        EXPECT_THROW(volumeDefinition<3>(type)->compute(c, complex, v), RuntimeError) << type;
+        try {
+            volumeDefinition<3>(type)->compute(c, complex, v);
+            ADD_FAILURE() << type << " accepted volumes of the wrong size";
+        } catch (const RuntimeError& e) {
+            EXPECT_NE(std::string(e.what()).find("the volumes " + std::to_string(c.size() + 1)), std::string::npos) << type << ": " << e.what();
+        }
     }
 }
 
@@ -323,15 +330,23 @@ TEST(VolumeDictionary, AnUnknownTypeListsEveryValidType) {
 }
 
 TEST(VolumeDictionary, RejectsBadKeysOfTheDefinitions) {
-    for (const char* text : {
-             "volume { type massOverDensity; }",                 // rho is required
-             "volume { type massOverDensity; rho -1; }",         // and positive
-             "volume { type sphere; diameterFrom radius; }",     // spacing or h
-             "volume { type sphere; spacingRatio 0; }",          // in (0, 1]
-             "volume { type localVoronoi; spacingRatio 0.37; }", // no keys
-             "volume { type globalVoronoi; rho 1000; }",         // no keys
+    // Each error names the key at fault (and its line: the dictionary's where a key is missing).
+    for (const auto& [text, keyword, where] : std::vector<std::array<std::string, 3>>{
+             {"volume\n{\n type massOverDensity;\n}\n", "rho", "fvSolution:2"},                 // required
+             {"volume\n{\n type massOverDensity;\n rho -1;\n}\n", "rho", "fvSolution:4"},      // and positive
+             {"volume\n{\n type sphere;\n diameterFrom radius;\n}\n", "diameterFrom", "fvSolution:4"}, // spacing or h
+             {"volume\n{\n type sphere;\n spacingRatio 0;\n}\n", "spacingRatio", "fvSolution:4"},      // in (0, 1]
+             {"volume\n{\n type localVoronoi;\n spacingRatio 0.37;\n}\n", "spacingRatio", "fvSolution:4"}, // no keys
+             {"volume\n{\n type globalVoronoi;\n rho 1000;\n}\n", "rho", "fvSolution:4"},               // no keys
          }) {
         const Dictionary d = Dictionary::readString(text, "fvSolution");
-        EXPECT_THROW(makeVolumeDefinition<2>(d.subDict("volume")), InputError) << text;
+        try {
+            makeVolumeDefinition<2>(d.subDict("volume"));
+            ADD_FAILURE() << "accepted: " << text;
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.keyword(), keyword) << e.what();
+            EXPECT_EQ(e.where().str(), where) << e.what();
+            EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << e.what();
+        }
     }
 }
