@@ -50,22 +50,26 @@ fi
 # below VALUE LIMIT: awk's numeric comparison (works for 1e-05 and the like).
 below() { awk -v v="$1" -v l="$2" 'BEGIN { exit !(v + 0 <= l + 0) }'; }
 if [ "$case" = hydrostatic ]; then
-    # validation-data.md §E with moving points: volume within 0.1 %, surface within 0.1 dx (dx = 0.0074 m),
-    # max |v| within 1e-3 sqrt(g H) = 1.7e-3 m/s after 1 s.
+    # validation-data.md §E with moving points asks the volume within 0.1 %, the surface within 0.1 dx and max |v|
+    # within 1e-3 sqrt(g H) = 1.7e-3 m/s; the tutorial's README claims far better, and these bounds hold it. Measured
+    # (this test's run, 120 steps): |v|max 1.2e-9 m/s at most over every step (it grows slowly to the end); the
+    # volume error of the conservation monitor 1.1e-11 at most (its full-precision column; the Allrun's ratio of
+    # the 9-digit volumes prints 0); the surface height the same to the 9 digits of surface.dat (1e-9 m at 0.3 m).
+    # Bounds: 1e-8 m/s, 1e-10 and 5e-9 m (the file's resolution: nothing moved at it).
     checks=$((checks + 3))
-    dv=$(awk '/largest volume change/ { print $4 }' Allrun.out)
+    dv=$(awk '!/^#/ { if ($5 > m) m = $5 } END { print m + 0 }' postProcessing/conservation/0/conservation.dat)
     dh=$(awk '/largest surface-height change/ { print $4 }' Allrun.out)
-    vmax=$(awk '/^Time =/ { for (i = 1; i <= NF; i++) if ($i == "|v|max") v = $(i + 1) } END { print v }' log.meshfreeFoam)
-    below "${dv:-1}" 1e-3 || { echo "FAILED: volume change $dv > 1e-3"; failures=$((failures + 1)); }
-    below "${dh:-1}" 7.4e-4 || { echo "FAILED: surface-height change $dh > 7.4e-4 m"; failures=$((failures + 1)); }
-    below "${vmax:-1}" 1.7e-3 || { echo "FAILED: max |v| $vmax > 1.7e-3 m/s"; failures=$((failures + 1)); }
-    echo "hydrostatic: volume change $dv, surface change $dh m, max |v| $vmax m/s"
+    vmax=$(awk '/^Time =/ { for (i = 1; i <= NF; i++) if ($i == "|v|max" && $(i + 1) + 0 > v) v = $(i + 1) + 0 } END { print v + 0 }' log.meshfreeFoam)
+    below "${dv:-1}" 1e-10 || { echo "FAILED: volume error $dv > 1e-10"; failures=$((failures + 1)); }
+    below "${dh:-1}" 5e-9 || { echo "FAILED: surface-height change $dh > 5e-9 m"; failures=$((failures + 1)); }
+    below "${vmax:-1}" 1e-8 || { echo "FAILED: max |v| $vmax > 1e-8 m/s"; failures=$((failures + 1)); }
+    echo "hydrostatic: largest volume error $dv, surface change $dh m, largest |v| $vmax m/s"
 fi
 if [ "$case" = adaptiveRefinement ]; then
-    # Paper §7.1 (issue 5): the points about double and return; |V - 0.7|/0.7 and |M - 7|/7 within 0.5 %
-    # at every written time (measured 3.9e-4, 4.3e-4 over every step, and 3.2e-4: the mass error is the volume of the
-    # first step, 0.70022, times rho, carried exactly); max |v| within 1e-3 sqrt(g H) = 2.62e-3 m/s
-    # (measured 2.1e-3). N measured 2890 -> 5834 -> 2843.
+    # Paper §7.1 (issue 5): the points about double and return; |V - 0.7|/0.7 and |M - 7|/7 within 0.5 % (the
+    # paper's goal 0.1 %) at every written time. Measured 3.9e-4, 4.3e-4 over every step, and 3.2e-4 (the mass error
+    # is the volume of the first step, 0.70022, times rho, carried exactly): bounds 2e-3 and 1e-3, within 10x of the
+    # README's figures. Max |v| within 1e-3 sqrt(g H) = 2.62e-3 m/s (measured 2.1e-3). N measured 2890 -> 5834 -> 2843.
     checks=$((checks + 5))
     read -r nUp nEnd < <(awk '/^points N at start/ { gsub(/[(]/, ""); print $10, $16 }' Allrun.out)
     ev=$(awk '/largest volume error/ { print $10 }' Allrun.out)
@@ -74,8 +78,8 @@ if [ "$case" = adaptiveRefinement ]; then
     below 1.8 "${nUp:-0}" || { echo "FAILED: N grew to only $nUp x the start (not doubled)"; failures=$((failures + 1)); }
     below "${nEnd:-9}" 1.1 && below 0.9 "${nEnd:-0}" ||
         { echo "FAILED: N at the end is $nEnd x the start (not returned)"; failures=$((failures + 1)); }
-    below "${ev:-1}" 5e-3 || { echo "FAILED: volume error $ev > 5e-3"; failures=$((failures + 1)); }
-    below "${em:-1}" 5e-3 || { echo "FAILED: mass error $em > 5e-3"; failures=$((failures + 1)); }
+    below "${ev:-1}" 2e-3 || { echo "FAILED: volume error $ev > 2e-3"; failures=$((failures + 1)); }
+    below "${em:-1}" 1e-3 || { echo "FAILED: mass error $em > 1e-3"; failures=$((failures + 1)); }
     below "${vmax:-1}" 2.62e-3 || { echo "FAILED: max |v| $vmax > 2.62e-3 m/s"; failures=$((failures + 1)); }
     echo "adaptiveRefinement: N peak $nUp x, end $nEnd x the start, volume error $ev, mass error $em, max |v| $vmax m/s"
 fi
@@ -100,7 +104,9 @@ if [ "$case" = damBreak ]; then
     # column 0.040, kinetic energy 0.011, volume error at 3 s 0.0021 (with FluidComplex::update after point
     # management, whose other summation order of the point volumes gives other trajectories; before it
     # 0.042, 0.039, 0.0095 and 0.0024; before closingAlpha 0.45 and surface-keeping merges 0.037, 0.046,
-    # 0.0087 and 0.0034, and with the pressure tolerance 1e-8 0.045, 0.047, 0.030 and 0.0067).
+    # 0.0087 and 0.0034, and with the pressure tolerance 1e-8 0.045, 0.047, 0.030 and 0.0067). The volume at 3 s
+    # is held to 1.5 times the README's 0.4 % (the worst of its 20 runs; 2 % before issue 28) and the mass to 5
+    # times its 1e-15 (1e-10 before). Measured (seed 1, this test): 8.6e-4 and 5.4e-16.
     checks=$((checks + 5))
     front=$(awk '/frontMaxDeviation/ { print $2; exit }' Allrun.out)
     column=$(awk '/columnMaxDeviation/ { print $2; exit }' Allrun.out)
@@ -109,8 +115,8 @@ if [ "$case" = damBreak ]; then
     below "${front:-1}" 0.065 || { echo "FAILED: front deviation $front > 0.065"; failures=$((failures + 1)); }
     below "${column:-1}" 0.06 || { echo "FAILED: column deviation $column > 0.06"; failures=$((failures + 1)); }
     below "${ke:-1}" 0.05 || { echo "FAILED: kinetic energy at 3 s $ke > 5 % of the potential energy released"; failures=$((failures + 1)); }
-    below "${dv:-1}" 0.02 || { echo "FAILED: volume error at 3 s $dv > 0.02"; failures=$((failures + 1)); }
-    below "${dm:-1}" 1e-10 || { echo "FAILED: mass error at 3 s $dm > 1e-10"; failures=$((failures + 1)); }
+    below "${dv:-1}" 0.006 || { echo "FAILED: volume error at 3 s $dv > 0.006"; failures=$((failures + 1)); }
+    below "${dm:-1}" 5e-15 || { echo "FAILED: mass error at 3 s $dm > 5e-15"; failures=$((failures + 1)); }
     echo "damBreak: front $front, column $column, kinetic energy $ke, volume error $dv, mass error $dm"
     budgetCloses . corrected
     budgetCloses standard standard
@@ -129,13 +135,15 @@ if [ "$case" = damBreak3D ]; then
     far=$(awk '!/^#/ { if ($2 > m) m = $2 } END { print m }' postProcessing/front/0/front.dat)
     below "${front:-1}" 0.1 || { echo "FAILED: front deviation $front > 0.1"; failures=$((failures + 1)); }
     below 0.27 "${far:-0}" || { echo "FAILED: the front reached x = $far m, not the far wall (0.286 m)"; failures=$((failures + 1)); }
-    # The standard method loses volume (15-17 % by 0.25 s, seeds 1-4), but the fluid must not grow: new surface
-    # points at the circumcentres of obtuse open faces, outside the fluid, grew it by 19-122 % by 0.2 s. Now
-    # it exceeds its start by 2.3-3.6 % at most (seeds 1-4).
-    checks=$((checks + 1))
-    growth=$(awk '!/^#/ { g = $3 / $4 - 1; if (g > m) m = g } END { print m + 0 }' postProcessing/conservation/0/conservation.dat)
-    below "$growth" 0.1 || { echo "FAILED: the 3D fluid grew by $growth of its volume"; failures=$((failures + 1)); }
-    echo "damBreak3D: front $front, column $column, furthest front $far m, largest volume growth $growth"
+    # The standard method loses volume (the README: 15-17 % by 0.25 s, seeds 1-4; bound 25 %), but the fluid must
+    # not grow: new surface points at the circumcentres of obtuse open faces, outside the fluid, grew it by 19-122 %
+    # by 0.2 s. Now it exceeds its start by 2.3-3.6 % at most (seeds 1-4; bound 6 %, 10 % before issue 28).
+    checks=$((checks + 2))
+    read -r growth loss < <(awk '!/^#/ { g = $3 / $4 - 1; if (g > m) m = g } END { print m + 0, -g }' \
+        postProcessing/conservation/0/conservation.dat)
+    below "$growth" 0.06 || { echo "FAILED: the 3D fluid grew by $growth of its volume"; failures=$((failures + 1)); }
+    below "${loss:-1}" 0.25 || { echo "FAILED: the 3D fluid lost $loss of its volume by its end"; failures=$((failures + 1)); }
+    echo "damBreak3D: front $front, column $column, furthest front $far m, largest volume growth $growth, lost by the end $loss"
     budgetCloses . standard
 fi
 if [ "$case" = movingTank ]; then
@@ -153,14 +161,14 @@ fi
 if [ "$case" = movingTank3D ]; then
     # The turning cylinder on the accelerating carriage: the surface tilts to a/g within 2 % (measured -0.8 %), the
     # water does not turn (slip: the swirl 0.05 m off the axis measured 3.1e-3 m/s, 0.3 % of the wall's speed;
-    # bound 5 %) and follows the carriage (3.0e-3 m/s). The standard method's 3D volume grows here (1.15 % by
-    # 2.5 s; bound 3 %).
+    # bound 2 %, within 10x of it; 5 % before issue 28) and follows the carriage (3.0e-3 m/s; bound 0.02). The
+    # standard method's 3D volume grows here (1.15 % by 2.5 s; bound 3 %).
     checks=$((checks + 4))
     slope=$(awk '/^mean surface slope/ { for (i = 2; i <= NF; i++) if ($i == "%)") { v = $(i - 1) + 0; print (v < 0 ? -v : v) } }' Allrun.out)
     read -r carriage swirl < <(awk '/^water on the axis/ { for (i = 1; i <= NF; i++) if ($i == "m/s;") c = $(i - 1); else if ($i == "m/s") s = $(i - 1); print c, s }' Allrun.out)
     dv=$(awk '/largest volume change/ { print $4 }' Allrun.out)
     below "${slope:-100}" 2 || { echo "FAILED: surface slope $slope % off a/g (> 2 %)"; failures=$((failures + 1)); }
-    below "${swirl:-1}" 0.06 || { echo "FAILED: the water turns at $swirl m/s (> 5 % of the wall's 1.2 m/s)"; failures=$((failures + 1)); }
+    below "${swirl:-1}" 0.024 || { echo "FAILED: the water turns at $swirl m/s (> 2 % of the wall's 1.2 m/s)"; failures=$((failures + 1)); }
     below "${carriage:-1}" 0.02 || { echo "FAILED: the water leaves the carriage at $carriage m/s"; failures=$((failures + 1)); }
     below "${dv:-1}" 0.03 || { echo "FAILED: volume change $dv > 0.03"; failures=$((failures + 1)); }
     echo "movingTank3D: slope off a/g by $slope %, swirl $swirl m/s, against the carriage $carriage m/s, volume change $dv"

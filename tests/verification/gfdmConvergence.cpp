@@ -333,11 +333,21 @@ template <int D> Study runCase(const VerificationCase<D>& vc, const std::filesys
 /// The gradient's order is that of its RMS error: its point-wise maximum is the extreme of a growing
 /// number of random boundary configurations and converges slightly slower on curved boundaries (1.75
 /// on the disk's finest pair, 2.0 RMS); the Poisson orders are those of the maximum error.
-template <int D> void check(const std::string& name, const Study& s, double minGradientOrder, double minPoissonOrder) {
+/// Quadratics: the coarse study measured at most 6.8e-15 (interior) and 1.2e-14 (boundary) over every case, seed and
+/// h (its "quadratic reproduction" lines); the bounds are 10x that. Round-off grows about twice per halving of h, so
+/// the full study, two levels finer and not measured here, keeps 1e-12.
+template <int D>
+void check(const std::string& name, const Study& s, double minGradientOrder, double minPoissonOrder, double interiorBound,
+           double boundaryBound) {
     std::printf("  checks for %dD %s\n", D, name.c_str());
     const std::size_t last = s.gradient.size() - 1;
-    require(s.worstQuadraticInterior <= 1e-10, name + ": quadratics reproduced to 1e-10 at interior points");
-    require(s.worstQuadraticBoundary <= 1e-10, name + ": quadratics reproduced to 1e-10 at boundary points");
+    char text[160];
+    std::snprintf(text, sizeof text, ": quadratics reproduced to %.1e at interior points (worst %.1e)", interiorBound,
+                  s.worstQuadraticInterior);
+    require(s.worstQuadraticInterior <= interiorBound, name + text);
+    std::snprintf(text, sizeof text, ": quadratics reproduced to %.1e at boundary points (worst %.1e)", boundaryBound,
+                  s.worstQuadraticBoundary);
+    require(s.worstQuadraticBoundary <= boundaryBound, name + text);
     require(order<D>(s.gradient, last, true) >= minGradientOrder,
             name + ": gradient order (RMS) >= " + std::to_string(minGradientOrder));
     require(order<D>(s.dirichlet, last) >= minPoissonOrder,
@@ -373,6 +383,7 @@ int main(int argc, char** argv) {
     const std::vector<double> h3 =
         full ? std::vector<double>{0.3, 0.2, 0.13, 0.085} : std::vector<double>{0.3, 0.2, 0.15};
     const double gradientOrder = full ? 1.8 : 1.5, poissonOrder = full ? 1.8 : 1.5;
+    const double interiorBound = full ? 1e-12 : 7e-14, boundaryBound = full ? 1e-12 : 1.2e-13;
     const int seeds = full ? 4 : 2;
 
     auto square = std::make_shared<Box<2>>(Vec<2>(0, 0), Vec<2>(1, 1));
@@ -391,9 +402,9 @@ int main(int argc, char** argv) {
     };
     try {
         for (const auto& c : cases2)
-            check<2>(c.name, runCase<2>(c, out, seeds), gradientOrder, poissonOrder);
+            check<2>(c.name, runCase<2>(c, out, seeds), gradientOrder, poissonOrder, interiorBound, boundaryBound);
         for (const auto& c : cases3)
-            check<3>(c.name, runCase<3>(c, out, seeds), gradientOrder, poissonOrder);
+            check<3>(c.name, runCase<3>(c, out, seeds), gradientOrder, poissonOrder, interiorBound, boundaryBound);
     } catch (const std::exception& e) {
         std::printf("--> FATAL ERROR: %s\n", e.what());
         return 1;

@@ -152,5 +152,12 @@ TEST_F(PointCloudDict, ASpacingThatAsksForMoreThanMaxPointsIsAnError) {
     text.replace(text.find("h 1e-5;"), 7, "h 0.001;");
     EXPECT_NO_THROW(readPointCloudSpec<2>(Dictionary::readString(text + "maxPoints 1e6;", "system/pointCloudDict")));
     const auto capped = readPointCloudSpec<2>(Dictionary::readString(text + "maxPoints 1e4;", "system/pointCloudDict"));
-    EXPECT_THROW(generatePointCloud(capped), InputError);
+    try {
+        generatePointCloud(capped);
+        ADD_FAILURE() << "maxPoints 1e4 did not stop the generation";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.keyword(), "spacing") << e.what();
+        EXPECT_EQ(e.where().str(), "system/pointCloudDict:4") << e.what();
+        EXPECT_NE(std::string(e.what()).find("maxPoints = 10000"), std::string::npos) << e.what();
+    }
 }

@@ -433,6 +433,13 @@ TEST(PointManagementSettings, RejectsRMinNotBelowRMaxAtItsFileAndLine) {
 }
 
 TEST(PointManagementSettings, RejectsAnUnknownKey) {
-    const Dictionary d = Dictionary::readString("pointManagement { rmin 0.2; }\n", "system/gfdmSolution");
-    EXPECT_THROW(readPointManagementSettings(d.subDict("pointManagement")), InputError);
+    const Dictionary d = Dictionary::readString("pointManagement\n{\n    rmin 0.2;\n}\n", "system/gfdmSolution");
+    try {
+        readPointManagementSettings(d.subDict("pointManagement"));
+        ADD_FAILURE() << "rmin accepted";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.keyword(), "rmin") << e.what();
+        EXPECT_EQ(e.where().str(), "system/gfdmSolution:3") << e.what();
+        EXPECT_NE(std::string(e.what()).find("rMin"), std::string::npos) << e.what();
+    }
 }

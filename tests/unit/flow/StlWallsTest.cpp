@@ -14,7 +14,7 @@ using namespace conflux;
 using namespace conflux::test;
 
 TEST(StlContainer, StillWaterInATessellatedCylinderStaysAtRest) {
-    const double radius = 0.1, depth = 0.08, g = 9.81;
+    const double radius = 0.1, depth = 0.08;
     for (const int sides : {16, 32, 64}) {
         TempDir stl;
         writeStl(cylinderStl(radius, 0, 0.15, sides), stl.path() / "tank.stl");
@@ -51,10 +51,14 @@ TEST(StlContainer, StillWaterInATessellatedCylinderStaysAtRest) {
         std::printf("still water in a %d-sided STL cylinder: wall points off the tessellation by %.2e m (sagitta %.2e), "
                     "|v|max %.2e m/s after 0.3 s, volume %+.2e, top %.5f m\n",
                     sides, off, sagitta, vMax, dv, top0);
+        // Measured (the lines printed; build/tests/flowTests --gtest_filter='StlContainer.*'): |v|max 4.8e-13, 5.5e-13
+        // and 5.1e-13 m/s with 16, 32 and 64 sides, the volume -6.0e-14, -6.8e-5 and -3.2e-14, the top 0.08000 m at the
+        // 5 digits printed. Bounds: 10x the largest (validation-data §E: 1e-3 sqrt(gH), 1e-3, 0.1 dx), the top 10x
+        // the print's resolution.
         EXPECT_GT(wall, 500u);
-        EXPECT_LE(off, 1e-12);                      // the side's wall points lie between the cylinder and its tessellation
-        EXPECT_LT(vMax, 1e-3 * std::sqrt(g * depth)); // the hydrostatic tutorial's bounds
-        EXPECT_LT(std::abs(dv), 1e-3);
-        EXPECT_NEAR(top0, depth, 0.1 * 0.37 * 0.025);
+        EXPECT_LE(off, 1e-12); // the side's wall points lie between the cylinder and its tessellation
+        EXPECT_LT(vMax, 5.5e-12);
+        EXPECT_LT(std::abs(dv), 6.8e-4);
+        EXPECT_NEAR(top0, depth, 5e-5);
     }
 }
