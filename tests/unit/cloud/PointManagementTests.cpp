@@ -396,6 +396,16 @@ TEST(PointManagementSettings, ParsesTheHeaderSnippet) {
     EXPECT_DOUBLE_EQ(defaults.rMin, PointManagementSettings{}.rMin);
     EXPECT_DOUBLE_EQ(defaults.wallDistance, PointManagementSettings{}.wallDistance);
     EXPECT_DOUBLE_EQ(defaults.rMax, PointManagementSettings{}.rMax);
+    // The snippet's wallDistance is the default: values other than the defaults, or an ignored key would pass.
+    const PointManagementSettings other = readPointManagementSettings(
+        Dictionary::readString("pointManagement { rMin 0.15; wallDistance 0.35; rMax 0.4; }\n", "system/gfdmSolution")
+            .subDict("pointManagement"));
+    EXPECT_DOUBLE_EQ(other.rMin, 0.15);
+    EXPECT_DOUBLE_EQ(other.wallDistance, 0.35);
+    EXPECT_DOUBLE_EQ(other.rMax, 0.4);
+    EXPECT_NE(other.rMin, PointManagementSettings{}.rMin);
+    EXPECT_NE(other.wallDistance, PointManagementSettings{}.wallDistance);
+    EXPECT_NE(other.rMax, PointManagementSettings{}.rMax);
 }
 
 TEST(PointManagementSettings, RejectsRMinNotBelowRMaxAtItsFileAndLine) {
@@ -423,6 +433,13 @@ TEST(PointManagementSettings, RejectsRMinNotBelowRMaxAtItsFileAndLine) {
 }
 
 TEST(PointManagementSettings, RejectsAnUnknownKey) {
-    const Dictionary d = Dictionary::readString("pointManagement { rmin 0.2; }\n", "system/gfdmSolution");
-    EXPECT_THROW(readPointManagementSettings(d.subDict("pointManagement")), InputError);
+    const Dictionary d = Dictionary::readString("pointManagement\n{\n    rmin 0.2;\n}\n", "system/gfdmSolution");
+    try {
+        readPointManagementSettings(d.subDict("pointManagement"));
+        ADD_FAILURE() << "rmin accepted";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.keyword(), "rmin") << e.what();
+        EXPECT_EQ(e.where().str(), "system/gfdmSolution:3") << e.what();
+        EXPECT_NE(std::string(e.what()).find("rMin"), std::string::npos) << e.what();
+    }
 }
