@@ -35,6 +35,14 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nanoflann REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+
+# libFuzzer targets of the input readers (tests/fuzz): clang only, in a build directory of their own
+# (`make fuzz` uses build-fuzz). Only the sources the readers need are compiled, with the sanitizers.
+option(CONFLUX_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang, a separate build directory)" OFF)
+if(CONFLUX_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL REQUIRED)
 find_package(GTest REQUIRED)

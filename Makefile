@@ -2,7 +2,10 @@
 # Conflux: top-level driver. The user never needs to call CMake directly.
 #   make deps       install the missing Debian packages listed in etc/debian-packages
 #   make            build everything (Release) into build/
-#   make test       deps + build + all tests (ctest)
+#   make test       deps + build + all tests (ctest), then a smoke run of the fuzz targets (FUZZ_SMOKE_SECONDS
+#                   each, default 20)
+#   make fuzz       the libFuzzer targets (tests/fuzz: dictionaries, cloud.vtp, STL; clang + ASan + UBSan) in
+#                   build-fuzz/, each for FUZZ_SECONDS (default 600; FUZZ_RUNS=N: or until N executions)
 #   make run        deps + build + the default tutorials (hydrostatic: the solver; damBreak: its cloud)
 #   make benchmark  Release build with -march=native in build-benchmark/, then the benchmarks
 #   make report     build + the speed-versus-error report (report/README.md; coarse, <= 30 min on 2 cores;
@@ -13,8 +16,12 @@ BUILD     ?= build
 BUILDTYPE ?= Release
 JOBS      ?= $(shell nproc)
 CMAKE_FLAGS ?=
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 600
+FUZZ_SMOKE_SECONDS ?= 20
+FUZZ_RUNS ?=
 
-.PHONY: all build deps configure test run benchmark report clean
+.PHONY: all build deps configure test run benchmark report clean fuzz fuzz-build fuzz-smoke
 
 all: build
 
@@ -28,8 +35,21 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-test: build
+test: build fuzz-build
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 900
+	@tests/fuzz/run $(FUZZ_BUILD) $(FUZZ_SMOKE_SECONDS)
+
+# The fuzz targets need clang (etc/debian-packages lists it); only the readers' sources are compiled.
+fuzz-build: deps
+	@if [ ! -f $(FUZZ_BUILD)/CMakeCache.txt ]; then \
+	    cmake -S . -B $(FUZZ_BUILD) -DCONFLUX_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug >/dev/null; fi
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS)
+
+fuzz: fuzz-build
+	@FUZZ_RUNS=$(FUZZ_RUNS) tests/fuzz/run $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+fuzz-smoke: fuzz-build
+	@tests/fuzz/run $(FUZZ_BUILD) $(FUZZ_SMOKE_SECONDS)
 
 run: build
 	@cd tutorials/hydrostatic && ./Allclean && ./Allrun
@@ -44,5 +64,5 @@ benchmark: deps
 	@tests/benchmark/run build-benchmark
 
 clean:
-	rm -rf $(BUILD) build-benchmark
+	rm -rf $(BUILD) build-benchmark $(FUZZ_BUILD)
 	@if [ -x tutorials/Allclean ]; then tutorials/Allclean; fi

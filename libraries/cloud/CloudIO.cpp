@@ -33,11 +33,14 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <numeric>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -199,6 +202,32 @@ template <int D> vtkSmartPointer<vtkPolyData> toPolyData(const Cloud<D>& cloud, 
 // block begins (VTK writes them one after the other; a UInt32 header_type over UInt64 counts passes every size
 // test but this one), and where the header says how many values an array holds (points, point data, field
 // data), equal their bytes.
+// The uncompressed size VTK's compression header (block count, block size, size of the last block or 0 when it
+// is full) describes, or none when it is implausible: VTK allocates the table of block sizes it asks for.
+std::optional<std::uint64_t> compressedBytes(std::uint64_t blocks, std::uint64_t blockSize, std::uint64_t last) {
+    if (blocks > (std::uint64_t(1) << 24) || blockSize > (std::uint64_t(1) << 28) || last > blockSize) return {};
+    if (blocks == 0) return 0;
+    return (blocks - 1) * blockSize + (last ? last : blockSize);
+}
+
+// After the last raw block only the closing tags may follow: bytes past the block's end are data its count
+// does not cover (a count that lies) or, when a tag is missing, a cut file.
+void checkTail(std::ifstream& is, const SourceLocation& where, std::int64_t end, std::int64_t fileSize,
+               const std::string& says) {
+    const std::string failure = "cannot read the cloud as VTK XML PolyData: ";
+    constexpr std::int64_t longest = 4096; // the tags and any whitespace around them
+    std::string tail(static_cast<std::size_t>(std::min(fileSize - end, longest)), '\0');
+    if (!is.seekg(end) || !is.read(tail.data(), static_cast<std::streamsize>(tail.size())))
+        throw InputError::syntax(where, failure + says + ", which ends past the end of the file (a truncated file)");
+    std::string tags;
+    for (const char c : tail)
+        if (!std::isspace(static_cast<unsigned char>(c))) tags += c;
+    if (fileSize - end > longest || tags != "</AppendedData></VTKFile>")
+        throw InputError::syntax(where, failure + says + ", but after it come " + std::to_string(fileSize - end) +
+                                            " bytes that are not </AppendedData></VTKFile> (a block count that lies, "
+                                            "or a truncated file)");
+}
+
 template <class Block>
 void checkAppendedBlocks(const fs::path& file, const SourceLocation& where, vtkXMLDataElement* root,
                          vtkXMLDataElement* appended, std::int64_t start, std::vector<Block> blocks) {
@@ -209,8 +238,8 @@ void checkAppendedBlocks(const fs::path& file, const SourceLocation& where, vtkX
         throw InputError::syntax(where, failure + "arrays refer to appended data, but the file has no <AppendedData> "
                                                   "(a truncated file?)");
     const char* encoding = appended->GetAttribute("encoding");
-    // Compressed or base64 blocks have other headers: VTK checks those itself.
-    if (root->GetAttribute("compressor") || (encoding && std::string(encoding) != "raw")) return;
+    // Base64 blocks have other headers: VTK checks those itself.
+    if (encoding && std::string(encoding) != "raw") return;
     const char* headerType = root->GetAttribute("header_type");
     const int headerBytes = headerType && std::string(headerType) == "UInt64" ? 8 : 4;
     const char* byteOrder = root->GetAttribute("byte_order");
@@ -218,6 +247,46 @@ void checkAppendedBlocks(const fs::path& file, const SourceLocation& where, vtkX
     std::error_code ec;
     const auto fileSize = static_cast<std::int64_t>(fs::file_size(file, ec));
     std::ifstream is(file, std::ios::binary);
+    if (root->GetAttribute("compressor")) {
+        // Compressed blocks: VTK allocates the block table its header asks for, and a damaged block count made it
+        // allocate gigabytes (found by fuzzing). The table must fit the file and the sizes match the header's.
+        for (const Block& b : blocks) {
+            std::array<unsigned char, 24> raw{};
+            const std::int64_t at = start + b.offset;
+            if (b.offset < 0 || at + 3 * headerBytes > fileSize || !is.seekg(at) ||
+                !is.read(reinterpret_cast<char*>(raw.data()), 3 * headerBytes))
+                throw InputError::syntax(where, failure + "array '" + b.name + "': its compressed block at offset " +
+                                                    std::to_string(b.offset) + " lies beyond the end of the file");
+            const auto word = [&](int k) {
+                std::uint64_t w = 0;
+                for (int i = 0; i < headerBytes; ++i)
+                    w = (w << 8) | raw[static_cast<std::size_t>(k * headerBytes + (bigEndian ? i : headerBytes - 1 - i))];
+                return w;
+            };
+            const auto bytes = compressedBytes(word(0), word(1), word(2));
+            const auto left = static_cast<std::uint64_t>(fileSize - at) / static_cast<std::uint64_t>(headerBytes);
+            std::uint64_t packed = 0; // the compressed sizes, which VTK allocates each: together within the file
+            if (bytes && 3 + word(0) <= left) {
+                std::vector<unsigned char> table(static_cast<std::size_t>(word(0)) * static_cast<std::size_t>(headerBytes));
+                if (!is.read(reinterpret_cast<char*>(table.data()), static_cast<std::streamsize>(table.size())))
+                    packed = static_cast<std::uint64_t>(fileSize);
+                for (std::size_t k = 0; k < word(0) && packed < static_cast<std::uint64_t>(fileSize); ++k) {
+                    std::uint64_t w = 0;
+                    for (int i = 0; i < headerBytes; ++i)
+                        w = (w << 8) | table[k * static_cast<std::size_t>(headerBytes) +
+                                             static_cast<std::size_t>(bigEndian ? i : headerBytes - 1 - i)];
+                    packed += std::min<std::uint64_t>(w, static_cast<std::uint64_t>(fileSize));
+                }
+            }
+            if (!bytes || 3 + word(0) > left || packed > static_cast<std::uint64_t>(fileSize - at) ||
+                (b.bytes >= 0 && *bytes != static_cast<std::uint64_t>(b.bytes)))
+                throw InputError::syntax(where, failure + "array '" + b.name + "': its compression header (" +
+                                                    std::to_string(word(0)) + " blocks of " + std::to_string(word(1)) +
+                                                    " bytes) does not fit the file or the header's sizes (" +
+                                                    std::to_string(b.bytes) + " bytes)");
+        }
+        return;
+    }
     for (std::size_t n = 0; n < blocks.size(); ++n) {
         const Block& b = blocks[n];
         const std::int64_t at = start + b.offset;
@@ -243,12 +312,116 @@ void checkAppendedBlocks(const fs::path& file, const SourceLocation& where, vtkX
                                                 " (a NumberOfPoints, header_type or byte_order that does not match "
                                                 "the data)");
         const std::int64_t end = b.offset + headerBytes + static_cast<std::int64_t>(count);
+        if (n + 1 == blocks.size()) checkTail(is, where, start + end, fileSize, says);
         if (n + 1 < blocks.size() && end != blocks[n + 1].offset)
             throw InputError::syntax(where, failure + says + ": it ends at offset " + std::to_string(end) +
                                                 ", but array '" + blocks[n + 1].name + "' starts at " +
                                                 std::to_string(blocks[n + 1].offset) +
                                                 " (a header_type or byte_order that does not match the data)");
     }
+}
+
+// The first `bytes` bytes that base64 `text` encodes (whitespace skipped, '=' read as zero bits), or none when
+// it is shorter or not base64.
+std::vector<unsigned char> base64Prefix(const char* text, std::size_t bytes) {
+    std::vector<unsigned char> out;
+    unsigned bits = 0;
+    int held = 0;
+    for (const char* p = text; p && *p && out.size() < bytes; ++p) {
+        const char c = *p;
+        unsigned v = 0;
+        if (c >= 'A' && c <= 'Z') v = static_cast<unsigned>(c - 'A');
+        else if (c >= 'a' && c <= 'z') v = static_cast<unsigned>(c - 'a' + 26);
+        else if (c >= '0' && c <= '9') v = static_cast<unsigned>(c - '0' + 52);
+        else if (c == '+') v = 62;
+        else if (c == '/') v = 63;
+        else if (std::isspace(static_cast<unsigned char>(c))) continue;
+        else if (c != '=') return {};
+        bits = ((bits << 6) | v) & 0xffffffu;
+        held += 6;
+        if (held >= 8) {
+            held -= 8;
+            out.push_back(static_cast<unsigned char>((bits >> held) & 0xffu));
+        }
+    }
+    if (out.size() < bytes) out.clear();
+    return out;
+}
+
+// Inline data (ASCII or base64, as ParaView writes it), whose counts VTK's reader trusts as it does the appended
+// blocks': a NumberOfPoints smaller than the data cut the cloud silently. ASCII must hold `values` numbers; a
+// base64 block's header (one byte count, or with a compressor the block count, block size and last block's
+// size) must fit the text and give values x size bytes (values < 0: not known, as for strings and cells).
+// Data VTK itself cannot decode stays its error.
+void checkInline(std::ifstream& is, const SourceLocation& where, vtkXMLDataElement* array, bool ascii,
+                 std::int64_t values, int size, vtkXMLDataElement* root) {
+    // VTK's parser keeps no character data of arrays: the text between the element's start tag and the next tag.
+    is.clear();
+    if (!is.seekg(array->GetXMLByteIndex())) return;
+    std::string inlineText;
+    char c = 0;
+    while (is.get(c) && c != '>') {
+    }
+    while (is.get(c) && c != '<')
+        inlineText += c;
+    const char* text = inlineText.c_str();
+    const char* name = array->GetAttribute("Name");
+    const std::string says = std::string("cannot read the cloud as VTK XML PolyData: array '") + (name ? name : "") +
+                             "': its inline data holds ";
+    const std::string expected = " (a NumberOfPoints or NumberOfTuples that does not match the data)";
+    if (ascii) {
+        if (values < 0) return;
+        std::int64_t count = 0;
+        bool inWord = false;
+        for (const char* p = text; p && *p; ++p) {
+            const bool space = std::isspace(static_cast<unsigned char>(*p));
+            count += !space && !inWord;
+            inWord = !space;
+        }
+        if (count != values)
+            throw InputError::syntax(where, says + std::to_string(count) + " values, the header's sizes give " +
+                                                std::to_string(values) + expected);
+        return;
+    }
+    const char* headerType = root->GetAttribute("header_type");
+    const std::size_t word = headerType && std::string(headerType) == "UInt64" ? 8 : 4;
+    const char* byteOrder = root->GetAttribute("byte_order");
+    const bool bigEndian = byteOrder && std::string(byteOrder) == "BigEndian";
+    const bool compressed = root->GetAttribute("compressor") != nullptr;
+    const std::vector<unsigned char> header = base64Prefix(text, (compressed ? 3 : 1) * word);
+    if (header.empty()) return;
+    auto wordAt = [&](std::size_t k) {
+        std::uint64_t w = 0;
+        for (std::size_t b = 0; b < word; ++b)
+            w = (w << 8) | header[k * word + (bigEndian ? b : word - 1 - b)];
+        return w;
+    };
+    std::uint64_t bytes = wordAt(0);
+    if (compressed) {
+        const auto total = compressedBytes(wordAt(0), wordAt(1), wordAt(2));
+        // The table of compressed sizes follows; VTK allocates each: together they fit in the text.
+        const std::uint64_t available = inlineText.size() / 4 * 3;
+        std::vector<unsigned char> table;
+        if (total && (3 + wordAt(0)) * word <= available) table = base64Prefix(text, (3 + wordAt(0)) * word);
+        std::uint64_t packed = 0;
+        for (std::size_t k = 3; !table.empty() && k < 3 + wordAt(0); ++k) {
+            std::uint64_t w = 0;
+            for (std::size_t b = 0; b < word; ++b)
+                w = (w << 8) | table[k * word + (bigEndian ? b : word - 1 - b)];
+            packed += std::min<std::uint64_t>(w, available + 1);
+        }
+        if (!total || table.empty() || packed > available)
+            throw InputError::syntax(where, says + "a compression header of " + std::to_string(wordAt(0)) +
+                                                " blocks of " + std::to_string(wordAt(1)) +
+                                                " bytes that does not fit its text" + expected);
+        bytes = *total;
+    }
+    if (!compressed && bytes > inlineText.size() / 4 * 3)
+        throw InputError::syntax(where, says + "a count of " + std::to_string(bytes) + " bytes, more than its text holds" +
+                                            expected);
+    if (values >= 0 && bytes != static_cast<std::uint64_t>(values) * static_cast<std::uint64_t>(size))
+        throw InputError::syntax(where, says + std::to_string(bytes) + " bytes, the header's sizes give " +
+                                            std::to_string(values * size) + expected);
 }
 
 void checkHeader(const fs::path& file, const SourceLocation& where, VtkMessageCapture& messages) {
@@ -269,6 +442,20 @@ void checkHeader(const fs::path& file, const SourceLocation& where, VtkMessageCa
     if (std::string(root->GetName()) != "VTKFile" || attribute(root, "type") != "PolyData")
         throw InputError::syntax(where, failure + "the root element is <" + root->GetName() + " type=\"" +
                                             attribute(root, "type") + "\">, not <VTKFile type=\"PolyData\">");
+    // VTK's reader stops at the appended data and never sees what follows: a file cut after it, or whose
+    // closing tags are missing, read as whole.
+    {
+        std::ifstream tail(file, std::ios::binary | std::ios::ate);
+        const std::streamoff size = tail.tellg();
+        std::string last(static_cast<std::size_t>(std::min<std::streamoff>(size, 256)), '\0');
+        tail.seekg(size - static_cast<std::streamoff>(last.size()));
+        tail.read(last.data(), static_cast<std::streamsize>(last.size()));
+        while (!last.empty() && std::isspace(static_cast<unsigned char>(last.back())))
+            last.pop_back();
+        if (!tail || !last.ends_with("</VTKFile>"))
+            throw InputError::syntax(where, failure + "the file does not end with </VTKFile> (a truncated file, or "
+                                                      "one whose closing tags are missing)");
+    }
     const std::string headerType = attribute(root, "header_type");
     if (!headerType.empty() && headerType != "UInt32" && headerType != "UInt64")
         throw InputError::syntax(where, failure + "unknown header_type \"" + headerType + "\"");
@@ -299,21 +486,51 @@ void checkHeader(const fs::path& file, const SourceLocation& where, VtkMessageCa
                 throw InputError::syntax(where, failure + "array '" + attribute(e, "Name") +
                                                     "' has the unknown type \"" + type + "\"");
             long long offset = 0, count = 0, components = 1;
-            if (attribute(e, "format") == "appended" && e->GetScalarAttribute("offset", offset)) {
+            const int size = typeSizes[static_cast<std::size_t>(known - types.begin())];
+            e->GetScalarAttribute("NumberOfComponents", components);
+            if (e->GetScalarAttribute("NumberOfTuples", count)) tuples = count;
+            const std::string format = attribute(e, "format");
+            // Without a format VTK guesses, and read a damaged header's sizes into absurd allocations (fuzzing).
+            if (format != "appended" && format != "binary" && format != "ascii")
+                throw InputError::syntax(where, failure + "array '" + attribute(e, "Name") + "' has the format \"" +
+                                                    format + "\", not ascii, binary or appended");
+            if (format == "appended" && !e->GetScalarAttribute("offset", offset))
+                throw InputError::syntax(where, failure + "array '" + attribute(e, "Name") +
+                                                    "' is appended but has no offset");
+            if (format == "appended") {
                 Block b{attribute(e, "Name"), offset, -1};
-                const int size = typeSizes[static_cast<std::size_t>(known - types.begin())];
-                e->GetScalarAttribute("NumberOfComponents", components);
-                if (e->GetScalarAttribute("NumberOfTuples", count)) tuples = count;
                 if (size > 0 && tuples >= 0) b.bytes = tuples * components * size;
                 blocks.push_back(b);
+            } else if (format == "ascii" || format == "binary") {
+                checkInline(is, where, e, format == "ascii", size > 0 && tuples >= 0 ? tuples * components : -1, size,
+                            root);
             }
+        }
+        // VTK's reader leaks the points it allocated when the array in <Points> has not three components
+        // (found by fuzzing: a misspelt NumberOfComponents). Its type is checked above and in toCloud.
+        if (name == "Points") {
+            vtkXMLDataElement* array = e->GetNumberOfNestedElements() == 1 ? e->GetNestedElement(0) : nullptr;
+            if (!array || std::string(array->GetName() ? array->GetName() : "") != "DataArray" ||
+                attribute(array, "NumberOfComponents") != "3")
+                throw InputError(where, "Points", "<Points> to hold one <DataArray NumberOfComponents=\"3\">",
+                                 array ? "<" + std::string(array->GetName() ? array->GetName() : "") +
+                                             " NumberOfComponents=\"" + attribute(array, "NumberOfComponents") + "\">"
+                                       : std::to_string(e->GetNumberOfNestedElements()) + " elements");
         }
         std::int64_t nested = -1;
         long long points = 0;
         if (name == "Piece" && e->GetScalarAttribute("NumberOfPoints", points)) nested = points;
+        // VTK's reader dereferences the array it failed to create for any other element among the arrays
+        // (found by fuzzing: a misspelt <DataArrayy> in big-endian field data), as for an unknown type.
+        static const std::array<const char*, 8> holders = {"FieldData", "PointData", "CellData", "Points",
+                                                           "Verts",     "Lines",     "Strips",   "Polys"};
+        const bool holdsArrays = std::any_of(holders.begin(), holders.end(), [&](const char* h) { return name == h; });
         for (int i = 0; i < e->GetNumberOfNestedElements(); ++i) {
             vtkXMLDataElement* child = e->GetNestedElement(i);
             const std::string childName = child->GetName() ? child->GetName() : "";
+            if (holdsArrays && childName != "DataArray" && childName != "Array")
+                throw InputError::syntax(where, failure + "<" + name + "> holds a <" + childName +
+                                                    ">, where only <DataArray> and <Array> elements belong");
             // Point data and points have one tuple per point; cells (Verts ...) and field data say their own.
             std::int64_t t = -1;
             if (name == "Piece" && (childName == "PointData" || childName == "Points")) t = nested;
@@ -448,6 +665,28 @@ private:
     const SourceLocation& file_;
 };
 
+// "nan at point 7", "(0.5 inf) at point 2": a value out of its domain, for messages.
+std::string outOf(double value, std::size_t point) {
+    std::ostringstream s;
+    s.precision(17);
+    s << value << " at point " << point;
+    return s.str();
+}
+
+template <int D> std::string outOf(const Vec<D>& x, std::size_t point) {
+    std::ostringstream s;
+    s.precision(17);
+    s << '(';
+    for (int d = 0; d < D; ++d)
+        s << (d ? " " : "") << x[d];
+    s << ") at point " << point;
+    return s.str();
+}
+
+// The representative masses (libraries/masses; flow's FlowFieldNames spells the same name), checked on reading:
+// a negative or NaN mass would go on silently into every mass sum.
+constexpr const char* massField = "mass";
+
 int fieldDimension(vtkPolyData* poly, const SourceLocation& file) {
     vtkDataArray* array = requireArray(poly->GetFieldData(), "dimension", "field-data", Word::int32, 1, 1, file);
     const int dimension = RawValues<std::int32_t>(array)[0];
@@ -531,6 +770,10 @@ template <int D> Cloud<D> toCloud(vtkPolyData* poly, const SourceLocation& file)
     const auto nPatches = static_cast<std::int32_t>(cloud.wallPatches().size());
     cloud.reserve(static_cast<std::size_t>(n));
     for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+        const Vec<D> x = positions[i];
+        if (!x.allFinite()) throw InputError(file, "Points", "finite coordinates", outOf(x, i));
+        const double hi = h[i];
+        if (!(hi > 0) || !std::isfinite(hi)) throw InputError(file, "h", "a spacing h > 0 and finite", outOf(hi, i));
         const std::int32_t kind = kinds[i];
         if (kind < 0 || kind > static_cast<std::int32_t>(PointKind::outflow))
             throw InputError(file, "kind", "0 (interior) to 4 (outflow)",
@@ -539,7 +782,7 @@ template <int D> Cloud<D> toCloud(vtkPolyData* poly, const SourceLocation& file)
         if (p < -1 || p >= nPatches)
             throw InputError(file, "patch", "-1 or an index into the " + std::to_string(nPatches) + " wallPatches",
                              std::to_string(p) + " at point " + std::to_string(i));
-        cloud.add(positions[i], static_cast<PointKind>(kind), normals[i], h[i], ids[i], p);
+        cloud.add(x, static_cast<PointKind>(kind), normals[i], hi, ids[i], p);
     }
 
     std::vector<std::int64_t> sorted = cloud.ids();
@@ -552,6 +795,13 @@ template <int D> Cloud<D> toCloud(vtkPolyData* poly, const SourceLocation& file)
             std::vector<double>& field = cloud.scalarField(name);
             const auto* values = static_cast<const double*>(array->GetVoidPointer(0));
             std::copy(values, values + n, field.begin());
+            if (name == massField) {
+                const auto bad =
+                    std::find_if(field.begin(), field.end(), [](double m) { return !(m >= 0) || !std::isfinite(m); });
+                if (bad != field.end())
+                    throw InputError(file, name, "representative masses >= 0 and finite",
+                                     outOf(*bad, static_cast<std::size_t>(bad - field.begin())));
+            }
         } else {
             std::vector<Vec<D>>& field = cloud.vectorField(name);
             const RawVectors<D> values(array, name, file);

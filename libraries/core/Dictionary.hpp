@@ -21,8 +21,9 @@
 //
 // Notes: every look-up failure throws InputError with the file:line of the entry (or of the dictionary
 // when the key is missing), the keyword and what was expected. Keys keep their order of appearance; a
-// repeated key replaces the earlier one (as in OpenFOAM). Lists of dictionaries are read with
-// dictList(). The declared-keys check (unknown keys, ranges, defaults) is in Keys.hpp.
+// repeated key replaces the earlier one (as in OpenFOAM), with a warning when both entries are in one
+// dictionary of one file (see DictionaryParser.cpp). A UTF-8 byte-order mark is skipped; a NUL byte is an
+// error. Lists of dictionaries are read with dictList(). The declared-keys check (unknown keys, ranges, defaults) is in Keys.hpp.
 #pragma once
 
 #include "core/Error.hpp"

@@ -4,13 +4,23 @@
 // Two stages: a lexer turns one file's text into lexemes with line numbers (comments dropped), and a
 // recursive-descent parser builds the entries, expanding `$name` against the dictionaries being built
 // (this scope, then the enclosing ones) and reading `#include` files into the current scope.
+//
+// Text that is not a dictionary's: a UTF-8 byte-order mark at the start of a file (what some Windows editors
+// write) is skipped silently, as most tools do, since it carries nothing; a NUL byte anywhere is an error
+// naming the file and its line (a binary or damaged file: read on, it became garbage keywords). A key written
+// twice in one dictionary of one file is a warning naming the file, both lines and the key, and the last
+// entry is used (as in OpenFOAM; scripts and tests override a key by appending it). Overriding a key that
+// came from a `$name` merge or from an `#include`d file is the usual idiom and says nothing.
 #include "core/Dictionary.hpp"
 
 #include "core/Keys.hpp"
+#include "core/Log.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace conflux {
@@ -77,6 +87,12 @@ public:
     Lexer(std::string text, std::string file) : text_(std::move(text)), file_(std::move(file)) {}
 
     std::vector<Lexeme> run() {
+        if (text_.starts_with("\xEF\xBB\xBF")) pos_ = 3; // a UTF-8 byte-order mark: nothing to read
+        if (const std::size_t nul = text_.find('\0'); nul != std::string::npos) {
+            const auto line = 1 + std::count(text_.begin(), text_.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+            throw InputError::syntax(here(static_cast<int>(line)),
+                                     "a NUL byte (character 0): a dictionary is text (a binary or damaged file?)");
+        }
         std::vector<Lexeme> out;
         for (;;) {
             skipSpaceAndComments();
@@ -271,6 +287,7 @@ public:
         Dictionary top(file, SourceLocation{file, 0});
         Source src{file, Lexer(text, file).run()};
         p.scopes_.push_back(&top);
+        p.written_.emplace_back();
         p.parseEntries(src, top, nullptr, "");
         return detail::rescoped(top, file);
     }
@@ -356,7 +373,7 @@ private:
         Entry e{key, {}, src.at(keyLexeme)};
         if (src.peek().type == T::openBrace) {
             e.tokens.push_back(subDict(src, d.name() + "/" + key, key));
-            d.set(std::move(e));
+            store(d, std::move(e));
             return;
         }
         for (;;) {
@@ -376,6 +393,21 @@ private:
                 throw InputError(e.where, key, "';' at the end of the entry", describeAt(l));
             }
         }
+        store(d, std::move(e));
+    }
+
+    // d.set(e), with the warning for a key written twice in d in one file (see the top of this file).
+    void store(Dictionary& d, Entry e) {
+        auto& written = written_.back();
+        const auto [earlier, first] = written.try_emplace(e.key, e.where);
+        if (!first) {
+            if (earlier->second.file == e.where.file)
+                Log::warning(e.where.str() + ": keyword '" + e.key + "' is given twice in " + d.name() +
+                             " (lines " + std::to_string(earlier->second.line) + " and " +
+                             std::to_string(e.where.line) + "): the last one, line " + std::to_string(e.where.line) +
+                             ", is used");
+            earlier->second = e.where;
+        }
         d.set(std::move(e));
     }
 
@@ -385,7 +417,9 @@ private:
         const Nesting nesting(*this, src, open, key);
         Dictionary sub(name, src.at(open));
         scopes_.push_back(&sub);
+        written_.emplace_back();
         parseEntries(src, sub, &open, key);
+        written_.pop_back();
         scopes_.pop_back();
         Token t;
         t.kind = Token::Kind::dictionary;
@@ -519,6 +553,8 @@ private:
 
     std::vector<Included> chain_;     ///< files being read, outermost first (recursive #include check)
     std::vector<Dictionary*> scopes_; ///< dictionaries being built, outermost first ($name look-up)
+    /// Per scope, where each key was last written as an entry (not merged by `$name`): duplicate warnings.
+    std::vector<std::map<std::string, SourceLocation>> written_;
 
     // Dictionaries and lists are read recursively: a file nesting them thousands deep (a 40 KB file of
     // `a { a { ...`) overflowed the stack. No case needs more than a handful of levels.

@@ -3,6 +3,8 @@
 
 #include "core/AtomicFile.hpp"
 
+#include <Eigen/Geometry> // cross()
+
 #include <cctype>
 #include <cmath>
 #include <cstdint>

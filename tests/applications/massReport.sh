@@ -109,6 +109,19 @@ run missingTime -time 0.5
 expectFailure missingTime "command line" "-time" "0 0.01 0.02"
 run noMassAtTime -time 0
 expectFailure noMassAtTime "0/cloud.vtp" "'mass'" "representativeMass"
+# Issue 28's probe: negative or NaN masses and NaN coordinates went into the sums silently.
+case=badValues
+cp -r "$work/masses" "$work/$case"
+setCloudValue "$work/$case/0.01/cloud.vtp" mass 2 -1e-3
+run negativeMass -time 0.01
+expectFailure negativeMass "0.01/cloud.vtp" "'mass'" ">= 0 and finite" "-0.001 at point 2"
+setCloudValue "$work/$case/0.01/cloud.vtp" mass 2 nan
+run nanMass -time 0.01
+expectFailure nanMass "0.01/cloud.vtp" "'mass'" "nan at point 2"
+setCloudValue "$work/$case/0.01/cloud.vtp" mass 2 0.001
+setCloudValue "$work/$case/0.01/cloud.vtp" Points 0 nan
+run nanPoint -time 0.01
+expectFailure nanPoint "0.01/cloud.vtp" "'Points'" "finite coordinates" "at point 0"
 run missingRegions -regions nowhere
 expectFailure missingRegions "-regions" "nowhere"
 run badTolerance -tolerance x

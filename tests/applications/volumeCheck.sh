@@ -107,6 +107,17 @@ sed -i 's/^value .*/value   (-1 -9.81);/' "$work/$case/constant/g"
 run diagonalG -restHeight -latestTime
 expectFailure diagonalG "constant/g:" "'value'" "coordinate axis"
 
+# Issue 28's probe: NaN or infinite coordinates went into the volumes silently.
+case=nanPoint
+cp -r "$work/still" "$work/$case"
+setCloudValue "$work/$case/0.01/cloud.vtp" Points 4 nan
+run nanPoint -time 0.01
+expectFailure nanPoint "0.01/cloud.vtp" "'Points'" "finite coordinates" "at point 1"
+setCloudValue "$work/$case/0.01/cloud.vtp" Points 4 0
+setCloudValue "$work/$case/0.01/cloud.vtp" Points 10 -inf
+run infPoint -time 0.01
+expectFailure infPoint "0.01/cloud.vtp" "'Points'" "-inf) at point 3"
+
 case=noTimes
 mkdir -p "$work/$case/system"
 run noTimes

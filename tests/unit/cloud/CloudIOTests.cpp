@@ -21,6 +21,7 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -68,17 +69,33 @@ public:
         }
     }
     std::uint64_t next() { return rng_(); }
+    /// An awkward value that is finite (coordinates), or finite and > 0 (h): the reader rejects the others.
+    double finite() {
+        for (;;)
+            if (const double v = (*this)(); std::isfinite(v)) return v;
+    }
+    double positive() {
+        for (;;)
+            if (const double v = finite(); v > 0) return v;
+    }
 
 private:
     std::mt19937_64 rng_;
 };
 
+// Awkward bits everywhere but where the reader checks the domain: coordinates finite, h > 0 and finite.
 template <int D> Cloud<D> randomCloud(std::size_t n, std::uint64_t seed) {
     AwkwardDoubles value(seed);
     auto vector = [&] {
         Vec<D> v;
         for (int d = 0; d < D; ++d)
             v[d] = value();
+        return v;
+    };
+    auto finiteVector = [&] {
+        Vec<D> v;
+        for (int d = 0; d < D; ++d)
+            v[d] = value.finite();
         return v;
     };
     Cloud<D> c;
@@ -91,7 +108,7 @@ template <int D> Cloud<D> randomCloud(std::size_t n, std::uint64_t seed) {
         } while (!used.insert(id).second);
         const auto kind = static_cast<PointKind>(value.next() % 5);
         const std::int32_t patch = kind == PointKind::wall ? static_cast<std::int32_t>(value.next() % 3) : -1;
-        c.add(vector(), kind, vector(), value(), id, patch);
+        c.add(finiteVector(), kind, vector(), value.positive(), id, patch);
     }
     for (double& p : c.scalarField("pressure"))
         p = value();
@@ -575,6 +592,162 @@ TEST(CloudIO, InvalidKindIsAnInputError) {
     poly->GetPointData()->GetArray("kind")->SetTuple1(3, 9);
     writeWithVtk(poly, file);
     expectInputError([&] { readCloud<2>(file); }, file, "9 at point 3");
+}
+
+// Issue 28's probe: values out of their domain were read silently (and NaN coordinates went on into
+// volumeCheck's and massReport's sums). Each is an InputError naming the file, the array and the first bad point.
+TEST(CloudIO, ValuesOutOfTheirDomainAreAnInputErrorNamingTheArrayAndThePoint) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double inf = std::numeric_limits<double>::infinity();
+    const auto damaged = [&](auto edit) {
+        Cloud<2> c = finiteCloud<2>(10, 30);
+        c.scalarField("mass").assign(c.size(), 0.0); // massless points are allowed
+        edit(c);
+        writeCloud(c, file, 0.0);
+    };
+    damaged([&](Cloud<2>& c) { c.positions()[3].x() = nan; });
+    expectInputError([&] { readCloud<2>(file); }, file, "keyword 'Points': expected finite coordinates, got (nan ");
+    expectInputError([&] { readCloud<2>(file); }, file, ") at point 3");
+    damaged([&](Cloud<2>& c) { c.positions()[7].y() = -inf; });
+    expectInputError([&] { readCloud<2>(file); }, file, "-inf) at point 7");
+    for (const double h : {0.0, -0.01, nan, inf}) {
+        damaged([&](Cloud<2>& c) { c.h()[5] = h; });
+        std::ostringstream got;
+        got << "keyword 'h': expected a spacing h > 0 and finite, got " << h << " at point 5";
+        expectInputError([&] { readCloud<2>(file); }, file, got.str());
+    }
+    for (const double m : {-1e-3, nan, inf}) {
+        damaged([&](Cloud<2>& c) { c.scalarField("mass")[4] = m; });
+        std::ostringstream got;
+        got << "keyword 'mass': expected representative masses >= 0 and finite, got " << m << " at point 4";
+        expectInputError([&] { readCloud<2>(file); }, file, got.str());
+    }
+    Cloud<3> c3 = finiteCloud<3>(10, 31);
+    c3.positions()[9].z() = inf;
+    writeCloud(c3, file, 0.0);
+    expectInputError([&] { readCloud<3>(file); }, file, "inf) at point 9");
+    damaged([](Cloud<2>&) {});
+    EXPECT_EQ(readCloud<2>(file).size(), 10u);
+}
+
+// Issue 28's probe: a file whose closing tags were missing read as whole (VTK's reader stops at the appended
+// data), and bytes past the last block's count were ignored.
+TEST(CloudIO, MissingClosingTagsOrBytesPastTheLastBlockAreAnInputError) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    writeCloud(finiteCloud<2>(20, 32), file, 0.0);
+    const std::string text = slurp(file);
+    const auto closing = text.rfind("</AppendedData>");
+    ASSERT_NE(closing, std::string::npos);
+    spit(file, text.substr(0, text.rfind("</VTKFile>")));
+    expectInputError([&] { readCloud<2>(file); }, file, "does not end with </VTKFile>");
+    expectInputError([&] { readCloudDimension(file); }, file, "does not end with </VTKFile>");
+    spit(file, text.substr(0, closing) + "</VTKFile>\n");
+    expectInputError([&] { readCloud<2>(file); }, file, "bytes that are not </AppendedData></VTKFile>");
+    std::string longer = text;
+    longer.insert(closing, "12345678"); // data the last block's count does not cover
+    spit(file, longer);
+    expectInputError([&] { readCloud<2>(file); }, file, "a block count that lies");
+    // Inline (base64) data, as ParaView writes: the closing tags are checked too.
+    spit(file, text);
+    writeWithVtk(readWithVtk(file), file, true);
+    const std::string inlined = slurp(file);
+    spit(file, inlined.substr(0, inlined.rfind("</PolyData>")));
+    expectInputError([&] { readCloud<2>(file); }, file, "");
+}
+
+// Issue 28's probe: a NumberOfPoints smaller than the data. Appended blocks are checked against the header
+// (above); inline data, base64 (compressed or not) or ASCII as ParaView writes it, must not be cut silently either.
+TEST(CloudIO, NumberOfPointsSmallerThanInlineDataIsAnInputError) {
+    TemporaryDirectory dir;
+    const fs::path ours = dir.path() / "ours.vtp";
+    writeCloud(finiteCloud<2>(50, 33), ours, 0.0);
+    const fs::path file = dir.path() / "cloud.vtp";
+    for (const int mode : {0, 1, 2}) {
+        SCOPED_TRACE(mode);
+        auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
+        writer->SetInputData(readWithVtk(ours));
+        writer->SetFileName(file.c_str());
+        if (mode == 0) writer->SetDataModeToAscii();
+        if (mode >= 1) writer->SetDataModeToBinary();
+        writer->SetCompressorTypeToNone();
+        if (mode == 2) writer->SetCompressorTypeToZLib();
+        ASSERT_EQ(writer->Write(), 1);
+        EXPECT_EQ(readCloud<2>(file).size(), 50u) << mode;
+        std::string text = slurp(file);
+        const auto at = text.find("NumberOfPoints=\"50\"");
+        ASSERT_NE(at, std::string::npos);
+        text.replace(at, std::strlen("NumberOfPoints=\"50\""), "NumberOfPoints=\"49\"");
+        spit(file, text);
+        expectInputError([&] { readCloud<2>(file); }, file, "");
+    }
+}
+
+// Inputs fuzzCloud found (tests/fuzz; the files are its artifacts): a <Points> array without three components made
+// VTK's reader leak the points it allocated, and a misspelt <DataArrayy> among big-endian field data crashed it in
+// vtkXMLReader::ReadXMLInformation. Both are InputErrors before VTK reads the file.
+TEST(CloudIO, FuzzedFilesThatCrashedOrLeakedInVtkAreAnInputError) {
+    const fs::path data = fs::path(CONFLUX_TEST_DATA) / "fuzz";
+    const fs::path leak = data / "pointsWithoutThreeComponents.vtp";
+    expectInputError([&] { readCloud<3>(leak); }, leak,
+                     "keyword 'Points': expected <Points> to hold one <DataArray NumberOfComponents=\"3\">");
+    expectInputError([&] { readCloudDimension(leak); }, leak, "NumberOfComponents=\"\">");
+    const fs::path crash = data / "misspeltArrayInBigEndianFieldData.vtp";
+    expectInputError([&] { readCloudDimension(crash); }, crash,
+                     "<FieldData> holds a <DataArrayy>, where only <DataArray> and <Array> elements belong");
+    expectInputError([&] { readCloud<3>(crash); }, crash, "<DataArrayy>");
+    // Compressed inline blocks whose headers ask for an absurd block table or compressed sizes past the text:
+    // VTK allocated gigabytes (two out-of-memory reports and a 10 s timeout in fuzzCloud).
+    // (Two of them have a damaged format attribute too, which is now caught first.)
+    const std::pair<const char*, const char*> inputs[] = {
+        {"compressionHeaderOfHugeBlockCount.vtp", "its inline data holds"},
+        {"compressionHeaderOfHugeBlockCount2.vtp", "array 'connectivity' has the format \"bina8y\""},
+        {"compressedSizesPastTheText.vtp", "array 'h' has the format \"\""},
+        {"compressedStringArrayPastTheText.vtp", "array 'wallPatches': its inline data holds a compression header"}};
+    for (const auto& [name, words] : inputs) {
+        const fs::path huge = data / name;
+        expectInputError([&] { readCloudDimension(huge); }, huge, words);
+        expectInputError([&] { readCloud<3>(huge); }, huge, words);
+    }
+}
+
+// An array without a format (a misspelt `foRmat`, in a big-endian file of version 5.1): VTK guessed and made an
+// allocation of 2^56 bytes (fuzzCloud).
+TEST(CloudIO, FuzzedArrayWithoutAFormatIsAnInputError) {
+    const fs::path file = fs::path(CONFLUX_TEST_DATA) / "fuzz" / "arrayWithoutFormat.vtp";
+    expectInputError([&] { readCloudDimension(file); }, file,
+                     "array 'dimension' has the format \"\", not ascii, binary or appended");
+}
+
+// Cell offsets damaged inside their block (not a count) ask VTK for 2^47 bytes: an InputError, not a crash
+// (VTK leaks 8 bytes on that path: tests/fuzz/lsan.supp).
+TEST(CloudIO, FuzzedCellOffsetsOfAbsurdSizeAreAnInputError) {
+    const fs::path file = fs::path(CONFLUX_TEST_DATA) / "fuzz" / "cellOffsetsOfAbsurdSize.vtp";
+    expectInputError([&] { readCloud<3>(file); }, file, "Unable to allocate");
+}
+
+// The same for compressed appended blocks (raw, as VTK writes with a compressor): the block table must fit.
+TEST(CloudIO, CompressedAppendedBlocksWhoseHeaderDoesNotFitAreAnInputError) {
+    TemporaryDirectory dir;
+    const fs::path ours = dir.path() / "ours.vtp";
+    writeCloud(finiteCloud<3>(40, 34), ours, 0.0);
+    const fs::path file = dir.path() / "cloud.vtp";
+    auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
+    writer->SetInputData(readWithVtk(ours));
+    writer->SetFileName(file.c_str());
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();
+    writer->SetCompressorTypeToZLib();
+    ASSERT_EQ(writer->Write(), 1);
+    EXPECT_EQ(readCloud<3>(file).size(), 40u);
+    std::string text = slurp(file);
+    const auto data = text.find('_', text.find("<AppendedData"));
+    ASSERT_NE(data, std::string::npos);
+    text[data + 4] = '\x7f'; // the first block's count of blocks, little-endian: now about 2e9
+    spit(file, text);
+    expectInputError([&] { readCloud<3>(file); }, file, "its compression header");
 }
 
 TEST(CloudIO, DuplicateIdsAreAnInputError) {

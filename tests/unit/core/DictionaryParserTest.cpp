@@ -128,6 +128,62 @@ TEST(DictionaryParser, ReplacesARepeatedKeyInPlace) {
     EXPECT_EQ(d.get<int>("a"), 3);
 }
 
+// Issue 28's probe: `endTime` or `h` twice was accepted silently. The last one is used (OpenFOAM does so, and
+// scripts override a key by appending it), with a warning naming the file, both lines and the key.
+TEST(DictionaryParser, WarnsOfAKeyGivenTwiceInOneDictionaryNamingBothLines) {
+    testing::internal::CaptureStderr();
+    const Dictionary d = Dictionary::readString("endTime 1;\nfluid\n{\n    h 0.1;\n    h 0.2;\n}\nendTime 2;\n",
+                                                "system/controlDict");
+    const std::string warnings = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(d.get<int>("endTime"), 2);
+    EXPECT_DOUBLE_EQ(d.subDict("fluid").get<double>("h"), 0.2);
+    EXPECT_TRUE(contains(warnings, "WARNING: system/controlDict:7: keyword 'endTime' is given twice in "
+                                   "system/controlDict (lines 1 and 7): the last one, line 7, is used"))
+        << warnings;
+    EXPECT_TRUE(contains(warnings, "system/controlDict:5: keyword 'h' is given twice in system/controlDict/fluid "
+                                   "(lines 4 and 5)"))
+        << warnings;
+}
+
+// `$defaults;` then a key of its own, or an #include then a key of the including file: the override idiom,
+// silent. Keys of one name in different dictionaries are no duplicates either.
+TEST(DictionaryParser, OverridingAMergedOrIncludedKeyIsSilent) {
+    TempDir dir;
+    dir.write("defaults", "h 0.1;\n");
+    const auto file = dir.write("dict", "base { h 1; n 2; }\nzone { $base; h 3; }\n#include \"defaults\"\nh 0.2;\n"
+                                        "other { h 1; }\n");
+    testing::internal::CaptureStderr();
+    const Dictionary d = Dictionary::readFile(file);
+    const std::string warnings = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(warnings, "");
+    EXPECT_EQ(d.subDict("zone").get<int>("h"), 3);
+    EXPECT_DOUBLE_EQ(d.get<double>("h"), 0.2);
+}
+
+// A UTF-8 byte-order mark (some Windows editors write one) was read as part of the first keyword: skipped at
+// the start of a file, as most tools do; anywhere else it is part of a word (which the declared-keys check
+// rejects as an unknown keyword).
+TEST(DictionaryParser, SkipsAByteOrderMarkAtTheStartOfAFile) {
+    TempDir dir;
+    dir.write("inc", "\xEF\xBB\xBF" "b 2;\n");
+    const auto file = dir.write("dict", "\xEF\xBB\xBF" "FoamFile { version 2.0; }\na 1;\n#include \"inc\"\n");
+    const Dictionary d = Dictionary::readFile(file);
+    EXPECT_EQ(d.keys(), (std::vector<std::string>{"a", "b"}));
+    EXPECT_EQ(d.whereOf("a").line, 2);
+    EXPECT_FALSE(Dictionary::readString("a 1;\n\xEF\xBB\xBF" "b 2;\n").has("b"));
+}
+
+// A NUL byte was read into garbage keywords: an error naming the file and the line.
+TEST(DictionaryParser, NulByteIsAnErrorNamingTheFileAndLine) {
+    TempDir dir;
+    const auto file = dir.write("dict", std::string("a 1;\nb 2;\nc 3\0;\n", 16));
+    const std::string message = inputError([&] { Dictionary::readFile(file); });
+    EXPECT_TRUE(contains(message, file.lexically_normal().string() + ":3: a NUL byte")) << message;
+    dir.write("inc", std::string("\0", 1));
+    const auto including = dir.write("main", "x 1;\n#include \"inc\"\n");
+    EXPECT_TRUE(contains(inputError([&] { Dictionary::readFile(including); }), "inc:1: a NUL byte"));
+}
+
 TEST(DictionaryParser, SubstitutesAnEarlierKey) {
     const Dictionary d =
         Dictionary::readString("h 0.01;\nhFine $h;\nlist ($h 2 $h);\nmulti uniform 3;\ncopy $multi;\n");
