@@ -37,7 +37,7 @@ build: configure
 
 test: build fuzz-build
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 900
-	@tests/fuzz/run $(FUZZ_BUILD) $(FUZZ_SMOKE_SECONDS)
+	@FUZZ_SEED=1 tests/fuzz/run $(FUZZ_BUILD) $(FUZZ_SMOKE_SECONDS)
 
 # The fuzz targets need clang (etc/debian-packages lists it); only the readers' sources are compiled.
 fuzz-build: deps
@@ -49,7 +49,7 @@ fuzz: fuzz-build
 	@FUZZ_RUNS=$(FUZZ_RUNS) tests/fuzz/run $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 fuzz-smoke: fuzz-build
-	@tests/fuzz/run $(FUZZ_BUILD) $(FUZZ_SMOKE_SECONDS)
+	@FUZZ_SEED=1 tests/fuzz/run $(FUZZ_BUILD) $(FUZZ_SMOKE_SECONDS)
 
 run: build
 	@cd tutorials/hydrostatic && ./Allclean && ./Allrun
