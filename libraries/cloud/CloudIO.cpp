@@ -228,6 +228,65 @@ void checkTail(std::ifstream& is, const SourceLocation& where, std::int64_t end,
                                             "or a truncated file)");
 }
 
+// A cell section's (Verts, Lines, Strips, Polys) raw blocks, whose sizes checkAppendedBlocks has checked against
+// the file: VTK allocates the connectivity for as many values as the last offset says and then reads the whole
+// block into it, so a damaged offset overran its buffer (found by fuzzing). The offsets must be one per cell,
+// never decreasing and from 0 on, and the connectivity hold exactly as many values as the last one says.
+template <class Block>
+void checkCellBlocks(std::ifstream& is, const SourceLocation& where, std::int64_t start, int headerBytes,
+                     bool bigEndian, const std::vector<Block>& blocks) {
+    const std::string failure = "cannot read the cloud as VTK XML PolyData: ";
+    for (const Block& offsets : blocks) {
+        if (offsets.cells.empty() || offsets.name != "offsets") continue;
+        const auto connectivity = std::find_if(blocks.begin(), blocks.end(), [&](const Block& b) {
+            return b.cells == offsets.cells && b.name == "connectivity";
+        });
+        const std::string what = "<" + offsets.cells + ">: ";
+        if (connectivity == blocks.end())
+            throw InputError::syntax(where, failure + what + "offsets without a connectivity array");
+        if (offsets.size != 4 && offsets.size != 8)
+            throw InputError::syntax(where, failure + what + "offsets that are not Int32 or Int64");
+        std::array<unsigned char, 8> raw{};
+        const auto readCount = [&](const Block& b) {
+            std::uint64_t c = 0;
+            is.clear();
+            is.seekg(start + b.offset);
+            is.read(reinterpret_cast<char*>(raw.data()), headerBytes);
+            for (int k = 0; k < headerBytes; ++k)
+                c = (c << 8) | raw[static_cast<std::size_t>(bigEndian ? k : headerBytes - 1 - k)];
+            return c;
+        };
+        const std::uint64_t offsetBytes = readCount(offsets);
+        if (offsets.count < 0 || offsetBytes % static_cast<std::uint64_t>(offsets.size) != 0 ||
+            offsetBytes / static_cast<std::uint64_t>(offsets.size) != static_cast<std::uint64_t>(offsets.count))
+            throw InputError::syntax(where, failure + what + "its offsets' block holds " + std::to_string(offsetBytes) +
+                                                " bytes, not one value for each of its " +
+                                                std::to_string(offsets.count) + " cells");
+        std::vector<unsigned char> bytes(static_cast<std::size_t>(offsetBytes));
+        is.seekg(start + offsets.offset + headerBytes);
+        if (!is.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size())))
+            throw InputError::syntax(where, failure + what + "its offsets lie beyond the end of the file");
+        std::uint64_t last = 0;
+        for (std::size_t i = 0; i < bytes.size(); i += static_cast<std::size_t>(offsets.size)) {
+            std::uint64_t v = 0;
+            for (int k = 0; k < offsets.size; ++k)
+                v = (v << 8) | bytes[i + static_cast<std::size_t>(bigEndian ? k : offsets.size - 1 - k)];
+            if (offsets.size == 4 && (v >> 31)) v |= ~std::uint64_t(0xffffffffu); // sign-extend Int32
+            if (static_cast<std::int64_t>(v) < static_cast<std::int64_t>(last))
+                throw InputError::syntax(where, failure + what + "offset " + std::to_string(i / static_cast<std::size_t>(offsets.size)) +
+                                                    " is smaller than the one before it (damaged cell offsets)");
+            last = v;
+        }
+        const std::uint64_t connectivityBytes = readCount(*connectivity);
+        // Divided, not multiplied: a last offset of 2^61 + 6 times 8 bytes wraps round to the 48 bytes of six values.
+        if (connectivity->size <= 0 || connectivityBytes % static_cast<std::uint64_t>(connectivity->size) != 0 ||
+            last != connectivityBytes / static_cast<std::uint64_t>(connectivity->size))
+            throw InputError::syntax(where, failure + what + "its connectivity holds " + std::to_string(connectivityBytes) +
+                                                " bytes, but the last offset says " + std::to_string(last) +
+                                                " values (damaged cell offsets)");
+    }
+}
+
 template <class Block>
 void checkAppendedBlocks(const fs::path& file, const SourceLocation& where, vtkXMLDataElement* root,
                          vtkXMLDataElement* appended, std::int64_t start, std::vector<Block> blocks) {
@@ -319,6 +378,7 @@ void checkAppendedBlocks(const fs::path& file, const SourceLocation& where, vtkX
                                                 std::to_string(blocks[n + 1].offset) +
                                                 " (a header_type or byte_order that does not match the data)");
     }
+    checkCellBlocks(is, where, start, headerBytes, bigEndian, blocks);
 }
 
 // The first `bytes` bytes that base64 `text` encodes (whitespace skipped, '=' read as zero bits), or none when
@@ -470,10 +530,14 @@ void checkHeader(const fs::path& file, const SourceLocation& where, VtkMessageCa
         std::string name;
         std::int64_t offset = 0;
         std::int64_t bytes = -1;
+        std::string cells;     ///< Verts, Lines, Strips or Polys for their connectivity and offsets, else empty
+        int size = 0;          ///< bytes of one value
+        std::int64_t count = -1; ///< the piece's NumberOfVerts ... for a cell section's arrays
     };
     std::vector<Block> blocks;
     vtkXMLDataElement* appended = nullptr;
     std::vector<std::pair<vtkXMLDataElement*, std::int64_t>> pending = {{root, -1}}; // element, tuples of its arrays
+    static const std::array<const char*, 4> cellSections = {"Verts", "Lines", "Strips", "Polys"};
     while (!pending.empty()) {
         auto [e, tuples] = pending.back();
         pending.pop_back();
@@ -494,12 +558,30 @@ void checkHeader(const fs::path& file, const SourceLocation& where, VtkMessageCa
             if (format != "appended" && format != "binary" && format != "ascii")
                 throw InputError::syntax(where, failure + "array '" + attribute(e, "Name") + "' has the format \"" +
                                                     format + "\", not ascii, binary or appended");
+            // The sizes the header declares must be representable: NumberOfComponents 2^63 - 1 overflowed the
+            // byte count computed from it (fuzzCloud, UBSan). A cloud's arrays have 1 or 3 components; 64 leaves room.
+            std::int64_t declared = 0;
+            if (components < 1 || components > 64 ||
+                (tuples >= 0 && __builtin_mul_overflow(static_cast<std::int64_t>(tuples), static_cast<std::int64_t>(components), &declared)) ||
+                (tuples >= 0 && __builtin_mul_overflow(declared, static_cast<std::int64_t>(std::max(size, 1)), &declared)))
+                throw InputError::syntax(where, failure + "array '" + attribute(e, "Name") + "' declares " +
+                                                    std::to_string(components) + " components of " +
+                                                    std::to_string(tuples) + " tuples (not a size an array can have)");
             if (format == "appended" && !e->GetScalarAttribute("offset", offset))
                 throw InputError::syntax(where, failure + "array '" + attribute(e, "Name") +
                                                     "' is appended but has no offset");
             if (format == "appended") {
-                Block b{attribute(e, "Name"), offset, -1};
+                Block b{attribute(e, "Name"), offset, -1, "", size, -1};
                 if (size > 0 && tuples >= 0) b.bytes = tuples * components * size;
+                vtkXMLDataElement* section = e->GetParent();
+                vtkXMLDataElement* piece = section ? section->GetParent() : nullptr;
+                const std::string sectionName = section && section->GetName() ? section->GetName() : "";
+                long long cells = 0;
+                if (piece && std::find(cellSections.begin(), cellSections.end(), sectionName) != cellSections.end() &&
+                    piece->GetScalarAttribute(("NumberOf" + sectionName).c_str(), cells)) {
+                    b.cells = sectionName;
+                    b.count = cells;
+                }
                 blocks.push_back(b);
             } else if (format == "ascii" || format == "binary") {
                 checkInline(is, where, e, format == "ascii", size > 0 && tuples >= 0 ? tuples * components : -1, size,

@@ -40,15 +40,14 @@ EOF
         { echo "FAILED: pointCloudGenerate of $1"; cat "$work/$1.generate"; failures=$((failures + 1)); }
 }
 
-# expectFailure NAME PATTERN...: the run exits 1 (not a signal) and its output has every pattern.
-expectFailure() {
+# solverFails NAME PATTERN...: meshfreeFoam on $work/NAME exits 1 (not a signal) and its output has every pattern
+# (TestFunctions' run and expectFailure).
+app=meshfreeFoam
+solverFails() {
     local name="$1"; shift
-    "$bin/meshfreeFoam" -case "$work/$name" > "$work/$name.out" 2>&1
-    local rc=$?
-    check "$name exits 1 (got $rc)" test "$rc" -eq 1
-    check "$name prints FATAL ERROR" grep -q -- "--> FATAL ERROR" "$work/$name.out"
-    local p
-    for p in "$@"; do check "$name mentions '$p'" grep -q -- "$p" "$work/$name.out"; done
+    case="$name"
+    run "$name"
+    expectFailure "$name" "$@"
 }
 
 # The collapsing time step. The solver stops when the stable step (maxCo h/|v|max, sqrt(h/g), the walls' speed)
@@ -59,7 +58,7 @@ expectFailure() {
 # 1.02 m/s). The state that step started from (t = 0.100 s, the last step logged) is written, its time folder
 # complete with uniform/time, and nothing else.
 dropCase collapse 4e6
-expectFailure collapse "the time step collapsed (|v|max" "the last good state was written to"
+solverFails collapse "the time step collapsed (|v|max" "the last good state was written to"
 written=$(cd "$work/collapse" && ls -d [0-9]* | grep -vx 0)
 check "collapse wrote one time folder (got: $written)" test "$(echo "$written" | wc -w)" -eq 1
 check "collapse's folder has its cloud" test -s "$work/collapse/$written/cloud.vtp"
@@ -79,7 +78,7 @@ check "the folder ($written s) is before the failed step ($failed s)" \
 # 0/ is left as pointCloudGenerate made it, no time folder written.
 dropCase collapseAtOnce 4e9
 cp "$work/collapseAtOnce/0/cloud.vtp" "$work/collapseAtOnce.cloud"
-expectFailure collapseAtOnce "the time step collapsed" "in the run's first step: .*0 is left as it was"
+solverFails collapseAtOnce "the time step collapsed" "in the run's first step: .*0 is left as it was"
 check "collapseAtOnce left 0/cloud.vtp as generated" cmp -s "$work/collapseAtOnce/0/cloud.vtp" "$work/collapseAtOnce.cloud"
 check "collapseAtOnce wrote no 0/uniform/time" test ! -e "$work/collapseAtOnce/0/uniform/time"
 check "collapseAtOnce wrote no other time" test "$(cd "$work/collapseAtOnce" && ls -d [0-9]* | grep -vxc 0)" -eq 0
@@ -106,7 +105,7 @@ rm -rf "$work/nan/postProcessing"
 sed -i 's/^startFrom .*/startFrom latestTime; endTime 0.2; deltaT 1e-3; adjustTimeStep yes; maxCo 0.2;/' "$work/nan/system/controlDict"
 check "setNaN wrote a NaN" setNaN "$work/nan/$written/cloud.vtp" velocity 5
 cp "$work/nan/$written/cloud.vtp" "$work/nan.cloud"
-expectFailure nan "not a number at point 5 (id 5)" "in the run's first step: .*$written is left as it was"
+solverFails nan "not a number at point 5 (id 5)" "in the run's first step: .*$written is left as it was"
 check "nan left $written/cloud.vtp as it was" cmp -s "$work/nan/$written/cloud.vtp" "$work/nan.cloud"
 check "nan wrote no later time" test "$(cd "$work/nan" && ls -d [0-9]* | grep -vxc -e 0 -e "$written")" -eq 0
 

@@ -44,13 +44,14 @@ rm -rf "$work/from02/0.3"
 solve from02
 check "restarted at 0.2: 0.3/cloud.vtp is the uninterrupted run's, bit for bit" same whole/0.3/cloud.vtp from02/0.3/cloud.vtp
 
-# Killed at many moments: every step is written (writeInterval 1), so a kill often lands in a write.
-damBreak killed 0.15 timeStep 1
+# Killed at many moments: every other step is written, so kills often land in a write. The end lies far beyond
+# what 26 short runs reach (the kills' delays add up to 3 s of stepping; the run to 0.25 s takes 8-15 s).
+damBreak killed 0.25 timeStep 2
 cp -r "$work/killed" "$work/reference"
 solve reference
 kills=0; broken=0; finished=no
 # Each kill comes a while after the run has begun stepping (its start-up takes longer on a loaded machine).
-for delay in 0.15 0.3 0.05 0.4 0.2 0.1 0.35 0.25 0.12 0.45 0.2 0.3 0.08 0.38 0.15 0.42 0.22 0.1 0.3 0.06 0.27 0.18 0.4 0.13 0.33 0.1; do
+for delay in 0.08 0.15 0.03 0.2 0.1 0.05 0.18 0.12 0.06 0.22 0.1 0.15 0.04 0.19 0.08 0.21 0.11 0.05 0.15 0.03 0.14 0.09 0.2 0.07 0.17 0.05; do
     "$bin/meshfreeFoam" -case "$work/killed" > "$work/killed.kill$kills" 2>&1 &
     pid=$!
     for ((wait = 0; wait < 600; ++wait)); do
@@ -73,12 +74,12 @@ for delay in 0.15 0.3 0.05 0.4 0.2 0.1 0.35 0.25 0.12 0.45 0.2 0.3 0.08 0.38 0.1
 done
 check "the run was killed at least 20 times before its end (got $kills)" test "$kills" -ge 20
 check "the kills' restarts made progress (latest time $(ls "$work/killed" | grep -v tmp | sort -g | tail -1))" \
-    test "$(ls -d "$work/killed"/[0-9]* | wc -l)" -gt 20
+    test "$(ls -d "$work/killed"/[0-9]* | wc -l)" -gt 10
 check "no kill left an incomplete time folder ($broken)" test "$broken" -eq 0
 solve killed
 check "the last restart reaches endTime (exit $rc)" test "$rc" -eq 0
 check "the killed run's restarts end at the uninterrupted run's state, bit for bit" \
-    same reference/0.15/cloud.vtp killed/0.15/cloud.vtp
+    same reference/0.25/cloud.vtp killed/0.25/cloud.vtp
 check "no temporary file is left after the last restart" test -z "$(find "$work/killed" -name '*.tmp.*')"
 "$bin/volumeCheck" -case "$work/killed" -definition delaunayDual > "$work/killed.volumeCheck" 2>&1
 check "every time folder of the killed run reads back (volumeCheck over all times)" test $? -eq 0

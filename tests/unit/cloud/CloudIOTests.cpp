@@ -721,11 +721,23 @@ TEST(CloudIO, FuzzedArrayWithoutAFormatIsAnInputError) {
                      "array 'dimension' has the format \"\", not ascii, binary or appended");
 }
 
-// Cell offsets damaged inside their block (not a count) ask VTK for 2^47 bytes: an InputError, not a crash
-// (VTK leaks 8 bytes on that path: tests/fuzz/lsan.supp).
-TEST(CloudIO, FuzzedCellOffsetsOfAbsurdSizeAreAnInputError) {
-    const fs::path file = fs::path(CONFLUX_TEST_DATA) / "fuzz" / "cellOffsetsOfAbsurdSize.vtp";
-    expectInputError([&] { readCloud<3>(file); }, file, "Unable to allocate");
+// Cell offsets damaged inside their block (not a count) asked VTK for 2^47 bytes, or (a last offset smaller than
+// the connectivity) made it read the connectivity block past the buffer it had allocated for it: a heap overflow
+// in vtkXMLUnstructuredDataReader::ReadCellArray (fuzzCloud). Both are InputErrors before VTK reads the cells.
+TEST(CloudIO, FuzzedCellOffsetsThatDoNotFitTheConnectivityAreAnInputError) {
+    const fs::path data = fs::path(CONFLUX_TEST_DATA) / "fuzz";
+    for (const char* name : {"cellOffsetsOfAbsurdSize.vtp", "cellOffsetsPastTheConnectivity.vtp"}) {
+        const fs::path file = data / name;
+        expectInputError([&] { readCloud<3>(file); }, file, "<Verts>: ");
+        expectInputError([&] { readCloudDimension(file); }, file, "(damaged cell offsets)");
+    }
+}
+
+// NumberOfComponents 2^63 - 1: the byte count the header declares overflowed (signed, UBSan in fuzzCloud's smoke run).
+TEST(CloudIO, FuzzedArrayOfAbsurdComponentCountIsAnInputError) {
+    const fs::path file = fs::path(CONFLUX_TEST_DATA) / "fuzz" / "componentsOfAbsurdCount.vtp";
+    expectInputError([&] { readCloudDimension(file); }, file, "(not a size an array can have)");
+    expectInputError([&] { readCloud<3>(file); }, file, "components of");
 }
 
 // The same for compressed appended blocks (raw, as VTK writes with a compressor): the block table must fit.
