@@ -25,6 +25,7 @@ solve() { # solve NAME [END]: run (to END, if given) and record the exit code in
     rc=$?
 }
 same() { cmp -s "$work/$1" "$work/$2"; }
+times() { ls "$work/$1" | grep -c '^[0-9][0-9.e+-]*$'; } # times NAME: the complete time folders of a case
 
 # Restart continuity: stopped at 0.1 (or 0.2) and restarted, the run continues bit for bit. Before the fix, a
 # restart smoothed the masses once more and the AMG hierarchy of the uninterrupted run was an earlier step's:
@@ -44,23 +45,29 @@ rm -rf "$work/from02/0.3"
 solve from02
 check "restarted at 0.2: 0.3/cloud.vtp is the uninterrupted run's, bit for bit" same whole/0.3/cloud.vtp from02/0.3/cloud.vtp
 
-# Killed at many moments: every other step is written, so kills often land in a write. The end lies far beyond
-# what 26 short runs reach (the kills' delays add up to 3 s of stepping; the run to 0.25 s takes 8-15 s).
-damBreak killed 0.25 timeStep 2
+# Killed at many moments: every other step is written, so kills often land in a write. Each run is killed when one
+# or two new time folders have appeared (then it is stepping; its log is buffered, so folders are the signal), after
+# a delay of up to 15 ms: 26 runs advance about 150 of the run's 280 steps whatever the machine's speed.
+damBreak killed 0.3 timeStep 2
 cp -r "$work/killed" "$work/reference"
 solve reference
 kills=0; broken=0; finished=no
-# Each kill comes a while after the run has begun stepping (its start-up takes longer on a loaded machine).
-for delay in 0.08 0.15 0.03 0.2 0.1 0.05 0.18 0.12 0.06 0.22 0.1 0.15 0.04 0.19 0.08 0.21 0.11 0.05 0.15 0.03 0.14 0.09 0.2 0.07 0.17 0.05; do
+for delay in 0.004 0.012 0 0.015 0.006 0.002 0.01 0.008 0.003 0.014 0.005 0.011 0.001 0.013 0.004 0.009 0.007 0.002 0.012 0 0.01 0.006 0.015 0.003 0.008 0.001; do
+    before=$(times killed)
     "$bin/meshfreeFoam" -case "$work/killed" > "$work/killed.kill$kills" 2>&1 &
     pid=$!
-    for ((wait = 0; wait < 600; ++wait)); do
-        grep -q "Starting time loop" "$work/killed.kill$kills" 2> /dev/null && break
+    for ((wait = 0; wait < 6000; ++wait)); do
+        [ "$(times killed)" -gt $((before + kills % 2)) ] && break
         kill -0 "$pid" 2> /dev/null || break
-        sleep 0.05
+        sleep 0.005
     done
     sleep "$delay"
-    if ! kill -0 "$pid" 2> /dev/null; then wait "$pid"; finished=yes; break; fi
+    if ! kill -0 "$pid" 2> /dev/null; then
+        wait "$pid"
+        echo "run $kills ended by itself (exit $?) before its kill: $(tail -1 "$work/killed.kill$kills")"
+        finished=yes
+        break
+    fi
     kill -KILL "$pid"
     wait "$pid" 2> /dev/null
     kills=$((kills + 1))
@@ -73,13 +80,12 @@ for delay in 0.08 0.15 0.03 0.2 0.1 0.05 0.18 0.12 0.06 0.22 0.1 0.15 0.04 0.19 
     done
 done
 check "the run was killed at least 20 times before its end (got $kills)" test "$kills" -ge 20
-check "the kills' restarts made progress (latest time $(ls "$work/killed" | grep -v tmp | sort -g | tail -1))" \
-    test "$(ls -d "$work/killed"/[0-9]* | wc -l)" -gt 10
+check "the kills' restarts made progress ($(times killed) time folders)" test "$(times killed)" -gt 10
 check "no kill left an incomplete time folder ($broken)" test "$broken" -eq 0
 solve killed
 check "the last restart reaches endTime (exit $rc)" test "$rc" -eq 0
 check "the killed run's restarts end at the uninterrupted run's state, bit for bit" \
-    same reference/0.25/cloud.vtp killed/0.25/cloud.vtp
+    same reference/0.3/cloud.vtp killed/0.3/cloud.vtp
 check "no temporary file is left after the last restart" test -z "$(find "$work/killed" -name '*.tmp.*')"
 "$bin/volumeCheck" -case "$work/killed" -definition delaunayDual > "$work/killed.volumeCheck" 2>&1
 check "every time folder of the killed run reads back (volumeCheck over all times)" test $? -eq 0

@@ -23,7 +23,7 @@ add_library(fuzzLibGeometry STATIC ${PROJECT_SOURCE_DIR}/libraries/geometry/StlF
 target_compile_options(fuzzLibGeometry PRIVATE -fsanitize=fuzzer-no-link)
 target_link_libraries(fuzzLibGeometry PUBLIC fuzzLibCore)
 
-add_library(fuzzLibCloud STATIC ${PROJECT_SOURCE_DIR}/libraries/cloud/Cloud.cpp ${PROJECT_SOURCE_DIR}/libraries/cloud/CloudIO.cpp
+add_library(fuzzLibCloud STATIC ${PROJECT_SOURCE_DIR}/libraries/cloud/Cloud.cpp ${PROJECT_SOURCE_DIR}/libraries/cloud/CloudIO.cpp ${PROJECT_SOURCE_DIR}/libraries/cloud/CloudFileChecks.cpp
                              ${PROJECT_SOURCE_DIR}/libraries/cloud/VtkMessages.cpp)
 target_compile_options(fuzzLibCloud PRIVATE -fsanitize=fuzzer-no-link)
 target_link_libraries(fuzzLibCloud PUBLIC fuzzLibCore PRIVATE ${VTK_LIBRARIES})
