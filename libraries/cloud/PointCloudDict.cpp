@@ -10,6 +10,7 @@ namespace conflux {
 
 template <int D>
 double estimatedFluidPoints(const PointCloudSpec<D>& spec) {
+    if (!spec.fluid) return 0;
     const AxisBox<D> b = spec.fluid->bounds();
     if (b.empty() || !b.finite()) return 0; // the generator says what is wrong with such a region
     constexpr int n = 48;
@@ -54,7 +55,10 @@ const Keys& pointCloudDictKeys() {
             .defaultValue("0.37")
             .min(0.1)
             .max(1.0);
-        k.selected("fluid", "the region initially filled with fluid", shapeSelector<D>()).required();
+        k.selected("fluid", "the region initially filled with fluid; absent: none, only the walls' points (the fluid "
+                            "enters through injectors, constant/injectionProperties)",
+                   shapeSelector<D>())
+            .optional();
         k.dictList("walls", "wall surfaces; the rest of the fluid boundary is free surface", wall).defaultValue("()");
         k.integer("candidates", "candidates per expanded point of the advancing front (Slak-Kosec n)")
             .defaultValue("15")
@@ -77,9 +81,9 @@ PointCloudSpec<D> readPointCloudSpec(const Dictionary& dict) {
     if (d.get<int>("dimension") != D)
         throw InputError(d.whereOf("dimension"), "dimension", std::to_string(D), std::to_string(d.get<int>("dimension")));
     PointCloudSpec<D> spec;
-    spec.fluid = makeShape<D>(d.subDict("fluid"));
-    spec.fluidWhere = d.whereOf("fluid");
-    if (spec.fluid->open())
+    spec.fluidWhere = d.has("fluid") ? d.whereOf("fluid") : d.where();
+    if (d.has("fluid")) spec.fluid = makeShape<D>(d.subDict("fluid"));
+    if (spec.fluid && spec.fluid->open())
         throw InputError(spec.fluidWhere, "fluid", "a closed region (an open surface has no inside)", spec.fluid->openReason());
     spec.spacing = SpacingField<D>::fromDict(d.subDict("spacing"));
     spec.spacingRatio = d.get<double>("spacingRatio");
@@ -106,8 +110,17 @@ PointCloudSpec<D> readPointCloudSpec(const Dictionary& dict) {
                              wall.shape->openReason());
         wall.points = w->get<std::string>("wallPoints") == "whole" ? WallPoints::whole : WallPoints::wetted;
         wall.where = w->where();
+        // With no fluid nothing is wetted: such a wall would get no point, and the fluid that enters later would
+        // find no wall there.
+        if (!spec.fluid && wall.points == WallPoints::wetted)
+            throw InputError(w->whereOf("wallPoints"), "wallPoints",
+                             "whole: the case has no fluid region (the fluid enters through injectors), so no wall is wetted at the start",
+                             "wetted");
         spec.walls.push_back(std::move(wall));
     }
+    if (!spec.fluid && spec.walls.empty())
+        throw InputError(d.where(), "fluid", "a fluid region, or walls for the fluid of injectors to enter between",
+                         "neither");
     return spec;
 }
 

@@ -78,6 +78,7 @@ public:
     }
 
     Cloud<D> run() {
+        if (!spec_.fluid) return wallsOnly();
         const AxisBox<D> bounds = spec_.fluid->bounds();
         if (bounds.empty() || !bounds.finite())
             throw InputError(spec_.fluidWhere, "fluid", "a bounded, non-empty fluid region",
@@ -130,6 +131,34 @@ public:
     }
 
 private:
+    /// No fluid region (its fluid enters through injectors): every wall's points, all dry.
+    Cloud<D> wallsOnly() {
+        AxisBox<D> bounds; // empty
+        for (const auto& w : spec_.walls) {
+            const AxisBox<D> b = w.shape->bounds();
+            if (b.finite() && !b.empty()) bounds = bounds.unite(b);
+        }
+        if (bounds.empty())
+            throw InputError(spec_.fluidWhere, "walls", "a bounded wall when the case has no fluid region", "only unbounded walls");
+        scale_ = (bounds.max - bounds.min).maxCoeff();
+        onTolerance_ = 1e-9 * std::max(scale_, 1e-300);
+        wallTolerance_ = 1e-6 * spec_.spacingRatio * spec_.spacing.minimum();
+        for (const auto& w : spec_.walls) cloud_.wallPatches().push_back(w.name);
+        for (std::size_t w = 0; w < spec_.walls.size(); ++w)
+            if (spec_.walls[w].twoSided) {
+                const std::size_t begin = cloud_.size();
+                discretiseDryWall(static_cast<int>(w), dryClip(bounds), true);
+                plate_.resize(cloud_.size(), 0);
+                std::fill(plate_.begin() + static_cast<std::ptrdiff_t>(begin), plate_.end(), 1);
+            }
+        fluidBegin_ = dryBegin_ = cloud_.size();
+        discretiseDryWalls(bounds);
+        dryEnd_ = cloud_.size();
+        splitThinWalls();
+        sortAlongMortonCurve();
+        return std::move(cloud_);
+    }
+
     /// Corners and the ends of boundary runs of one pass (the fluid's boundary, or one wall's dry part).
     struct Junctions {
         std::vector<std::size_t> index;
@@ -145,7 +174,7 @@ private:
     };
 
     double spacing(const Vec<D>& x) const { return spec_.spacingRatio * spec_.spacing(x); }
-    bool onBoundary(const Vec<D>& x) const { return nearer(*spec_.fluid, x, onTolerance_); }
+    bool onBoundary(const Vec<D>& x) const { return spec_.fluid && nearer(*spec_.fluid, x, onTolerance_); }
     bool onWall(int w, const Vec<D>& x) const { return nearer(*spec_.walls[w].shape, x, wallTolerance_); }
     /// |signedDistance| <= tolerance, asking for the exact distance only where the cheap bound does not decide.
     static bool nearer(const Shape<D>& shape, const Vec<D>& x, double tolerance) {
@@ -434,6 +463,7 @@ private:
     /// are as close to the true corners as the fluid's are.
     int dryClassOf(int w, const Vec<D>& x) const {
         if (!nearer(*spec_.walls[w].shape, x, dryTolerance_)) return -2;
+        if (!spec_.fluid) return 0;
         double d = spec_.fluid->signedDistanceBound(x);
         if (std::abs(d) <= onTolerance_) d = spec_.fluid->signedDistance(x);
         return d > onTolerance_ ? 0 : (d >= -onTolerance_ ? -1 : -2);
@@ -642,6 +672,7 @@ namespace {
 /// a grid of the point spacing over the fluid's bounds; one that small is left to checkWalls.
 template <int D>
 PointCloudSpec<D> withoutOverlappedBodies(const PointCloudSpec<D>& spec) {
+    if (!spec.fluid) return spec;
     const AxisBox<D> bounds = spec.fluid->bounds();
     if (bounds.empty() || !bounds.finite()) return spec; // run() reports it
     PointCloudSpec<D> out = spec;

@@ -124,6 +124,8 @@ std::vector<std::uint32_t> ActiveSystem<D>::computeStencils() {
             velocityRows[k] = VelocityRow::explicitUpdate;
         else if (wall)
             velocityRows[k] = VelocityRow::wall;
+        else if (cloud.kinds()[k] == PointKind::freeSurface && stencils.hasBoundaryStencils(k))
+            velocityRows[k] = VelocityRow::stressFreeSurface;
     }
     if (n > 0 && !anyDirichlet)
         throw RuntimeError("the fluid has no free surface: a completely filled closed container makes the pressure "
@@ -232,23 +234,39 @@ SolveResult ActiveSystem<D>::solveViscous(const std::vector<Vec<D>>& fullVelocit
     result.converged = true;
     if (nu > 0 && n > 0) {
         // (I - dt nu Δ) v* = f per component; wall rows hold the wall values; one matrix for all components.
+        // Free-surface rows keep the equation with dv/dn = 0 embedded (METHOD §3.5): a stress-free surface to
+        // lowest order. The equation with the one-sided Laplacian alone made a viscous drop in free fall unstable
+        // (nu 0.051, h 0.04 in 2D, dt nu / dx^2 = 1: div v grew tenfold every five steps from 1e-15 at 0.06 s to
+        // 0.1 at 0.3 s, and the drop burst); with dv/dn = 0 it stays at 1e-15 (issue 25, the paper's drops).
         conditions_.resize(n);
         f_.resize(n);
         rhs_.resize(n);
         for (int c = 0; c < D; ++c) {
             for (std::size_t k = 0; k < n; ++k) {
                 f_[k] = predicted[k][c];
-                conditions_[k] = velocityRows[k] == VelocityRow::pde ? Condition::pde() : Condition::dirichlet(f_[k]);
+                conditions_[k] = velocityRows[k] == VelocityRow::pde            ? Condition::pde()
+                                 : velocityRows[k] == VelocityRow::stressFreeSurface ? Condition::neumann(0.0)
+                                                                                    : Condition::dirichlet(f_[k]);
+                if (velocityRows[k] == VelocityRow::held) conditions_[k] = Condition::dirichlet(f_[k]);
             }
             if (c == 0) {
                 velocityMatrix_.reset(static_cast<GlobalIndex>(n));
                 assembleScalarSystem(stencils, 1.0, -dt * nu, f_, conditions_, velocityMatrix_, rhs_);
+                if (holdUndominatedRows()) {
+                    for (std::size_t k = 0; k < n; ++k)
+                        if (velocityRows[k] == VelocityRow::held) conditions_[k] = Condition::dirichlet(f_[k]);
+                    velocityMatrix_.reset(static_cast<GlobalIndex>(n));
+                    assembleScalarSystem(stencils, 1.0, -dt * nu, f_, conditions_, velocityMatrix_, rhs_);
+                }
                 velocitySolver.setMatrix(velocityMatrix_);
             } else {
                 rhs_ = f_; // every row's right-hand side is its f (PDE) or its value (Dirichlet)
             }
             x_ = f_;
-            const SolveResult r = velocitySolver.trySolve(rhs_, x_);
+            // With a fresh set-up, then the direct solver, when it fails (a BiCGSTAB breakdown on the rows of a
+            // small viscous drop, issue 25), as the pressure solves do.
+            const SolveResult r =
+                solveWithFreshSetupOnFailure(velocitySolver, velocityMatrix_, x_, DirectFallback::yes, 0);
             result.iterations = std::max(result.iterations, r.iterations);
             result.finalRelativeResidual = std::max(result.finalRelativeResidual, r.finalRelativeResidual);
             result.converged = result.converged && r.converged;
@@ -257,6 +275,39 @@ SolveResult ActiveSystem<D>::solveViscous(const std::vector<Vec<D>>& fullVelocit
         imposeWalls(predicted);
     }
     return result;
+}
+
+// A row of (I - dt nu Δ) far from diagonally dominant (Laplacian coefficients of the wrong sign at a point whose
+// stencil is lopsided, a film's edge or a tip, with dt nu / dx^2 near 1) can amplify what it is given: in the drops
+// case (nu 0.051, h 0.04) surface points reached 10-30 m/s from 1.5 m/s in one step, 700 m/s with the volume
+// correction (issue 25). Such a point keeps its explicit velocity f this step (no implicit viscous update; rows
+// marked held). Held when the off-diagonal sum exceeds heldRowRatio times the diagonal; over the drops case's first
+// 0.5 s (tutorials/dropsFalling, standard method) the ratio 1 / 1.5 / 2.5 / 4 / never held 46000 (in 80 steps) /
+// 4507 / 626 / 389 / 0 rows, and |v|max was 2.9 / 2.4 / 2.2 / 2.3 / 28 m/s: interior rows of ratio 1-1.8 are common
+// and harmless, the rows that kick are far beyond. Returns whether any.
+namespace {
+constexpr double heldRowRatio = 2.5;
+} // namespace
+
+template <int D>
+bool ActiveSystem<D>::holdUndominatedRows() {
+    bool any = false;
+    const auto offsets = velocityMatrix_.rowOffsets();
+    const auto columns = velocityMatrix_.columns();
+    const auto values = velocityMatrix_.values();
+    const GlobalIndex first = velocityMatrix_.firstRow();
+    for (std::size_t k = 0; k < velocityRows.size(); ++k) {
+        if (velocityRows[k] != VelocityRow::pde && velocityRows[k] != VelocityRow::stressFreeSurface) continue;
+        double diagonal = 0, off = 0;
+        for (auto e = offsets[k]; e < offsets[k + 1]; ++e)
+            (columns[static_cast<std::size_t>(e)] == first + static_cast<GlobalIndex>(k) ? diagonal : off) +=
+                std::abs(values[static_cast<std::size_t>(e)]);
+        if (heldRowRatio * diagonal >= off) continue;
+        velocityRows[k] = VelocityRow::held;
+        ++heldRows;
+        any = true;
+    }
+    return any;
 }
 
 template <int D>
@@ -340,6 +391,13 @@ SolveResult ActiveSystem<D>::nothingToSolve() {
 template <int D>
 SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x,
                                                            DirectFallback fallback, double tolerance) {
+    return solveWithFreshSetupOnFailure(solver, matrix_, x, fallback, tolerance);
+}
+
+template <int D>
+SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, const CsrMatrix& matrix,
+                                                           std::vector<double>& x, DirectFallback fallback,
+                                                           double tolerance) {
     if (tolerance == 0) tolerance = solver.settings().tolerance;
     const std::vector<double> start = x;
     SolveResult r = solver.trySolve(rhs_, x, tolerance);
@@ -347,17 +405,20 @@ SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, 
     if (solver.usesReusedHierarchy()) {
         x = start;
         solver.requestSetup();
-        solver.setMatrix(matrix_, rowKeys_);
+        if (&matrix == &matrix_)
+            solver.setMatrix(matrix_, rowKeys_);
+        else
+            solver.setMatrix(matrix);
         ++freshSetups;
         r = solver.trySolve(rhs_, x, tolerance);
         if (r.converged) return r;
     }
-    if (fallback == DirectFallback::no || !solver.settings().directFallback || !matrix_.isSerial() ||
-        static_cast<std::size_t>(matrix_.rows()) > directFallbackRows)
+    if (fallback == DirectFallback::no || !solver.settings().directFallback || !matrix.isSerial() ||
+        static_cast<std::size_t>(matrix.rows()) > directFallbackRows)
         return r;
     try {
         DirectSolver direct(std::max(1e-10, solver.settings().tolerance));
-        direct.setMatrix(matrix_);
+        direct.setMatrix(matrix);
         std::vector<double> y(x.size());
         const SolveResult d = direct.trySolve(rhs_, y);
         if (!d.converged) return r;

@@ -41,7 +41,10 @@ namespace conflux {
 
 template <int D>
 struct ActiveSystem {
-    enum class VelocityRow : std::uint8_t { pde, wall, explicitUpdate };
+    /// The viscous predictor's row of a point: the equation, the wall's value, no implicit row (no Laplacian), or
+    /// the equation with dv/dn = 0 embedded (a free-surface point), or held at its explicit value this step (a row
+    /// that was not diagonally dominant, holdUndominatedRows).
+    enum class VelocityRow : std::uint8_t { pde, wall, explicitUpdate, stressFreeSurface, held };
 
     ActiveSystem(StencilSettings stencilSettings, const LinearSolverSettings& pressure, const LinearSolverSettings& velocity);
 
@@ -108,10 +111,13 @@ private:
     void filterSurface(std::vector<Vec<D>>& v) const;
     void limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const;
     static SolveResult nothingToSolve();
+    bool holdUndominatedRows();
     enum class DirectFallback { yes, no };
-    /// tolerance 0: the solver's own.
+    /// tolerance 0: the solver's own. matrix: the one the solver has (matrix_, or velocityMatrix_).
     SolveResult solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x,
                                              DirectFallback direct = DirectFallback::yes, double tolerance = 0);
+    SolveResult solveWithFreshSetupOnFailure(LinearSolver& solver, const CsrMatrix& matrix, std::vector<double>& x,
+                                             DirectFallback direct, double tolerance);
 
 public:
     double limitFactor = 2;   ///< corrected speed <= limitFactor x the largest predicted speed around (0: off)
@@ -119,6 +125,7 @@ public:
     mutable std::size_t limited = 0; ///< points capped by the last correct()
     std::size_t freshSetups = 0;     ///< solves repeated with a fresh AMG hierarchy after a re-used one failed
     std::size_t directSolves = 0;    ///< pressure systems solved by sparse LU after the Krylov solver failed
+    std::size_t heldRows = 0;        ///< viscous rows held at their explicit value (not diagonally dominant), so far
     std::size_t directFallbackRows = 200000; ///< the largest (serial) system the LU fallback takes on
     /// In h. 0.1 h caught the wall point at the still-water line (StillWater.* failed: p 1 % off); 0.2-0.3
     /// pass, and the 3D dam break's hydrostatic solves converge (60-160 iterations instead of stalling).

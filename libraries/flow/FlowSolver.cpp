@@ -61,6 +61,8 @@ struct FlowSolver<D>::Snapshot {
     double time = 0;
     std::int64_t timeIndex = 0;
     double deltaT = 0, deltaT0 = 0;
+    FlowLedger ledger;
+    std::map<std::string, std::int64_t> injected;
     bool valid = false;
 };
 
@@ -82,12 +84,25 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
                          "secondOrder or firstOrder: frozen (Eulerian) points cannot follow the moving walls of "
                          "constant/geometry",
                          "frozen");
+    injectors_ = Injectors<D>(case_, geometry_);
+    injectors_.restore(restartInjected_ ? &*restartInjected_ : nullptr, time_.time());
     volumes_ = makeVolumeDefinition<D>(settings_.volume);
     active_ = std::make_unique<ActiveSystem<D>>(readSchemes(case_), settings_.pressure, settings_.velocity);
     active_->gravity = settings_.g.norm();
     active_->limitFactor = settings_.correctionLimit;
     lastGood_ = std::make_unique<Snapshot>();
     checkInsideWalls();
+    injectDue(); // what is released at the start time (a case whose fluid all enters: its first drop)
+    if (std::none_of(cloud_.kinds().begin(), cloud_.kinds().end(), isFluidKind)) {
+        std::ostringstream os;
+        os << "the cloud has no fluid point at the start time " << Case::timeName(time_.time());
+        if (injectors_.empty())
+            os << ", and the case has no constant/injectionProperties to release any";
+        else
+            os << ", and no injector of " << injectors_.file() << " releases one then (the first release is at t = "
+               << injectors_.firstRelease() << ")";
+        throw InputError::syntax({(case_.timeDir(time_.startTime()) / "cloud.vtp").string(), 0}, os.str());
+    }
 
     // The state at the start time: the fluid, its volumes and the hydrostatic pressure.
     const bool restarted = std::filesystem::exists(case_.timeDir(time_.startTime()) / "uniform" / "time");
@@ -105,7 +120,14 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
     active_->stencils.setSpacingCheck(false);
     hydrostaticPressure();
     if (!restarted) startState();
-    if (!restarted) initialVolume_ = complex_.volume();
+    if (!restarted) {
+        // The released drops are booked at their exact volume (the ledger), not at their points' volumes.
+        initialVolume_ = complex_.volume();
+        const auto& V = cloud_.scalarField(volumeName);
+        for (const Release& r : releases_)
+            for (std::size_t i = r.first; i < r.first + r.count; ++i) initialVolume_ -= inFluid_[i] ? V[i] : 0.0;
+        if (releases_.empty()) initialVolume_ = complex_.volume();
+    }
     volumeChanges_.volume = complex_.volume();
     // A restart continues with the masses and densities as written: adapting them once more here (the smoothing
     // moves a few per cent between neighbours) made a restarted dam break differ from the uninterrupted run in
@@ -114,6 +136,9 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
         initialiseMasses();
         updateMasses();
     }
+    releases_.clear();
+    startLedger_ = ledger_;
+    startVolume_ = volumeExpected();
     report_.points = active_->toFull.size();
     startSolversAfresh(); // the first step as a restart from this time would begin it (write())
 }
@@ -216,7 +241,13 @@ void FlowSolver<D>::readState(double startTime) {
     if (std::filesystem::exists(uniform)) {
         const Dictionary d = readUniformTime(uniform);
         time_.restore(d.get<double>("time"), d.get<long>("timeIndex"), d.get<double>("deltaT"), d.get<double>("deltaT0"));
-        initialVolume_ = d.get<double>("volumeExpected");
+        // volumeExpected is the expected volume at that time: the case's start's, plus what entered, minus what left.
+        // Older time folders have no ledger: nothing entered.
+        for (const auto& [key, value] : {std::pair{"volumeIn", &ledger_.volumeIn}, std::pair{"volumeOut", &ledger_.volumeOut},
+                                         std::pair{"massIn", &ledger_.massIn}, std::pair{"massOut", &ledger_.massOut}})
+            if (d.has(key)) *value = d.get<double>(key);
+        initialVolume_ = d.get<double>("volumeExpected") - ledger_.volumeIn + ledger_.volumeOut;
+        if (d.has("injected")) restartInjected_ = d.subDict("injected");
         if (d.has("nextId")) cloud_.continueIdsFrom(d.get<long>("nextId")); // older time folders lack it
         Log::info("Restart from " + file.string() + " (time index " + std::to_string(d.get<long>("timeIndex")) + ")");
     }
@@ -275,7 +306,11 @@ void FlowSolver<D>::movePoints() {
     lastGood_->timeIndex = time_.timeIndex() - 1;
     lastGood_->deltaT = time_.deltaT0();
     lastGood_->deltaT0 = time_.deltaT0();
+    lastGood_->ledger = ledger_;
+    lastGood_->injected = injectors_.state();
     lastGood_->valid = true;
+    releases_.clear();
+    report_.injected = 0;
     if (settings_.movement == Movement::frozen) return;
     const double dt = time_.deltaT();
     const double a2 = settings_.movement == Movement::secondOrder ? 0.5 * dt * dt : 0.0;
@@ -439,6 +474,7 @@ template <int D>
 void FlowSolver<D>::updateMasses() {
     if (!settings_.masses.enabled) return;
     ScopedPhase phase(timers_, "masses");
+    giveReleasesTheirMasses();
     auto& m = cloud_.scalarField(massName);
     const auto& V = cloud_.scalarField(volumeName);
     const std::size_t n = cloud_.size();
@@ -468,6 +504,31 @@ void FlowSolver<D>::updateMasses() {
         exchange.adapt(role, target, m, true);
     }
     exchange.representativeDensity(m, V, inside, cloud_.scalarField(densityName));
+}
+
+// A released drop carries the mass of its exact volume, rho V_drop, shared among its points in proportion to their
+// volumes (issue 25's choice): its points' volumes add up to a little less than V_drop (the free surface's
+// truncated supports), so the correction grows the drop to the volume it stands for, the paper's V_analytical.
+// Points of a release that are not in the fluid (none in a drop released clear of everything) get none.
+template <int D>
+void FlowSolver<D>::giveReleasesTheirMasses() {
+    auto& m = cloud_.scalarField(massName);
+    const auto& V = cloud_.scalarField(volumeName);
+    for (const Release& r : releases_) {
+        double sum = 0;
+        std::size_t counted = 0;
+        for (std::size_t i = r.first; i < r.first + r.count; ++i)
+            if (inFluid_[i] && V[i] > 0) sum += V[i], ++counted;
+        const double mass = settings_.rho * r.volume;
+        double given = 0;
+        for (std::size_t i = r.first; i < r.first + r.count; ++i) {
+            m[i] = inFluid_[i] && V[i] > 0 ? mass * V[i] / sum : 0.0;
+            given += m[i];
+        }
+        if (counted == 0)
+            fail("injector " + r.injector + "'s release " + std::to_string(r.index) + " has no point in the fluid");
+        ledger_.massIn += given; // rho V_drop to round-off; booked as given, so that the ledger closes exactly
+    }
 }
 
 template <int D>
@@ -610,8 +671,8 @@ double FlowSolver<D>::stableDeltaT() const {
 
 // <time>/cloud.vtp, <time>/uniform/time (what a restart needs besides the cloud) and cloud.pvd.
 template <int D>
-void FlowSolver<D>::writeState(const Cloud<D>& cloud, double time, std::int64_t timeIndex, double deltaT,
-                               double deltaT0) const {
+void FlowSolver<D>::writeState(const Cloud<D>& cloud, double time, std::int64_t timeIndex, double deltaT, double deltaT0,
+                               const FlowLedger& ledger, const std::map<std::string, std::int64_t>& injected) const {
     // A new time folder appears whole (cloud and uniform/time) or not at all, so a restart from latestTime never
     // meets a cloud without its time-step history.
     writeDirectoryAtomically(case_.timeDir(time), [&](const std::filesystem::path& dir) {
@@ -623,9 +684,19 @@ void FlowSolver<D>::writeState(const Cloud<D>& cloud, double time, std::int64_t 
                           "FoamFile { version 2.0; format ascii; class dictionary; object time; }\n"
                           "time           %.17g;\ntimeIndex      %lld;\ndeltaT         %.17g;\ndeltaT0        %.17g;\n"
                           "volumeExpected %.17g;\nnextId         %lld;\n",
-                          time, static_cast<long long>(timeIndex), deltaT, deltaT0, initialVolume_,
-                          static_cast<long long>(cloud.nextId()));
+                          time, static_cast<long long>(timeIndex), deltaT, deltaT0,
+                          initialVolume_ + ledger.volumeIn - ledger.volumeOut, static_cast<long long>(cloud.nextId()));
             os << line;
+            // What entered and left since the case's start (massReport's inflow and outflow), and how many drops
+            // each injector has released, so that a restart continues the sequence.
+            std::snprintf(line, sizeof line, "volumeIn       %.17g;\nvolumeOut      %.17g;\nmassIn         %.17g;\n"
+                          "massOut        %.17g;\n", ledger.volumeIn, ledger.volumeOut, ledger.massIn, ledger.massOut);
+            os << line;
+            if (!injected.empty()) {
+                os << "injected\n{\n";
+                for (const auto& [name, count] : injected) os << "    " << name << " " << count << ";\n";
+                os << "}\n";
+            }
         });
     });
     writePvd(case_.root());
@@ -634,7 +705,7 @@ void FlowSolver<D>::writeState(const Cloud<D>& cloud, double time, std::int64_t 
 template <int D>
 void FlowSolver<D>::write() {
     ScopedPhase phase(timers_, "I/O");
-    writeState(cloud_, time_.time(), time_.timeIndex(), time_.deltaT(), time_.deltaT0());
+    writeState(cloud_, time_.time(), time_.timeIndex(), time_.deltaT(), time_.deltaT0(), ledger_, injectors_.state());
     startSolversAfresh();
 }
 
@@ -660,7 +731,8 @@ void FlowSolver<D>::fail(const std::string& what) {
         throw RuntimeError(message);
     }
     if (lastGood_ && lastGood_->valid) {
-        writeState(lastGood_->cloud, lastGood_->time, lastGood_->timeIndex, lastGood_->deltaT, lastGood_->deltaT0);
+        writeState(lastGood_->cloud, lastGood_->time, lastGood_->timeIndex, lastGood_->deltaT, lastGood_->deltaT0,
+                   lastGood_->ledger, lastGood_->injected);
         message += "; the last good state was written to " + case_.timeDir(lastGood_->time).string();
     }
     throw RuntimeError(message);
@@ -668,11 +740,16 @@ void FlowSolver<D>::fail(const std::string& what) {
 
 template <int D>
 FlowFields<D> FlowSolver<D>::fields() const {
-    return FlowFields<D>{cloud_,         inFluid_,  time_.time(),
-                         time_.deltaT(), time_.timeIndex(), settings_.rho,
-                         &isolated_,     settings_.masses.enabled ? &cloud_.scalarField(massName) : nullptr,
-                         settings_.g,    measureVolumeChanges_ ? &volumeChanges_ : nullptr,
-                         boundaries_.get()};
+    FlowFields<D> f{cloud_,         inFluid_,  time_.time(),
+                    time_.deltaT(), time_.timeIndex(), settings_.rho,
+                    &isolated_,     settings_.masses.enabled ? &cloud_.scalarField(massName) : nullptr,
+                    settings_.g,    measureVolumeChanges_ ? &volumeChanges_ : nullptr,
+                    boundaries_.get()};
+    f.volumeIn = ledger_.volumeIn - startLedger_.volumeIn;
+    f.volumeOut = ledger_.volumeOut - startLedger_.volumeOut;
+    f.massIn = ledger_.massIn - startLedger_.massIn;
+    f.massOut = ledger_.massOut - startLedger_.massOut;
+    return f;
 }
 
 template <int D>
@@ -701,8 +778,16 @@ std::string FlowSolver<D>::logLine() const {
             text += line;
         }
     }
+    if (report_.injected > 0) {
+        std::snprintf(line, sizeof line, "  injected %zu", report_.injected);
+        text += line;
+    }
     if (report_.pushedBack > 0) {
         std::snprintf(line, sizeof line, "  pushed back from walls %zu", report_.pushedBack);
+        text += line;
+    }
+    if (active_->heldRows > 0) {
+        std::snprintf(line, sizeof line, "  viscous rows held so far %zu", active_->heldRows);
         text += line;
     }
     if (active_->directSolves > 0) {

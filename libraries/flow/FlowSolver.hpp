@@ -24,7 +24,13 @@
 // system/gfdmSchemes (optional), constant/transportProperties, constant/g (FlowSettings.hpp), constant/geometry
 // (optional: the bodies that move walls, Bodies.hpp).
 // A write produces <t>/cloud.vtp and <t>/uniform/time (time index, the last two steps, the expected
-// volume), so a restart from latestTime continues exactly where the run stopped.
+// volume, the ledger of what entered and left, the injectors' releases so far), so a restart from latestTime
+// continues exactly where the run stopped.
+//
+// Fluid that enters (constant/injectionProperties, Injectors.hpp): managePoints appends what the injectors have
+// due, after the merges and fills; updateMasses gives a release rho V_drop; the ledger (ledger()) books its exact
+// volume and the mass it got, and volumeExpected() follows it. A case may start with walls only when an injector
+// releases fluid at its start time.
 //
 // Walls (Boundaries.hpp): each wall patch has its condition (system/gfdmSolution `walls`) and, when a body of
 // constant/geometry carries it, a prescribed rigid motion: its points move with the body every step, and
@@ -45,13 +51,16 @@
 #include "core/TimeControl.hpp"
 #include "flow/FlowSettings.hpp"
 #include "flow/FunctionObjects.hpp"
+#include "flow/Injectors.hpp"
 #include "geometry/SpacingField.hpp"
 #include "gfdm/NeighbourSearch.hpp"
 #include "gfdm/Stencils.hpp"
 #include "volumes/VolumeDefinition.hpp"
 
 #include <array>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,6 +80,7 @@ struct StepReport {
     std::size_t pushedBack = 0;   ///< fluid points put back on the fluid side of a wall this step
     std::size_t hiddenWalls = 0;  ///< wall points covered by another, moving wall
     std::size_t removed = 0;      ///< points merged or deleted
+    std::size_t injected = 0;     ///< points released by injectors (constant/injectionProperties) this step
     int stencilPasses = 0;        ///< extra stencil computations after leaving out wall points without one
     SolveResult hydrostatic, velocity, pressure;
     double maxVelocity = 0;       ///< m/s
@@ -81,6 +91,12 @@ struct StepReport {
     SolveResult artificial;       ///< the artificial-pressure solve of the volume correction
     double maxDisplacement = 0;   ///< the largest artificial displacement / h
     std::size_t correctionsSkipped = 0; ///< steps whose artificial-pressure solve failed (no correction), in this run
+};
+
+/// The fluid that entered and left the case since its start [m³, kg; per metre in 2D] (uniform/time keeps it).
+struct FlowLedger {
+    double volumeIn = 0, volumeOut = 0; ///< the exact volumes released (whole drops) and removed
+    double massIn = 0, massOut = 0;     ///< the representative masses given to them (rho V without masses)
 };
 
 template <int D>
@@ -113,8 +129,16 @@ public:
     const StepReport& report() const { return report_; }
     const PhaseTimers& timers() const { return timers_; }
     const FlowSettings<D>& settings() const { return settings_; }
-    /// The fluid volume the run started with (the stored one after a restart).
-    double initialVolume() const { return initialVolume_; }
+    /// The fluid volume the run started with: the expected volume at its start time (the stored one after a
+    /// restart), with what the injectors released then.
+    double initialVolume() const { return startVolume_; }
+    /// The volume the fluid should have now: at the case's start, plus what entered, minus what left [m³].
+    double volumeExpected() const { return initialVolume_ + ledger_.volumeIn - ledger_.volumeOut; }
+    /// What entered and left since the case's start (cumulative over restarts).
+    const FlowLedger& ledger() const { return ledger_; }
+    const Injectors<D>& injectors() const { return injectors_; }
+    /// This step's releases (their points' indices hold until the next managePoints).
+    const std::vector<Release>& releases() const { return releases_; }
     /// The log line of the last step.
     std::string logLine() const;
     /// The pressure solver's work so far: matrices, AMG set-ups, re-uses through a row map, retries.
@@ -135,7 +159,12 @@ private:
     void projection(const std::vector<Vec<D>>& predicted);
     void fail(const std::string& what);
     void startSolversAfresh(); ///< the next matrices get fresh AMG hierarchies (see write())
-    void writeState(const Cloud<D>& cloud, double time, std::int64_t timeIndex, double deltaT, double deltaT0) const;
+    void writeState(const Cloud<D>& cloud, double time, std::int64_t timeIndex, double deltaT, double deltaT0,
+                    const FlowLedger& ledger, const std::map<std::string, std::int64_t>& injected) const;
+    /// Release what the injectors have due by now (appended to the cloud; releases_, the ledger). Returns whether any.
+    bool injectDue();
+    /// The masses of this step's releases: rho V_drop shared in proportion to their points' volumes.
+    void giveReleasesTheirMasses();
     /// h of every fluid point from the spacing field at the current time (refinement zones may vary).
     void updateSmoothingLengths();
     void initialiseMasses();
@@ -164,7 +193,12 @@ private:
     std::unique_ptr<Snapshot> lastGood_;   ///< the state at the start of the step, written on failure
     std::vector<char> inFluid_, isolated_;
     std::vector<char> hiddenWalls_; ///< wall points covered by a moving wall (Boundaries::hiddenWallPoints)
-    double initialVolume_ = 0;
+    double initialVolume_ = 0; ///< the expected volume at the case's start, before any release
+    double startVolume_ = 0;   ///< the expected volume at this run's start
+    FlowLedger ledger_, startLedger_; ///< now, and at this run's start
+    Injectors<D> injectors_;
+    std::vector<Release> releases_; ///< this step's
+    std::optional<Dictionary> restartInjected_; ///< uniform/time's `injected`, until the injectors are read
     bool measureVolumeChanges_ = false;
     std::vector<std::array<std::uint32_t, D + 1>> lastSimplices_; ///< the last complex's, sorted corners (measured runs)
     bool lastDisplaced_ = false; ///< the last step's volume was measured on displacedComplex_ (measured runs)

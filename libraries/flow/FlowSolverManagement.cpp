@@ -16,33 +16,58 @@ namespace conflux {
 
 using namespace flowFields;
 
-// 5. Point management (METHOD §7): new points get interpolated fields, then flagged points go.
+// 5. Point management (METHOD §7): new points get interpolated fields, then flagged points go; then what the
+// injectors release enters (its points follow the others).
 template <int D>
 void FlowSolver<D>::managePoints() {
-    if (!settings_.managePoints || settings_.movement == Movement::frozen) return;
-    PointChanges<D> changes;
-    std::vector<std::int64_t> newIndex; // of the points the complex was built on
-    {
+    // The complex was built on the points before the changes; newIndex maps them to their indices after the
+    // removals, and the new points (added, then released) follow them.
+    std::vector<std::int64_t> newIndex(cloud_.size());
+    for (std::size_t i = 0; i < newIndex.size(); ++i) newIndex[i] = static_cast<std::int64_t>(i);
+    bool changed = false;
+    if (settings_.managePoints && settings_.movement != Movement::frozen) {
         ScopedPhase phase(timers_, "management");
-        changes = conflux::managePoints(cloud_, complex_, boundaries_->walls(), geometry_.spacing, settings_.management);
+        const PointChanges<D> changes =
+            conflux::managePoints(cloud_, complex_, boundaries_->walls(), geometry_.spacing, settings_.management);
         std::size_t removed = 0;
         for (bool r : changes.remove) removed += r;
         report_.added += cloud_.size() - changes.firstAdded;
         report_.removed += removed;
-        if (cloud_.size() == changes.firstAdded && removed == 0) return;
-        interpolateToNewPoints(changes.firstAdded, changes.remove);
-        if (settings_.masses.enabled) handOverMasses(changes.firstAdded, changes.remove);
-        // The complex was built on the points before the additions; the new points follow them.
-        newIndex.resize(changes.firstAdded);
-        std::int64_t next = 0;
-        for (std::size_t i = 0; i < newIndex.size(); ++i)
-            newIndex[i] = changes.remove[i] ? -1 : next++;
-        cloud_.remove(changes.remove);
+        if (cloud_.size() != changes.firstAdded || removed != 0) {
+            changed = true;
+            interpolateToNewPoints(changes.firstAdded, changes.remove);
+            if (settings_.masses.enabled) handOverMasses(changes.firstAdded, changes.remove);
+            newIndex.resize(changes.firstAdded);
+            std::int64_t next = 0;
+            for (std::size_t i = 0; i < newIndex.size(); ++i) newIndex[i] = changes.remove[i] ? -1 : next++;
+            cloud_.remove(changes.remove);
+        }
     }
+    if (!injectors_.empty()) {
+        ScopedPhase phase(timers_, "injection");
+        changed = injectDue() || changed;
+    }
+    if (!changed) return;
     ScopedPhase phase(timers_, "triangulation");
     complex_.setWallCrossing(boundaries_->thinWalls());
     complex_.update(cloud_, newIndex, settings_.alphaFS, settings_.closingAlphaFS);
     classifyFreeSurface(cloud_, complex_);
+}
+
+template <int D>
+bool FlowSolver<D>::injectDue() {
+    if (injectors_.empty()) return false;
+    const InjectionContext<D> context{geometry_, boundaries_->walls(), settings_.g};
+    std::vector<Release> released = injectors_.inject(cloud_, time_.time(), context);
+    for (const Release& r : released) {
+        ledger_.volumeIn += r.volume;
+        // With representative masses the drop's points get theirs once their volumes are known (updateMasses),
+        // and the ledger books what they got; without, the mass is rho V.
+        if (!settings_.masses.enabled) ledger_.massIn += settings_.rho * r.volume;
+        report_.injected += r.count;
+        releases_.push_back(r);
+    }
+    return !released.empty();
 }
 
 template <int D>
@@ -137,6 +162,8 @@ void FlowSolver<D>::interpolateToNewPoints(std::size_t firstAdded, const std::ve
 // updateMasses, once their volume is known.
 template void FlowSolver<2>::managePoints();
 template void FlowSolver<3>::managePoints();
+template bool FlowSolver<2>::injectDue();
+template bool FlowSolver<3>::injectDue();
 template void FlowSolver<2>::interpolateToNewPoints(std::size_t, const std::vector<bool>&);
 template void FlowSolver<3>::interpolateToNewPoints(std::size_t, const std::vector<bool>&);
 

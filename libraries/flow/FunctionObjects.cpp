@@ -210,7 +210,7 @@ template <int D> void FunctionObject<D>::writeRow(double time, const std::vector
 
 template <int D>
 Conservation<D>::Conservation(const FunctionObjectSetup& setup, std::optional<double> volumeExpected)
-    : FunctionObject<D>(setup), volumeExpected_(volumeExpected.value_or(setup.initialVolume)) {
+    : FunctionObject<D>(setup), volumeExpected_(volumeExpected.value_or(setup.initialVolume)), expected_(volumeExpected_) {
     if (!(volumeExpected_ > 0) || !std::isfinite(volumeExpected_))
         throw RuntimeError("function object " + setup.name + ": the expected volume " + formatted(volumeExpected_) +
                            " m³ is not positive (no fluid at the start? give volumeExpected)");
@@ -239,12 +239,12 @@ template <int D> void Conservation<D>::execute(const FlowFields<D>& f) {
             if (f.inFluid[i]) mass += (*f.mass)[i];
     points_ = n;
     volume_ = sum;
-    volumeError_ = std::abs(volumeExpected_ - volume_) / volumeExpected_;
+    expected_ = volumeExpected_ + f.volumeIn - f.volumeOut;
+    volumeError_ = std::abs(expected_ - volume_) / expected_;
     mass_ = f.mass ? mass : f.rho * volume_;
-    massExpected_ = f.rho * volumeExpected_;
+    massExpected_ = f.rho * expected_;
     massError_ = std::abs(massExpected_ - mass_) / massExpected_;
-    this->writeRow(f.time,
-                   {static_cast<double>(n), volume_, volumeExpected_, volumeError_, mass_, massExpected_, massError_});
+    this->writeRow(f.time, {static_cast<double>(n), volume_, expected_, volumeError_, mass_, massExpected_, massError_});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -327,7 +327,7 @@ RegionMass<D>::RegionMass(const FunctionObjectSetup& setup, RegionMasses<D> regi
     }
     this->setHeader(columns, {"representative masses [kg] (kg/m in 2D) of every point and in each region "
                               "(masses/RegionMasses.hpp, as massReport); massLedger = M(t0) + inflow - outflow, "
-                              "inflow = outflow = 0 (no inflow/outflow boundaries yet)"});
+                              "inflow: the masses the injectors' releases got since t0, outflow: what left"});
 }
 
 template <int D> void RegionMass<D>::execute(const FlowFields<D>& f) {
@@ -335,7 +335,14 @@ template <int D> void RegionMass<D>::execute(const FlowFields<D>& f) {
         throw RuntimeError("function object " + this->name() + " (regionMass): the case carries no representative "
                            "masses; turn them on in system/gfdmSolution: representativeMass { enabled yes; }");
     tally_ = regions_.measure(f.cloud, *f.mass);
-    if (!ledger_) ledger_.emplace(tally_.total);
+    if (!ledger_) {
+        ledger_.emplace(tally_.total);
+        booked_ = f.massIn;
+        bookedOut_ = f.massOut;
+    }
+    ledger_->add(f.massIn - booked_, f.massOut - bookedOut_);
+    booked_ = f.massIn;
+    bookedOut_ = f.massOut;
     closureError_ = ledger_->closureError(tally_.total);
     std::vector<double> row{tally_.total, ledger_->expected(), closureError_};
     for (std::size_t k = 0; k < tally_.mass.size(); ++k) {

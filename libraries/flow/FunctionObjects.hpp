@@ -26,7 +26,8 @@
 //  * conservation: `time nPoints volume volumeExpected volumeError mass massExpected massError`. nPoints
 //    counts the points in the fluid (inFluid), volume = Σ V_i over them, volumeError =
 //    |volumeExpected - volume| / volumeExpected (seed Eq. 28, METHOD §10.4). volumeExpected is the
-//    option, else the initial volume the solver passes. mass = Σ m̂_i with representative masses
+//    option, else the initial volume the solver passes, plus the exact volume that entered since (the drops
+//    of constant/injectionProperties: V_drop times their number, the paper's V_analytical) minus what left. mass = Σ m̂_i with representative masses
 //    (gfdmSolution representativeMass), else rho·volume; massExpected = rho·volumeExpected (the file
 //    says which in its second line). An entry of type conservation in the list replaces the default one (named
 //    `conservation`), whose name other types may not take.
@@ -53,8 +54,8 @@
 //    masses summed over every point of the cloud and over each region of `regions` (the classes and
 //    the rules of masses/RegionMasses.hpp, which massReport uses after the run, so the figures agree),
 //    and the ledger M(t0) + inflow − outflow with its closure error; M(t0) is the total at the first
-//    execute of this run (a restart starts a new ledger with its new file); inflow and outflow are 0
-//    (no inflow/outflow boundaries yet). Needs representative masses (RuntimeError at the first
+//    execute of this run (a restart starts a new ledger with its new file); inflow is the mass the injectors'
+//    releases got since, outflow what left. Needs representative masses (RuntimeError at the first
 //    execute otherwise).
 //  * volumeBudget: `time volume movement management correction`: where the fluid's volume goes. volume is
 //    the fluid complex's volume (its admissible simplices: fluid and wetted wall points, spray left out; with
@@ -144,6 +145,9 @@ template <int D> struct FlowFields {
     const VolumeChanges* volumeChanges = nullptr;
     /// The walls and bodies, placed at `time` (null: no bodies; then no `frame` can be found)
     const Boundaries<D>* boundaries = nullptr;
+    /// What entered (injectors) and left since the start of this run: the exact volumes [m³] and the masses given
+    /// to or taken with the points [kg]
+    double volumeIn = 0, volumeOut = 0, massIn = 0, massOut = 0;
 };
 
 /// What every function object is built with besides its dictionary.
@@ -192,14 +196,16 @@ public:
     // The values of the last execute (0 before the first).
     std::size_t points() const { return points_; }
     double volume() const { return volume_; }
-    double volumeExpected() const { return volumeExpected_; }
+    /// At the last execute (with what entered and left since the start), or the start's before the first.
+    double volumeExpected() const { return expected_; }
     double volumeError() const { return volumeError_; }
     double mass() const { return mass_; }
     double massExpected() const { return massExpected_; }
     double massError() const { return massError_; }
 
 private:
-    double volumeExpected_;
+    double volumeExpected_; ///< at the start of the run
+    double expected_;       ///< at the last execute
     bool headerSet_ = false;
     std::size_t points_ = 0;
     double volume_ = 0, volumeError_ = 0, mass_ = 0, massExpected_ = 0, massError_ = 0;
@@ -261,6 +267,7 @@ public:
 private:
     RegionMasses<D> regions_;
     std::optional<MassLedger> ledger_;
+    double booked_ = 0, bookedOut_ = 0; ///< the run's inflow and outflow already added to ledger_
     RegionMassTally tally_;
     double closureError_ = 0;
 };

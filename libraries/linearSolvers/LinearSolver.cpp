@@ -1001,7 +1001,14 @@ SolveResult LinearSolver::trySolve(std::span<const double> b, std::span<double> 
             const std::string name = f->prefix;
             checkHypre(f->setMaxIter(h.krylov, budget), (name + "SetMaxIter").c_str());
             checkHypre(f->setTol(h.krylov, tolerance), (name + "SetTol").c_str());
-            checkHypre(f->solve(h.krylov, parA, h.b->par(), h.x->par()), (name + "Solve").c_str());
+            // A Krylov method breaks down (hypre's generic error: "BiCGSTAB broke down!! divide by near zero") when
+            // its residual vanishes exactly, as for a drop in free fall whose uniform velocity the stencils
+            // reproduce exactly; the true residual of x below decides, as for a solve that stopped on its own.
+            const int code = f->solve(h.krylov, parA, h.b->par(), h.x->par());
+            if (code & HYPRE_ERROR_GENERIC)
+                HYPRE_ClearAllErrors();
+            else
+                checkHypre(code, (name + "Solve").c_str());
             checkHypre(f->numIterations(h.krylov, &iterations), (name + "GetNumIterations").c_str());
         } else {
             checkHypre(HYPRE_BoomerAMGSetMaxIter(h.amg, budget), "HYPRE_BoomerAMGSetMaxIter");
@@ -1015,6 +1022,10 @@ SolveResult LinearSolver::trySolve(std::span<const double> b, std::span<double> 
         rNorm = norm(*h.r);
         result.converged = rNorm <= tolerance * bNorm || rNorm <= settings_.absTolerance;
         if (result.converged || iterations == 0) break;
+        if (!std::isfinite(rNorm)) { // a breakdown that left no usable x: the start, for the caller's fallbacks
+            std::copy(x.begin(), x.end(), h.x->data());
+            break;
+        }
     }
     result.finalRelativeResidual = rNorm / bNorm;
     watchIterations(result.iterations);

@@ -93,7 +93,7 @@ expectFailure diverging "hydrostatic pressure solve did not converge (relative r
 # state that step started from (FlowSolver::fail).
 newCase divergingLater
 sed -i 's/^nu .*/nu 1e-3;/' "$work/divergingLater/constant/transportProperties"
-echo 'velocity { solver bicgstab; preconditioner jacobi; tolerance 1e-15; maxIter 1; }' >> "$work/divergingLater/system/gfdmSolution"
+echo 'velocity { solver bicgstab; preconditioner jacobi; tolerance 1e-15; maxIter 1; directFallback no; }' >> "$work/divergingLater/system/gfdmSolution"
 cp "$work/divergingLater/0/cloud.vtp" "$work/divergingLater.cloud"
 expectFailure divergingLater "viscous predictor solve did not converge" "in the run's first step: .*0 is left as it was"
 check "divergingLater left 0/cloud.vtp as generated" cmp -s "$work/divergingLater/0/cloud.vtp" "$work/divergingLater.cloud"

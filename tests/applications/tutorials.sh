@@ -34,6 +34,12 @@ if [ "$case" = standingWave ]; then
     sed -i 's/^spacing .*/spacing         { h 0.04; }/' system/pointCloudDict
     sed -i 's/^maxDeltaT .*/maxDeltaT       0.004;/; s/^endTime .*/endTime         2.4;/' system/controlDict
 fi
+if [ "$case" = dropsFalling ]; then
+    # The coarse version: to t = 0.6 s (7 drops: the first ones have slid off the plate into the container) instead
+    # of 3 s (the tutorial takes about an hour for both methods). Its figures are checked below against its own
+    # measured values.
+    sed -i 's/^endTime .*/endTime         0.6;/' system/controlDict
+fi
 ./Allrun > Allrun.out 2>&1 || { echo "FAILED: Allrun of $case"; cat Allrun.out; cat log.* 2>/dev/null | tail -20; exit 1; }
 cat Allrun.out
 failures=0
@@ -105,8 +111,9 @@ if [ "$case" = damBreak ]; then
     # management, whose other summation order of the point volumes gives other trajectories; before it
     # 0.042, 0.039, 0.0095 and 0.0024; before closingAlpha 0.45 and surface-keeping merges 0.037, 0.046,
     # 0.0087 and 0.0034, and with the pressure tolerance 1e-8 0.045, 0.047, 0.030 and 0.0067). The volume at 3 s
-    # is held to 1.5 times the README's 0.4 % (the worst of its 20 runs; 2 % before issue 28) and the mass to 5
-    # times its 1e-15 (1e-10 before). Measured (seed 1, this test): 8.6e-4 and 5.4e-16.
+    # is held to 1.5 times the README's 0.67 % (the worst of its 20 runs, seed 1 second order, after the viscous
+    # predictor's free-surface rows took dv/dn = 0: 0.4 % before, 2 % before issue 28) and the mass to 5 times its
+    # 1e-15 (1e-10 before). Measured (seed 1, this test): 6.7e-3 and 9.5e-16 (8.6e-4 and 5.4e-16 before).
     checks=$((checks + 5))
     front=$(awk '/frontMaxDeviation/ { print $2; exit }' Allrun.out)
     column=$(awk '/columnMaxDeviation/ { print $2; exit }' Allrun.out)
@@ -115,7 +122,7 @@ if [ "$case" = damBreak ]; then
     below "${front:-1}" 0.065 || { echo "FAILED: front deviation $front > 0.065"; failures=$((failures + 1)); }
     below "${column:-1}" 0.06 || { echo "FAILED: column deviation $column > 0.06"; failures=$((failures + 1)); }
     below "${ke:-1}" 0.05 || { echo "FAILED: kinetic energy at 3 s $ke > 5 % of the potential energy released"; failures=$((failures + 1)); }
-    below "${dv:-1}" 0.006 || { echo "FAILED: volume error at 3 s $dv > 0.006"; failures=$((failures + 1)); }
+    below "${dv:-1}" 0.01 || { echo "FAILED: volume error at 3 s $dv > 0.01"; failures=$((failures + 1)); }
     below "${dm:-1}" 5e-15 || { echo "FAILED: mass error at 3 s $dm > 5e-15"; failures=$((failures + 1)); }
     echo "damBreak: front $front, column $column, kinetic energy $ke, volume error $dv, mass error $dm"
     budgetCloses . corrected
@@ -223,8 +230,36 @@ if [ "$case" = stirredTank ]; then
     echo "stirredTank (coarse): swirl $swirl m/s, rise $rise mm, largest volume change $dv"
     budgetCloses . standard
 fi
+if [ "$case" = dropsFalling ]; then
+    # Issue 25 (coarse, to 0.6 s): 7 drops released (t = 0, 0.1, ..., 0.6), each the generator's 588-point drop,
+    # the expected volume 7 V_drop exactly, the ledger closed (Allrun's massReport -tolerance 1e-12 and the
+    # conservation monitor's mass error), no spurious speeds (the drops hit the plate at about 2.5 m/s; before the
+    # viscous rows that are far from diagonally dominant were held, single surface points reached 28 m/s, 700 with
+    # the correction). Measured (this test's run): |v|max 3.9 and 3.0 m/s; eps_V at 0.6 s 3.6e-2 (largest 7.3e-2)
+    # corrected, 2.4e-2 (largest 0.16) standard; mass error 4.7e-15 at most. Bounds: twice those, the drops' impact
+    # being chaotic; 8 m/s; 1e-13.
+    checks=$((checks + 7))
+    vDrop7=$(awk 'BEGIN { printf "%.15g", 7 * atan2(0, -1) / 6 * 0.15^3 }')
+    read -r expected eps epsMax dm < <(awk '!/^#/ { v = $4; e = $5; if ($5 > m) m = $5; if ($8 > d) d = $8 } END { print v, e, m, d }'         postProcessing/conservation/0/conservation.dat)
+    read -r epsS epsMaxS < <(awk '!/^#/ { e = $5; if ($5 > m) m = $5 } END { print e, m }' standard/postProcessing/conservation/0/conservation.dat)
+    perDrop=$(awk '!/^#/ { print $2; exit }' postProcessing/conservation/0/conservation.dat)
+    vmax() { grep '^Time' "$1" | awk '{ for (i = 1; i < NF; i++) if ($i == "|v|max" && $(i + 1) > m) m = $(i + 1) } END { print m + 0 }'; }
+    v1=$(vmax log.meshfreeFoam); v2=$(vmax standard/log.meshfreeFoam)
+    close=$(awk -v a="$expected" -v b="$vDrop7" 'BEGIN { d = (a - b) / b; print (d < 0 ? -d : d) }')
+    below "$close" 1e-8 || { echo "FAILED: volumeExpected $expected, not 7 V_drop = $vDrop7 (to the 9 digits of the file)"; failures=$((failures + 1)); }
+    [ "$perDrop" = 588 ] || { echo "FAILED: $perDrop points in the first drop, not the generator's 588"; failures=$((failures + 1)); }
+    below "${dm:-1}" 1e-13 || { echo "FAILED: mass error $dm > 1e-13"; failures=$((failures + 1)); }
+    below "${v1:-99}" 8 || { echo "FAILED: |v|max $v1 m/s (corrected) > 8"; failures=$((failures + 1)); }
+    below "${v2:-99}" 8 || { echo "FAILED: |v|max $v2 m/s (standard) > 8"; failures=$((failures + 1)); }
+    below "${eps:-1}" 0.072 && below "${epsMax:-1}" 0.15 ||
+        { echo "FAILED: corrected eps_V $eps (largest $epsMax) > 0.072 (0.15)"; failures=$((failures + 1)); }
+    below "${epsS:-1}" 0.048 && below "${epsMaxS:-1}" 0.33 ||
+        { echo "FAILED: standard eps_V $epsS (largest $epsMaxS) > 0.048 (0.33)"; failures=$((failures + 1)); }
+    echo "dropsFalling (coarse): volumeExpected $expected, eps_V $eps (largest $epsMax) corrected, $epsS ($epsMaxS) standard, |v|max $v1 and $v2 m/s, mass error $dm"
+fi
 ./Allclean
 [ -e 0 ] && { echo "FAILED: Allclean left 0/"; failures=$((failures + 1)); }
+[ -e standard ] && { echo "FAILED: Allclean left standard/"; failures=$((failures + 1)); }
 [ -e long ] && { echo "FAILED: Allclean left long/"; failures=$((failures + 1)); }
 echo "$((checks + 1 - failures)) passed, $failures failed"
 [ "$failures" -eq 0 ]

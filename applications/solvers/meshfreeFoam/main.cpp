@@ -7,7 +7,8 @@
 // One time step is the paper's Algorithm 2: move the points, triangulate the fluid and find its free
 // surface, manage the points, compute volumes, adapt the representative masses, solve the flow on the
 // moved cloud, correct the volume. Masses and correction are off unless system/gfdmSolution turns them
-// on (representativeMass, volumeCorrection). The physics is in libraries/flow (FlowSolver).
+// on (representativeMass, volumeCorrection). Fluid enters as the injectors of constant/injectionProperties
+// release it (point management). The physics is in libraries/flow (FlowSolver).
 #include "cloud/CloudIO.hpp"
 #include "core/Arguments.hpp"
 #include "core/Log.hpp"
@@ -34,7 +35,7 @@ int run(const Case& theCase, TimeControl& time) {
         time.advance(time.nextDeltaT(solver.stableDeltaT()));
         solver.movePoints();      // x^{n+1} = x^n + dt v^n + dt^2/2 a^n
         solver.updateFluid();     // Delaunay complex: wetted walls, free surface, normals
-        solver.managePoints();    // merge close points, fill holes, fields of new points
+        solver.managePoints();    // merge close points, fill holes, fields of new points; injected drops
         solver.updateVolumes();   // V_i
         solver.updateMasses();    // representative masses of added and deleted points, smoothing, densities
         solver.solveFlow();       // hydrostatic pressure, viscous predictor, projection
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
     args.printable(gfdmSolutionKeys()).printable(transportPropertiesKeys()).printable(gravityKeys())
         .printable(controlDictKeys()).printable(functionObjectSelector<2>()).printable(volumeSelector<2>())
         .printable(wallConditionSelector<2>()).printable(geometryKeys<2>()).printable(bodyKeys<2>())
-        .printable(motionSelector<3>());
+        .printable(motionSelector<3>()).printable(injectorSelector<3>());
     return runMain(args, argc, argv, [](const Arguments& a) {
         const Case theCase(a.casePath());
         TimeControl time(theCase, theCase.readSystem("controlDict"));

@@ -8,8 +8,10 @@
 // For each selected time with a `mass` field: Σ m̂ over the cloud, the mass inside each named region
 // (masses/RegionMasses.hpp), and the ledger M(t) = M(0) + inflow - outflow with its closure error
 // |M - ledger| / ledger. M(0) is Σ m̂ at the case's first time whose cloud has a `mass` field (the cloud of
-// pointCloudGenerate has none: the solver sets m̂ = ρV at the start and conserves it). Inflow and outflow
-// are zero: Conflux has no inflow or outflow boundaries yet. Writes postProcessing/massReport/mass.dat (and
+// pointCloudGenerate has none: the solver sets m̂ = ρV at the start and conserves it). inflow and outflow are
+// what entered (the masses the solver gave the drops of constant/injectionProperties) and left between M(0)'s
+// time and t, from the ledger the solver writes in <t>/uniform/time (massIn, massOut since the case's start; a time
+// folder without it: nothing entered). Writes postProcessing/massReport/mass.dat (and
 // mass.png with -plot). Exit code 2 when the closure error exceeds -tolerance at a selected time, 1 for
 // bad input.
 #include "cloud/CloudIO.hpp"
@@ -35,6 +37,19 @@ std::string general(double x) {
     os.precision(9);
     os << x;
     return os.str();
+}
+
+/// massIn and massOut of <time>/uniform/time: what entered and left since the case's start [kg] (0 without them).
+std::pair<double, double> ledgerAt(const std::filesystem::path& timeDir) {
+    const auto file = timeDir / "uniform" / "time";
+    if (!std::filesystem::exists(file)) return {0.0, 0.0};
+    const Dictionary d = Dictionary::readFile(file);
+    std::pair<double, double> inOut{d.has("massIn") ? d.get<double>("massIn") : 0.0,
+                                    d.has("massOut") ? d.get<double>("massOut") : 0.0};
+    if (!(inOut.first >= 0) || !(inOut.second >= 0) || !std::isfinite(inOut.first) || !std::isfinite(inOut.second))
+        throw InputError(d.whereOf(inOut.first >= 0 && std::isfinite(inOut.first) ? "massOut" : "massIn"), "massIn",
+                         "a finite mass >= 0 (what entered or left since the case's start)", "");
+    return inOut;
 }
 
 InputError noMass(const std::filesystem::path& file) {
@@ -100,11 +115,13 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
     // next to the run that wrote them).
     std::optional<MassLedger> ledger;
     std::string startName;
+    std::pair<double, double> startInOut;
     for (const TimeDirectory& t : selection.all) {
         const Cloud<D> cloud = readCloud<D>(fileOf(t));
         if (!cloud.hasScalarField(massField)) continue;
         ledger.emplace(regions.measure(cloud, cloud.scalarField(massField)).total);
         startName = t.name;
+        startInOut = ledgerAt(theCase.root() / t.name);
         break;
     }
     if (!ledger) throw noMass(fileOf(selection.all.back()));
@@ -126,6 +143,9 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
             continue;
         }
         const RegionMassTally tally = regions.measure(cloud, cloud.scalarField(massField));
+        // The ledger since M(0)'s time: what entered and left between it and t.
+        const std::pair<double, double> inOut = ledgerAt(theCase.root() / t.name);
+        ledger->add(inOut.first - startInOut.first - ledger->inflow(), inOut.second - startInOut.second - ledger->outflow());
         const double error = ledger->closureError(tally.total);
         std::vector<double> row = {t.time,
                                    static_cast<double>(tally.points),
@@ -148,8 +168,8 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
 
     table.comment("massReport: mass = sum of the representative masses m over all points [kg" +
                   std::string(D == 2 ? "/m (2D)" : "") + "]; <region>Mass, <region>Points: inside the region");
-    table.comment("inflow and outflow are zero: Conflux has no inflow or outflow boundaries yet, so the ledger is "
-                  "M(t) = M(0)");
+    table.comment("inflow, outflow: the mass that entered (injected drops) and left since time " + startName +
+                  " (the solver's ledger in <time>/uniform/time)");
     table.comment("massLedger = M(0) + inflow - outflow, M(0) = mass at time " + startName +
                   " (the first time with a mass field); closureError = |mass - massLedger| / massLedger");
     std::string list;

@@ -37,7 +37,10 @@ int generate(const Case& theCase, const Dictionary& dict, const Arguments& args)
     std::ostringstream os;
     os << "pointCloudGenerate: " << cloud.size() << " points in " << D << "D in " << seconds << " s ("
        << static_cast<long>(cloud.size() / std::max(seconds, 1e-9)) << " points/s), seed " << spec.seed << "\n";
-    if (!args.has("noReport")) os << assessCloud(cloud, *spec.fluid, spec.spacingRatio).table();
+    if (!spec.fluid)
+        os << "No fluid region: only the walls' points (the fluid enters through injectors)\n";
+    else if (!args.has("noReport"))
+        os << assessCloud(cloud, *spec.fluid, spec.spacingRatio).table();
     os << "Wrote " << file.string() << " and " << (theCase.root() / "cloud.pvd").string();
     Log::info(os.str());
     return 0;
