@@ -328,9 +328,64 @@ template <int D> std::string outOf(const Vec<D>& x, std::size_t point) {
     return s.str();
 }
 
-// The representative masses (libraries/masses; flow's FlowFieldNames spells the same name), checked on reading:
-// a negative or NaN mass would go on silently into every mass sum.
-constexpr const char* massField = "mass";
+// Named fields with a domain, checked on reading (flow's FlowFieldNames spells the same names): the representative
+// masses (libraries/masses) and the point volumes (libraries/volumes). A negative or NaN value would go on silently
+// into every mass or volume sum: isolated points keep their stored volume (METHOD §6.5), and the masses start from
+// the stored ones.
+struct BoundedField {
+    const char* name;
+    const char* expected;
+};
+constexpr std::array<BoundedField, 2> boundedFields = {
+    {{"mass", "representative masses >= 0 and finite"}, {"volume", "point volumes >= 0 and finite"}}};
+
+// How far a wall point's normal may be from unit length. The wall rows' slip and Neumann conditions take the normal
+// as unit, and a zero one makes them singular. The generator normalises every normal and moving walls turn them by
+// rotations: in the tutorials' clouds, at every written time, |n| - 1 is at most 1.1e-16 on fixed walls, 8.4e-15 on
+// stirredTank's paddle after 1.5 s of turning and 2.6e-14 in movingTank3D, so this bound catches hand edits and
+// damage, never a long run's round-off.
+constexpr double unitNormalTolerance = 1e-6;
+
+// "an index into the 3 wallPatches (0 to 2: tank, left wall, screw-1)": what a wall point's patch must be.
+std::string wallPatchExpectation(const std::vector<std::string>& patches) {
+    if (patches.empty()) return "an index into wallPatches at a wall point, but the file's wallPatches list is empty";
+    std::string names;
+    for (const std::string& name : patches)
+        names += (names.empty() ? "" : ", ") + name;
+    return "an index into the " + std::to_string(patches.size()) + " wallPatches (0 to " +
+           std::to_string(patches.size() - 1) + ": " + names + ") at a wall point";
+}
+
+// "an interior point", "a wall point": a kind as messages name it.
+std::string kindPoint(PointKind kind) {
+    const std::string name = toString(kind);
+    return (name.find_first_of("aeiou") == 0 ? "an " : "a ") + name + " point";
+}
+
+// A point whose kind contradicts its other columns: a wall point must name its wall surface (the solver picks its
+// boundary condition and motion by that index) and carry an outward unit normal; every other point lies on no wall
+// patch (Cloud.hpp: patch -1), and its normal, where it has one, is finite.
+template <int D>
+void checkRole(PointKind kind, std::int32_t patch, const Vec<D>& normal, std::size_t point,
+               const std::vector<std::string>& patches, const SourceLocation& file) {
+    const std::string at = " at point " + std::to_string(point);
+    if (kind == PointKind::wall) {
+        if (patch < 0) throw InputError(file, "patch", wallPatchExpectation(patches), std::to_string(patch) + at);
+        const double length = normal.norm();
+        if (!(std::abs(length - 1) <= unitNormalTolerance)) {
+            std::ostringstream got;
+            got.precision(17);
+            got << outOf(normal, point) << " (a wall point, |n| = " << length << ")";
+            throw InputError(file, "normal", "a unit normal at a wall point (|n| = 1 within 1e-6)", got.str());
+        }
+        return;
+    }
+    if (patch >= 0)
+        throw InputError(file, "patch", "-1 at " + kindPoint(kind) + " (only wall points lie on a wall patch)",
+                         std::to_string(patch) + " ('" + patches[static_cast<std::size_t>(patch)] + "')" + at);
+    if (!normal.allFinite())
+        throw InputError(file, "normal", "finite normals", outOf(normal, point) + " (" + kindPoint(kind) + ")");
+}
 
 int fieldDimension(vtkPolyData* poly, const SourceLocation& file) {
     vtkDataArray* array = requireArray(poly->GetFieldData(), "dimension", "field-data", Word::int32, 1, 1, file);
@@ -427,7 +482,9 @@ template <int D> Cloud<D> toCloud(vtkPolyData* poly, const SourceLocation& file)
         if (p < -1 || p >= nPatches)
             throw InputError(file, "patch", "-1 or an index into the " + std::to_string(nPatches) + " wallPatches",
                              std::to_string(p) + " at point " + std::to_string(i));
-        cloud.add(x, static_cast<PointKind>(kind), normals[i], hi, ids[i], p);
+        const Vec<D> n = normals[i];
+        checkRole<D>(static_cast<PointKind>(kind), p, n, i, cloud.wallPatches(), file);
+        cloud.add(x, static_cast<PointKind>(kind), n, hi, ids[i], p);
     }
 
     std::vector<std::int64_t> sorted = cloud.ids();
@@ -440,11 +497,12 @@ template <int D> Cloud<D> toCloud(vtkPolyData* poly, const SourceLocation& file)
             std::vector<double>& field = cloud.scalarField(name);
             const auto* values = static_cast<const double*>(array->GetVoidPointer(0));
             std::copy(values, values + n, field.begin());
-            if (name == massField) {
+            for (const BoundedField& bounded : boundedFields) {
+                if (name != bounded.name) continue;
                 const auto bad =
                     std::find_if(field.begin(), field.end(), [](double m) { return !(m >= 0) || !std::isfinite(m); });
                 if (bad != field.end())
-                    throw InputError(file, name, "representative masses >= 0 and finite",
+                    throw InputError(file, name, bounded.expected,
                                      outOf(*bad, static_cast<std::size_t>(bad - field.begin())));
             }
         } else {

@@ -18,8 +18,10 @@
 // (missing arrays, wrong types or sizes, kinds outside 0..4, patch indices outside wallPatches,
 // duplicate ids, z != 0 in 2D), a truncated one (no closing </VTKFile>, appended blocks whose counts do
 // not fit the file or the header), values out of their domain (coordinates that are not finite, h <= 0
-// or not finite, a `mass` field with negative or NaN masses: the array and the first bad point are
-// named) or a dimension mismatch. VTK's own messages never reach the console:
+// or not finite, normals that are not finite, a `mass` or `volume` field with negative or NaN values),
+// a kind that contradicts the point's role (a wall point with patch -1 or a normal whose length is not
+// 1 within 1e-6; any other point with a patch index other than -1), or a dimension mismatch; the array,
+// the first bad point and what was expected are named. VTK's own messages never reach the console:
 // they become the InputError, or Log warnings. writeCloud throws std::invalid_argument for a cloud
 // that would not read back (columns of different lengths, a field named like a core array, or a
 // scalar and a vector field of one name).

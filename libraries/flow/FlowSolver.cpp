@@ -208,6 +208,17 @@ void FlowSolver<D>::readState(double startTime) {
     if (cloud_.empty())
         throw InputError::syntax({file.string(), 0}, "the cloud has no points: nothing to run from (was the fluid lost before "
                                                      "this time was written? start from an earlier time)");
+    // The file contract has inflow and outflow kinds, but no boundary condition acts on them yet: the steps would
+    // move such points with the fluid, and no phase would add or remove fluid there, silently.
+    for (std::size_t i = 0; i < cloud_.size(); ++i) {
+        const PointKind kind = cloud_.kinds()[i];
+        if (kind == PointKind::inflow || kind == PointKind::outflow)
+            throw InputError({file.string(), 0}, "kind",
+                             "0 (interior), 1 (freeSurface) or 2 (wall): meshfreeFoam has no inflow or outflow "
+                             "boundaries yet",
+                             std::to_string(static_cast<int>(kind)) + " (" + toString(kind) + ") at point " +
+                                 std::to_string(i));
+    }
     for (const char* name : {velocityName, accelerationName})
         if (!cloud_.hasVectorField(name)) cloud_.vectorField(name);
     for (const char* name : {pressureName, dynamicPressureName, volumeName, divergenceName})

@@ -22,7 +22,8 @@
 // mass and density (ρ̂)), system/pointCloudDict (the walls'
 // geometry and the spacing field h(x), shared with pointCloudGenerate), system/gfdmSolution,
 // system/gfdmSchemes (optional), constant/transportProperties, constant/g (FlowSettings.hpp), constant/geometry
-// (optional: the bodies that move walls, Bodies.hpp).
+// (optional: the bodies that move walls, Bodies.hpp). Points of kind inflow or outflow are an InputError naming
+// the point: no boundary condition acts on them yet.
 // A write produces <t>/cloud.vtp and <t>/uniform/time (time index, the last two steps, the expected
 // volume), so a restart from latestTime continues exactly where the run stopped.
 //

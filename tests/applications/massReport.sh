@@ -122,6 +122,14 @@ setCloudValue "$work/$case/0.01/cloud.vtp" mass 2 0.001
 setCloudValue "$work/$case/0.01/cloud.vtp" Points 0 nan
 run nanPoint -time 0.01
 expectFailure nanPoint "0.01/cloud.vtp" "'Points'" "finite coordinates" "at point 0"
+# Issue 28's probe: a kind that contradicts the point's role was read silently: here an interior point on the
+# tank's wall patch.
+setCloudValue "$work/$case/0.01/cloud.vtp" Points 0 0.1 # finite again
+setCloudValue "$work/$case/0.01/cloud.vtp" kind 0 0 Int32
+setCloudValue "$work/$case/0.01/cloud.vtp" patch 0 0 Int32
+run fluidOnWallPatch -time 0.01
+expectFailure fluidOnWallPatch "0.01/cloud.vtp" "'patch'" "-1 at an interior point (only wall points lie on a wall patch)" \
+    "got 0 ('tank') at point 0"
 run missingRegions -regions nowhere
 expectFailure missingRegions "-regions" "nowhere"
 run badTolerance -tolerance x

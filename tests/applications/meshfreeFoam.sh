@@ -83,6 +83,18 @@ newCase outsideWalls
 sed -i 's/max (0.5 0.4); }/max (0.3 0.4); }/' "$work/outsideWalls/system/pointCloudDict"
 expectFailure outsideWalls "cloud.vtp" "outside"
 
+# Issue 28's probe: a kind that contradicts the point's role was read silently. Point 0 made a wall point without
+# its wall patch; then an inflow point (no boundary condition acts on one yet).
+newCase wallWithoutPatch
+setCloudValue "$work/wallWithoutPatch/0/cloud.vtp" kind 0 2 Int32
+setCloudValue "$work/wallWithoutPatch/0/cloud.vtp" patch 0 -1 Int32
+expectFailure wallWithoutPatch "0/cloud.vtp" "'patch'" "an index into the 1 wallPatches (0 to 0: tank) at a wall point" \
+    "got -1 at point 0"
+newCase inflowPoint
+setCloudValue "$work/inflowPoint/0/cloud.vtp" kind 0 3 Int32
+setCloudValue "$work/inflowPoint/0/cloud.vtp" patch 0 -1 Int32
+expectFailure inflowPoint "0/cloud.vtp" "'kind'" "meshfreeFoam has no inflow or outflow boundaries yet" "3 (inflow) at point 0"
+
 newCase diverging
 sed -i "s/tolerance       1e-10;/tolerance 1e-15; maxIter 1; directFallback no;/" "$work/diverging/system/gfdmSolution"
 expectFailure diverging "hydrostatic pressure solve did not converge (relative residual" "at time 0"

@@ -118,6 +118,20 @@ setCloudValue "$work/$case/0.01/cloud.vtp" Points 10 -inf
 run infPoint -time 0.01
 expectFailure infPoint "0.01/cloud.vtp" "'Points'" "-inf) at point 3"
 
+# Issue 28's probe: a negative stored volume (kept by isolated points) and a kind that contradicts the point's role
+# were read silently. Point 0 is made a wall point of patch 0 whose normal is zero.
+case=badRole
+cp -r "$work/still" "$work/$case"
+setCloudValue "$work/$case/0.01/cloud.vtp" volume 5 -1e-4
+run negativeVolume -time 0.01
+expectFailure negativeVolume "0.01/cloud.vtp" "'volume'" "point volumes >= 0 and finite" "-0.0001 at point 5"
+setCloudValue "$work/$case/0.01/cloud.vtp" volume 5 0
+setCloudValue "$work/$case/0.01/cloud.vtp" kind 0 2 Int32
+setCloudValue "$work/$case/0.01/cloud.vtp" patch 0 0 Int32
+for c in 0 1 2; do setCloudValue "$work/$case/0.01/cloud.vtp" normal $c 0; done
+run zeroWallNormal -time 0.01
+expectFailure zeroWallNormal "0.01/cloud.vtp" "'normal'" "a unit normal at a wall point" "(0 0) at point 0 (a wall point, |n| = 0)"
+
 case=noTimes
 mkdir -p "$work/$case/system"
 run noTimes

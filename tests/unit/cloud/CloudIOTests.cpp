@@ -83,7 +83,8 @@ private:
     std::mt19937_64 rng_;
 };
 
-// Awkward bits everywhere but where the reader checks the domain: coordinates finite, h > 0 and finite.
+// Awkward bits everywhere but where the reader checks the domain: coordinates finite, h > 0 and finite, normals
+// finite (of unit length at wall points), volumes >= 0 and finite.
 template <int D> Cloud<D> randomCloud(std::size_t n, std::uint64_t seed) {
     AwkwardDoubles value(seed);
     auto vector = [&] {
@@ -108,12 +109,15 @@ template <int D> Cloud<D> randomCloud(std::size_t n, std::uint64_t seed) {
         } while (!used.insert(id).second);
         const auto kind = static_cast<PointKind>(value.next() % 5);
         const std::int32_t patch = kind == PointKind::wall ? static_cast<std::int32_t>(value.next() % 3) : -1;
-        c.add(finiteVector(), kind, vector(), value.positive(), id, patch);
+        Vec<D> normal = finiteVector();
+        while (kind == PointKind::wall && !(std::abs(normal.norm() - 1) <= 1e-15))
+            normal = finiteVector().stableNormalized(); // awkward directions, unit length
+        c.add(finiteVector(), kind, normal, value.positive(), id, patch);
     }
     for (double& p : c.scalarField("pressure"))
         p = value();
     for (double& v : c.scalarField("volume"))
-        v = value();
+        v = std::abs(value.finite());
     for (Vec<D>& u : c.vectorField("velocity"))
         u = vector();
     return c;
@@ -135,7 +139,10 @@ template <int D> Cloud<D> finiteCloud(std::size_t n, std::uint64_t seed) {
     for (std::size_t i = 0; i < n; ++i) {
         const auto kind = static_cast<PointKind>(rng() % 5);
         c.add(vector(), kind, vector(), u(rng) + 2.0);
-        if (kind == PointKind::wall) c.patch().back() = 0;
+        if (kind == PointKind::wall) {
+            c.patch().back() = 0;
+            c.normals().back().normalize();
+        }
     }
     for (double& p : c.scalarField("pressure"))
         p = u(rng);
@@ -770,6 +777,85 @@ TEST(CloudIO, DuplicateIdsAreAnInputError) {
     c.add(Vec<2>(1, 0), PointKind::interior, Vec<2>::Zero(), 0.1, 4, -1);
     writeCloud(c, file, 0.0);
     expectInputError([&] { readCloud<2>(file); }, file, "id 4 more than once");
+}
+
+// Issue 28's probe: a kind that contradicts the point's role was read silently. A wall point must name its wall
+// patch (the solver picks its condition and motion by it) and carry a unit normal (its slip and Neumann rows);
+// no other point lies on a wall patch; normals are finite. Each is an InputError naming the file, the array, the
+// point and what was expected.
+TEST(CloudIO, KindThatContradictsThePointsRoleIsAnInputErrorNamingThePointAndTheExpectation) {
+    TemporaryDirectory dir;
+    const fs::path file = dir.path() / "cloud.vtp";
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    // Points 0-3 interior, freeSurface, wall (patch 0), wall (patch 1); 4 and 5 inflow and outflow.
+    const auto write = [&](auto edit) {
+        Cloud<2> c;
+        c.wallPatches() = {"tank", "baffle"};
+        c.add(Vec<2>(0.1, 0.1), PointKind::interior, Vec<2>::Zero(), 0.05, 0, -1);
+        c.add(Vec<2>(0.1, 0.3), PointKind::freeSurface, Vec<2>(0, 1), 0.05, 1, -1);
+        c.add(Vec<2>(0.1, 0.0), PointKind::wall, Vec<2>(0, -1), 0.05, 2, 0);
+        c.add(Vec<2>(0.2, 0.0), PointKind::wall, Vec<2>(0.6, -0.8), 0.05, 3, 1);
+        c.add(Vec<2>(0.0, 0.1), PointKind::inflow, Vec<2>(-1, 0), 0.05, 4, -1);
+        c.add(Vec<2>(0.4, 0.1), PointKind::outflow, Vec<2>(1, 0), 0.05, 5, -1);
+        c.scalarField("volume").assign(c.size(), 0.0025);
+        edit(c);
+        writeCloud(c, file, 0.0);
+    };
+    const auto rejected = [&](auto edit, const std::string& words) {
+        write(edit);
+        expectInputError([&] { readCloud<2>(file); }, file, words);
+    };
+
+    // A wall point without its wall patch, also in a file that lists none.
+    rejected([](Cloud<2>& c) { c.patch()[3] = -1; },
+             "keyword 'patch': expected an index into the 2 wallPatches (0 to 1: tank, baffle) at a wall point, got "
+             "-1 at point 3");
+    rejected(
+        [](Cloud<2>& c) {
+            c.wallPatches().clear();
+            c.patch()[2] = c.patch()[3] = -1;
+        },
+        "keyword 'patch': expected an index into wallPatches at a wall point, but the file's wallPatches list is "
+        "empty, got -1 at point 2");
+    // Fluid, inflow and outflow points on a wall patch.
+    rejected([](Cloud<2>& c) { c.patch()[0] = 1; },
+             "keyword 'patch': expected -1 at an interior point (only wall points lie on a wall patch), got 1 "
+             "('baffle') at point 0");
+    rejected([](Cloud<2>& c) { c.patch()[1] = 0; }, "expected -1 at a freeSurface point");
+    rejected([](Cloud<2>& c) { c.patch()[1] = 0; }, "got 0 ('tank') at point 1");
+    rejected([](Cloud<2>& c) { c.patch()[5] = 0; }, "expected -1 at an outflow point");
+    // Wall normals of zero, non-unit or NaN length.
+    rejected([](Cloud<2>& c) { c.normals()[2].setZero(); },
+             "keyword 'normal': expected a unit normal at a wall point (|n| = 1 within 1e-6), got (0 0) at point 2 "
+             "(a wall point, |n| = 0)");
+    rejected([](Cloud<2>& c) { c.normals()[3] *= 0.5; }, "got (0.29999999999999999 -0.40000000000000002) at point 3 "
+                                                         "(a wall point, |n| = 0.5)");
+    rejected([](Cloud<2>& c) { c.normals()[3] *= 1 + 1e-5; }, "(a wall point, |n| = 1.00001");
+    rejected([&](Cloud<2>& c) { c.normals()[2].x() = nan; }, "got (nan -1) at point 2 (a wall point, |n| = nan)");
+    // Other points' normals: finite.
+    rejected([&](Cloud<2>& c) { c.normals()[1].y() = nan; },
+             "keyword 'normal': expected finite normals, got (0 nan) at point 1 (a freeSurface point)");
+    rejected([&](Cloud<2>& c) { c.normals()[0].x() = std::numeric_limits<double>::infinity(); },
+             "got (inf 0) at point 0 (an interior point)");
+    // Point volumes out of their domain.
+    for (const double v : {-0.25, nan}) { // exact in binary: printed alike at any precision
+        std::ostringstream got;
+        got << "keyword 'volume': expected point volumes >= 0 and finite, got " << v << " at point 4";
+        rejected([&](Cloud<2>& c) { c.scalarField("volume")[4] = v; }, got.str());
+    }
+
+    // What the generator and the solver write reads: unit normals to round-off (moving walls turn them step by
+    // step), a free-surface point without a normal (an isolated one keeps its zero), an interior point's stale
+    // normal, massless and volumeless points.
+    write([](Cloud<2>& c) {
+        c.normals()[2] *= 1 + 1e-9;
+        c.normals()[1].setZero();
+        c.normals()[0] = Vec<2>(0.3, 0.4);
+        c.scalarField("volume")[0] = 0.0;
+    });
+    const Cloud<2> read = readCloud<2>(file);
+    EXPECT_EQ(read.size(), 6u);
+    EXPECT_EQ(read.patch(), (std::vector<std::int32_t>{-1, -1, 0, 1, -1, -1}));
 }
 
 TEST(CloudIO, VtkMessagesReachNeitherConsoleStream) {
