@@ -25,14 +25,21 @@ for c in layer incline; do
         front[$c.$m]=$(field "$line" front)
         checks=$((checks + 3))
         grep -q "^End at t" "$d/log.meshfreeFoam" || fail "$c $m did not reach its end time"
-        # Σ m̂ of the paper's method against the start; the budget to the 9 digits its file has.
+        # Σ m̂ of the paper's method against the start: a few ulps of round-off. Measured (conservation.dat's
+        # massError, the largest of the run; two runs gave the same digits): seed 1 layer 1.66e-15, incline
+        # 1.10e-15; seeds 2-3 1.10e-15 to 2.40e-15. Bound 1e-14: 4-9 times those.
         if [ "$m" = corrected ]; then
             massError=$(awk '!/^#/ { if ($8 > e) e = $8 } END { print e + 0 }' "$d/postProcessing/conservation/0/conservation.dat")
-            below "$massError" 1e-12 || fail "$c $m: the representative masses changed by $massError"
+            echo "$c $m: largest massError $massError"
+            below "$massError" 1e-14 || fail "$c $m: the representative masses changed by $massError"
         fi
+        # The budget closes to the 9 digits its file has. Measured (the largest |V - V0 - terms| / V0 of the run):
+        # seed 1 layer 4.2e-9 (standard) and 3.2e-9 (corrected), incline 4.6e-9 and 7.1e-9; seeds 2-3 2.2e-9 to
+        # 7.0e-9. Bound 3e-8: 4-9 times seed 1's.
         closure=$(awk '!/^#/ { if (!v0) v0 = $2 - $3 - $4 - $5; r = ($2 - v0 - $3 - $4 - $5) / v0; if (r < 0) r = -r; if (r > e) e = r }
             END { print e + 0 }' "$d/postProcessing/budget/0/budget.dat")
-        below "$closure" 1e-7 || fail "$c $m: the volume budget does not close ($closure)"
+        echo "$c $m: largest budget closure error $closure"
+        below "$closure" 3e-8 || fail "$c $m: the volume budget does not close ($closure)"
     done
 done
 # The layer: the paper's method loses less than the standard one (seeds 1-3: 15-23 % against 32-41 % at the

@@ -46,26 +46,34 @@ cut7() { awk '{ $NF = ""; print }' "$work/$1/postProcessing/conservation/0/conse
 check "the 2D dam break's STL tank gives the same volumes" test "$(cut7 damBreak)" = "$(cut7 damBreak-stl)"
 
 # 2. The 3D dam break to 0.05 s: front, column and volume as with the analytic tank, within the spread of two
-#    clouds (the dry walls' points differ; measured to 0.1 s: front 0.13990 and 0.13999 m, column 0.0801 and
-#    0.0800 m, volume +3.53 and +3.74 %).
+#    clouds (the dry walls' points differ). Measured at 0.05 s (the line this test prints; the same to 8-9 digits
+#    with 1, 2 or 3 OpenMP threads and with the pressure tolerance at 1e-7 or 3e-6 instead of 1e-6): front
+#    0.0812969 and 0.0813440 m (0.058 %), column 0.1038843 and 0.1038946 m (0.0099 %), volume 3.904408e-4 and
+#    3.899812e-4 m^3 (0.118 %); each bound below is 8-9 times that. (To 0.1 s: front 0.13990 and 0.13999 m, column
+#    0.0801 and 0.0800 m, volume +3.53 and +3.74 %.)
 cp -r "$src/tutorials/damBreak3D" "$work/damBreak3D"
 withStlTank damBreak3D 'shape       { type box; min (0 0 0); max (0.28575 0.2286 0.05715); }' 0 0 0 0.28575 0.2286 0.05715
 for c in damBreak3D damBreak3D-stl; do sed -i 's/^endTime .*/endTime 0.05;/' "$work/$c/system/controlDict"; done
 runCase "$work/damBreak3D"; check "damBreak3D runs" test $? -eq 0
 runCase "$work/damBreak3D-stl"; check "damBreak3D with the STL tank runs" test $? -eq 0
 last() { tail -n 1 "$work/$1/postProcessing/$2/0/$2.dat" | awk -v c="$3" '{ print $c }'; }
-check "the same front (2 %)" close "$(last damBreak3D-stl front 2)" "$(last damBreak3D front 2)" 0.02
-check "the same column (2 %)" close "$(last damBreak3D-stl column 2)" "$(last damBreak3D column 2)" 0.02
+check "the same front (0.5 %)" close "$(last damBreak3D-stl front 2)" "$(last damBreak3D front 2)" 0.005
+check "the same column (0.08 %)" close "$(last damBreak3D-stl column 2)" "$(last damBreak3D column 2)" 0.0008
 check "the same volume (1 %)" close "$(last damBreak3D-stl conservation 3)" "$(last damBreak3D conservation 3)" 0.01
-# The wall points' quality as pointCloudGenerate reports it: within 5 % of the analytic tank's.
+# The cloud's quality as pointCloudGenerate reports it, against the analytic tank's. Measured: largest empty ball
+# / h 0.3881 and packing 1.0515 for both, equal to the four decimals the report prints, so their bound, 0.05 %, is
+# 4-10 times that resolution (0.013 % and 0.005 %); wall points 4640 and 4654 (0.30 %), bound 2 %.
 quality() { awk -v key="$2" 'index($0, key) { split(substr($0, index($0, key) + length(key)), a, " "); print a[1]; exit }' "$work/$1/log.pointCloudGenerate"; }
 for key in "largest empty ball / h" "packing (sum spacing^d/volume)"; do
-    check "3D quality '$key' within 5 %" close "$(quality damBreak3D-stl "$key")" "$(quality damBreak3D "$key")" 0.05
+    check "3D quality '$key' within 0.05 %" close "$(quality damBreak3D-stl "$key")" "$(quality damBreak3D "$key")" 0.0005
 done
-check "3D wall points within 5 %" close "$(awk '/^ *wall /{ print $2 }' "$work/damBreak3D-stl/log.pointCloudGenerate")" \
-    "$(awk '/^ *wall /{ print $2 }' "$work/damBreak3D/log.pointCloudGenerate")" 0.05
+check "3D wall points within 2 %" close "$(awk '/^ *wall /{ print $2 }' "$work/damBreak3D-stl/log.pointCloudGenerate")" \
+    "$(awk '/^ *wall /{ print $2 }' "$work/damBreak3D/log.pointCloudGenerate")" 0.02
 echo "3D dam break at 0.05 s: front $(last damBreak3D front 2) / $(last damBreak3D-stl front 2) m, column $(last damBreak3D column 2) /" \
     "$(last damBreak3D-stl column 2) m, volume $(last damBreak3D conservation 3) / $(last damBreak3D-stl conservation 3) m^3 (analytic / STL tank)"
+echo "3D clouds: largest empty ball / h $(quality damBreak3D "largest empty ball / h") / $(quality damBreak3D-stl "largest empty ball / h")," \
+    "packing $(quality damBreak3D "packing (sum spacing^d/volume)") / $(quality damBreak3D-stl "packing (sum spacing^d/volume)")," \
+    "wall points $(awk '/^ *wall /{ print $2 }' "$work/damBreak3D/log.pointCloudGenerate") / $(awk '/^ *wall /{ print $2 }' "$work/damBreak3D-stl/log.pointCloudGenerate")"
 
 # 3. Bad STL input: one FATAL ERROR naming the file and what is wrong, exit 1, never a crash.
 bad() { # bad NAME SHAPE_AND_SIDE PATTERN...: a 3D case whose wall is SHAPE_AND_SIDE
