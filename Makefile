@@ -55,13 +55,16 @@ fuzz-smoke: fuzz-build
 
 # Sanitized runs are 2-4 times slower: a longer per-test timeout. Leaks are reported (etc/sanitizers/lsan.supp
 # lists the third-party libraries' by-design ones); an error makes the process exit 1, failing its test.
-SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0 \
-	LSAN_OPTIONS=suppressions=$(CURDIR)/etc/sanitizers/lsan.supp:print_suppressions=0 \
+# The slow unwinder on malloc: Open MPI's components allocate at MPI_Init through frames the fast (frame-pointer)
+# unwinder cannot walk ("<unknown module>"), and only the full stack reaches the libmpi frame the suppressions name.
+# The build needs the same environment: gtest_discover_tests runs each test program to list its tests.
+SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0:fast_unwind_on_malloc=0 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/etc/sanitizers/lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0 \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 test-sanitize: deps
 	@if [ ! -f build-sanitize/CMakeCache.txt ]; then \
 	    cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONFLUX_SANITIZE=ON $(CMAKE_FLAGS); fi
-	@cmake --build build-sanitize -j $(JOBS)
+	@$(SANITIZE_ENV) cmake --build build-sanitize -j $(JOBS)
 	@$(SANITIZE_ENV) ctest --test-dir build-sanitize --output-on-failure -j $(JOBS) --timeout 3600
 
 run: build

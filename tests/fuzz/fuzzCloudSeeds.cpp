@@ -27,9 +27,9 @@ template <int D> Cloud<D> smallCloud() {
         Vec<D> x = Vec<D>::Zero();
         x[0] = 0.1 * i;
         x[1] = 0.05 * (i % 3);
-        Vec<D> n = Vec<D>::Zero();
-        n[1] = i % 2 ? -1.0 : 0.0;
         const auto kind = static_cast<PointKind>(i % 5);
+        Vec<D> n = Vec<D>::Zero();
+        n[1] = i % 2 || kind == PointKind::wall ? -1.0 : 0.0; // a wall point's normal is a unit vector (CloudIO checks it)
         c.add(x, kind, n, 0.05);
         if (kind == PointKind::wall) c.patch().back() = 0;
     }
