@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -261,6 +262,25 @@ void checkInline(std::ifstream& is, const SourceLocation& where, vtkXMLDataEleme
     const std::string says = std::string("cannot read the cloud as VTK XML PolyData: array '") + (name ? name : "") +
                              "': its inline data holds ";
     const std::string expected = " (a NumberOfPoints or NumberOfTuples that does not match the data)";
+    const char* type = array->GetAttribute("type");
+    if (ascii && type && std::string(type) == "String") {
+        // ASCII strings are character codes, each string ended by a 0. VTK's reader stores every string it ends
+        // without checking it against the array's size: one 0 too many wrote past a one-string field array (a
+        // heap overflow in vtkXMLReader::ReadArrayValues, found by fuzzCloud). The 0s must be the strings declared.
+        if (values < 0) return;
+        std::int64_t strings = 0, after = 0;
+        std::istringstream words(inlineText);
+        for (std::string w; words >> w;) {
+            const bool end = w == "0";
+            strings += end;
+            after = end ? 0 : after + 1;
+        }
+        if (strings != values || after != 0)
+            throw InputError::syntax(where, says + std::to_string(strings) + " strings" +
+                                                (after ? " and " + std::to_string(after) + " characters of one not ended by 0" : "") +
+                                                ", the header's sizes give " + std::to_string(values) + expected);
+        return;
+    }
     if (ascii) {
         if (values < 0) return;
         std::int64_t count = 0;
@@ -418,7 +438,9 @@ void checkCloudFile(const fs::path& file, const SourceLocation& where, VtkMessag
                 }
                 blocks.push_back(b);
             } else if (format == "ascii" || format == "binary") {
-                checkInline(is, where, e, format == "ascii", size > 0 && tuples >= 0 ? tuples * components : -1, size,
+                // Strings (size 0) are counted by their ends in ASCII; their base64 blocks are left to VTK.
+                const bool countable = size > 0 || (format == "ascii" && type == "String");
+                checkInline(is, where, e, format == "ascii", countable && tuples >= 0 ? tuples * components : -1, size,
                             root);
             }
         }

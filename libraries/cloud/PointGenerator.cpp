@@ -83,20 +83,8 @@ public:
         if (bounds.empty() || !bounds.finite())
             throw InputError(spec_.fluidWhere, "fluid", "a bounded, non-empty fluid region",
                              bounds.empty() ? "an empty region" : "an unbounded region");
-        scale_ = (bounds.max - bounds.min).maxCoeff();
-        onTolerance_ = 1e-9 * std::max(scale_, 1e-300);
-        wallTolerance_ = 1e-6 * spec_.spacingRatio * spec_.spacing.minimum();
+        startWalls(bounds);
         fluidJunctions_.merge = 1e3 * onTolerance_;
-        for (const auto& w : spec_.walls) cloud_.wallPatches().push_back(w.name);
-
-        // Thin walls first: the fluid's boundary points give way to their points (tooClose).
-        for (std::size_t w = 0; w < spec_.walls.size(); ++w)
-            if (spec_.walls[w].twoSided) {
-                const std::size_t begin = cloud_.size();
-                discretiseDryWall(static_cast<int>(w), dryClip(bounds), true);
-                plate_.resize(cloud_.size(), 0);
-                std::fill(plate_.begin() + static_cast<std::ptrdiff_t>(begin), plate_.end(), 1);
-            }
         fluidBegin_ = cloud_.size();
 
         AxisBox<D> within = bounds;
@@ -140,6 +128,18 @@ private:
         }
         if (bounds.empty())
             throw InputError(spec_.fluidWhere, "walls", "a bounded wall when the case has no fluid region", "only unbounded walls");
+        startWalls(bounds);
+        fluidBegin_ = dryBegin_ = cloud_.size();
+        discretiseDryWalls(bounds);
+        dryEnd_ = cloud_.size();
+        splitThinWalls();
+        sortAlongMortonCurve();
+        return std::move(cloud_);
+    }
+
+    /// The scales and tolerances of a generation within `bounds`, the wall patches, and the thin walls' points
+    /// first: the fluid's boundary points give way to them (tooClose).
+    void startWalls(const AxisBox<D>& bounds) {
         scale_ = (bounds.max - bounds.min).maxCoeff();
         onTolerance_ = 1e-9 * std::max(scale_, 1e-300);
         wallTolerance_ = 1e-6 * spec_.spacingRatio * spec_.spacing.minimum();
@@ -151,12 +151,6 @@ private:
                 plate_.resize(cloud_.size(), 0);
                 std::fill(plate_.begin() + static_cast<std::ptrdiff_t>(begin), plate_.end(), 1);
             }
-        fluidBegin_ = dryBegin_ = cloud_.size();
-        discretiseDryWalls(bounds);
-        dryEnd_ = cloud_.size();
-        splitThinWalls();
-        sortAlongMortonCurve();
-        return std::move(cloud_);
     }
 
     /// Corners and the ends of boundary runs of one pass (the fluid's boundary, or one wall's dry part).

@@ -747,6 +747,26 @@ TEST(CloudIO, FuzzedArrayOfAbsurdComponentCountIsAnInputError) {
     expectInputError([&] { readCloud<3>(file); }, file, "components of");
 }
 
+// ASCII strings ended by more 0s than the array's NumberOfTuples: VTK's reader wrote past the array (a heap overflow
+// in vtkXMLReader::ReadArrayValues on a wallPatches field array of one tuple holding two strings, fuzzCloud).
+TEST(CloudIO, FuzzedAsciiStringsPastTheirArrayAreAnInputError) {
+    const fs::path file = fs::path(CONFLUX_TEST_DATA) / "fuzz" / "stringsPastTheirArray.vtp";
+    expectInputError([&] { readCloudDimension(file); }, file, "array 'wallPatches': its inline data holds 2 strings, the header's sizes give 1");
+    expectInputError([&] { readCloud<3>(file); }, file, "2 strings");
+    // A string not ended by a 0 is refused too; the writer's own clouds (strings as ParaView writes them) still read.
+    TemporaryDirectory dir;
+    std::string text;
+    {
+        std::ifstream in(file);
+        text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const std::string damaged = "116 97 110 107 0\n   0  </Array>";
+    ASSERT_NE(text.find(damaged), std::string::npos);
+    const fs::path unended = dir.path() / "unended.vtp";
+    std::ofstream(unended) << std::string(text).replace(text.find(damaged), damaged.size(), "116 97 110 107</Array>");
+    expectInputError([&] { readCloudDimension(unended); }, unended, "0 strings and 4 characters of one not ended by 0");
+}
+
 // The same for compressed appended blocks (raw, as VTK writes with a compressor): the block table must fit.
 TEST(CloudIO, CompressedAppendedBlocksWhoseHeaderDoesNotFitAreAnInputError) {
     TemporaryDirectory dir;
