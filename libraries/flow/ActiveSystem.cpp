@@ -93,9 +93,11 @@ void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& comple
         pHyd[k] = p[i] - pd[i]; // the last step's values start the iterations
         pDyn[k] = pd[i];
         dirichlet[k] = full.kinds()[i] == PointKind::freeSurface;
+        // An outflow's points hold p_dyn = 0 as well (the pressure of the outside, BoundaryCondition::fixesDynamicPressure).
         contactLine[k] = complex.isContactLine(i) ||
                          (full.kinds()[i] == PointKind::wall &&
-                          (!touchesInterior[i] || (D == 2 && heightOverSurface[i] > -waterLineDepth)));
+                          (!touchesInterior[i] || (D == 2 && heightOverSurface[i] > -waterLineDepth) ||
+                           boundaries.condition(full.patch()[i]).fixesDynamicPressure()));
         aboveWater[k] = full.kinds()[i] == PointKind::wall && !touchesInterior[i] &&
                         heightOverSurface[i] > aboveWaterHeight;
     }
@@ -182,6 +184,8 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     for (std::size_t k = 0; k < n; ++k) {
         if (dirichlet[k])
             conditions_[k] = Condition::dirichlet(0.0);
+        else if (cloud.kinds()[k] == PointKind::wall && condition(k).opensToTheAir())
+            conditions_[k] = Condition::dirichlet(0.0); // an outflow onto the air: a drain, a free outfall
         else if (aboveWater[k])
             conditions_[k] = Condition::dirichlet(D == 3 ? extendedSurfacePressure(k) : 0.0);
         else if (cloud.kinds()[k] == PointKind::wall)
@@ -483,7 +487,7 @@ void ActiveSystem<D>::imposeWalls(std::vector<Vec<D>>& v) const {
         if (cloud.kinds()[k] != PointKind::wall) continue;
         const BoundaryCondition<D>& wall = condition(k);
         const Vec<D> mean = wall.usesFluidVelocity() ? fluidMean(k, v).value_or(Vec<D>::Zero()) : Vec<D>::Zero();
-        v[k] = wall.velocity(wallMotion[k].velocity, cloud.normals()[k], mean);
+        v[k] = wall.velocity(boundaries_->time(), wallMotion[k].velocity, cloud.normals()[k], mean);
     }
 }
 

@@ -43,6 +43,12 @@ Boundaries<D>::Boundaries(std::vector<std::shared_ptr<const BoundaryCondition<D>
                                  "it open as it moves",
                              "wetted");
     }
+    outflowWall_.assign(walls0_.size(), 0);
+    for (std::size_t p = 0; p < patches.size(); ++p)
+        if (patchWall_[p] >= 0 && conditions_[p]->letsFluidOut()) outflowWall_[static_cast<std::size_t>(patchWall_[p])] = 1;
+    openWall_ = outflowWall_;
+    for (std::size_t p = 0; p < patches.size(); ++p)
+        if (patchWall_[p] >= 0 && conditions_[p]->entryVelocity(0.0)) openWall_[static_cast<std::size_t>(patchWall_[p])] = 1;
     placeAt(time);
 }
 
@@ -72,6 +78,9 @@ template <int D> void Boundaries<D>::placeAt(double t) {
         if (wallBody_[w] >= 0)
             placed_[w].shape =
                 std::make_shared<PlacedShape<D>>(walls0_[w].shape, states_[static_cast<std::size_t>(wallBody_[w])]);
+    closed_.clear();
+    for (std::size_t w = 0; w < placed_.size(); ++w)
+        if (!outflowWall_[w]) closed_.push_back(placed_[w]);
 }
 
 template <int D> void Boundaries<D>::moveWalls(Cloud<D>& cloud, double t) {
@@ -196,7 +205,8 @@ template <int D> double Boundaries<D>::wallTimeScale(const Cloud<D>& cloud) cons
 template <int D>
 std::size_t Boundaries<D>::hiddenWallPoints(const Cloud<D>& cloud, double distance, std::vector<char>& hidden) const {
     hidden.clear();
-    if (!moving_) return 0;
+    const bool anyOpen = std::find(openWall_.begin(), openWall_.end(), 1) != openWall_.end();
+    if (!moving_ && !anyOpen) return 0;
     hidden.assign(cloud.size(), 0);
     std::size_t count = 0;
     for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -208,10 +218,20 @@ std::size_t Boundaries<D>::hiddenWallPoints(const Cloud<D>& cloud, double distan
         const Vec<D>& x = cloud.positions()[i];
         const double reach = distance * cloud.h()[i];
         for (std::size_t w = 0; w < placed_.size() && !hidden[i]; ++w) {
-            if (static_cast<int>(w) == own || wallBody_[w] == body) continue; // no motion relative to its own wall
+            if (static_cast<int>(w) == own) continue;
             const WallSurface<D>& wall = placed_[w];
             const double s = wall.shape->signedDistanceBound(x); // exact sign, at most the distance
             const double fluidSide = wall.fluidInside ? -s : s; // > 0 on the fluid side
+            // Where the fluid region ends at an inflow or outflow, the other walls' points beyond it (the floor
+            // behind an inlet, an outlet's points below the floor) are outside the fluid: the complex could wet
+            // them through the corner. Corner points, on both surfaces, stay.
+            const bool open = own >= 0 && (openWall_[w] || openWall_[static_cast<std::size_t>(own)]) && !wall.twoSided;
+            if (open && fluidSide < -0.01 * cloud.h()[i]) {
+                hidden[i] = 1;
+                ++count;
+                continue;
+            }
+            if (!moving_ || wallBody_[w] == body) continue; // no motion relative to its own wall
             if (fluidSide >= reach) continue;
             // A CSG shape's distance is only a lower bound: measure the closest point on the fluid side.
             if (fluidSide > 0 && (x - wall.shape->closestPoint(x)).norm() >= reach) continue;

@@ -68,6 +68,10 @@ public:
 
     /// The walls of system/pointCloudDict where their bodies are now.
     const std::vector<WallSurface<D>>& walls() const { return placed_; }
+    /// Those that keep the fluid in: all but the walls of outflow patches (fluid that crosses them leaves).
+    const std::vector<WallSurface<D>>& closedWalls() const { return closed_; }
+    /// The index in walls() of patch p's wall (-1: pointCloudDict has no wall of its name).
+    int wallIndex(std::int32_t patch) const { return patchWall_.at(static_cast<std::size_t>(patch)); }
     /// The thin walls (fluidSide both) where their bodies are now: what no neighbour relation may cross.
     WallCrossing<D> thinWalls() const;
     /// Fluid points that the last move (from `before`, their positions when the walls were where moveWalls found
@@ -84,14 +88,18 @@ public:
     WallMotion<D> wallMotion(std::int32_t patch, const Vec<D>& x, const Vec<D>& n) const;
     /// min h / |v_wall| over the points of moving patches (infinity when none moves).
     double wallTimeScale(const Cloud<D>& cloud) const;
-    /// hidden[i] = 1 for the wall points covered by another wall that moves relative to theirs (see above);
-    /// hidden is left empty when no wall moves. Returns the number hidden.
+    /// hidden[i] = 1 for the wall points covered by another wall that moves relative to theirs (see above), and
+    /// for those beyond an inflow's or outflow's wall (or, on an open wall, beyond another): outside the fluid
+    /// region; hidden is left empty when no wall moves and none is open. Returns the number hidden.
     std::size_t hiddenWallPoints(const Cloud<D>& cloud, double distance, std::vector<char>& hidden) const;
 
 private:
     std::vector<std::shared_ptr<const BoundaryCondition<D>>> conditions_;
     std::vector<WallSurface<D>> walls0_; ///< as written (t = 0)
     std::vector<WallSurface<D>> placed_; ///< at time_
+    std::vector<WallSurface<D>> closed_; ///< placed_ but the outflows' walls
+    std::vector<char> outflowWall_;      ///< per wall of walls0_: a patch of it lets fluid out
+    std::vector<char> openWall_;         ///< per wall of walls0_: a patch of it lets fluid in or out
     std::vector<int> patchWall_;         ///< per patch: its wall in walls0_ (-1: none of that name)
     std::vector<int> patchBody_;         ///< per patch: its body (-1: static)
     std::vector<int> wallBody_;          ///< per wall of walls0_

@@ -8,10 +8,13 @@
 //         tank    { type slip; }          // n.v = n.v_wall, no tangential stress
 //         paddle  { type movingWall; }    // v = v_wall: no slip on a wall that moves (the body's velocity)
 //         floor   { type noSlip; }        // v = 0: no slip on a static wall
+//         inlet   { type inflow; velocity (0.2 0); }   // fluid enters at v = v_wall + U (or a table in time)
+//         outlet  { type outflow; }       // fluid leaves: dv/dn = 0, p_dyn = 0 (OpenBoundaries.hpp)
+//         drain   { type outflow; pressure atmospheric; }   // ... and p = 0: it opens onto the air
 //     }
 //
 //     std::unique_ptr<BoundaryCondition<2>> c = wallConditionSelector<2>().create(dict, {.dimension = 2});
-//     Vec<2> v = c->velocity(wallVelocity, normal, fluidMean);     // the velocity of one of its points
+//     Vec<2> v = c->velocity(t, wallVelocity, normal, fluidMean);  // the velocity of one of its points at time t
 //     double an = motion.fluidNormalAcceleration(normal, fluidVelocity);   // in dp/dn = rho (g.n - an)
 //
 // The rows (METHOD §4.3): the viscous predictor holds a wall point's velocity as given by velocity(); the
@@ -21,12 +24,21 @@
 // p_dyn = 0 (ActiveSystem).
 // fluidMean is the Gaussian-weighted mean velocity of the fluid points in the wall point's stencil (zero when
 // it has none); velocity() only uses it when usesFluidVelocity().
+// Open patches (issue 25): an inflow holds v = v_wall + U(t) at its points (U constant, `velocity`, or a `table`
+// of rows (t Ux Uy [Uz]) interpolated linearly and held at its ends), and OpenBoundaries adds fluid along its inward
+// normal as the fluid moves off; an outflow takes the fluid's own velocity (dv/dn = 0 to lowest order) and
+// p_dyn = 0 in the projection (the outside's pressure), and OpenBoundaries removes fluid that reaches it. Its
+// `pressure` is zeroGradient (the default: the hydrostatic system keeps the wall's Neumann condition, as for a
+// channel that goes on beyond the outlet) or atmospheric (p = 0 there as well: a drain or an outfall onto the air,
+// where the pressure drives the fluid out). Their
+// points are Eulerian: they move only with their body.
 #pragma once
 
 #include "core/Selector.hpp"
 #include "geometry/Shape.hpp"
 
 #include <memory>
+#include <optional>
 
 namespace conflux {
 
@@ -58,8 +70,8 @@ public:
     virtual ~BoundaryCondition() = default;
     /// The type name, as in the dictionary.
     virtual const char* type() const = 0;
-    /// The velocity of a wall point whose wall moves at wallVelocity there, with outward unit normal n.
-    virtual Vec<D> velocity(const Vec<D>& wallVelocity, const Vec<D>& n, const Vec<D>& fluidMean) const = 0;
+    /// The velocity at time t of a wall point whose wall moves at wallVelocity there, with outward unit normal n.
+    virtual Vec<D> velocity(double t, const Vec<D>& wallVelocity, const Vec<D>& n, const Vec<D>& fluidMean) const = 0;
     /// Whether velocity() needs fluidMean (otherwise the caller may pass zero).
     virtual bool usesFluidVelocity() const = 0;
     /// Whether the condition holds on a moving wall (noSlip, v = 0, does not).
@@ -69,9 +81,18 @@ public:
     virtual double hydrostaticNormalGradient(double rho, const Vec<D>& g, const Vec<D>& a, const Vec<D>& n) const {
         return rho * (g - a).dot(n);
     }
+    /// An inflow: the velocity U(t) at which fluid enters, relative to the wall (none: fluid does not enter here).
+    virtual std::optional<Vec<D>> entryVelocity(double) const { return std::nullopt; }
+    /// An outflow: fluid that reaches the patch leaves the case.
+    virtual bool letsFluidOut() const { return false; }
+    /// Whether the projection holds p_dyn = 0 at the patch's points (the pressure of the outside).
+    virtual bool fixesDynamicPressure() const { return false; }
+    /// Whether the hydrostatic system holds p = 0 there too (an outflow onto the air: the whole pressure is the
+    /// outside's), instead of the wall's Neumann condition (an outflow into more of the same channel).
+    virtual bool opensToTheAir() const { return false; }
 };
 
-/// The run-time selection table of wall conditions (family "wall": slip, noSlip, movingWall).
+/// The run-time selection table of wall conditions (family "wall": slip, noSlip, movingWall, inflow, outflow).
 template <int D> const Selector<BoundaryCondition<D>>& wallConditionSelector();
 
 extern template const Selector<BoundaryCondition<2>>& wallConditionSelector<2>();

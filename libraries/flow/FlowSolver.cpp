@@ -62,6 +62,7 @@ struct FlowSolver<D>::Snapshot {
     double deltaT = 0, deltaT0 = 0;
     FlowLedger ledger;
     std::map<std::string, std::int64_t> injected;
+    std::map<std::string, double> travel;
     bool valid = false;
 };
 
@@ -83,6 +84,8 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
                          "secondOrder or firstOrder: frozen (Eulerian) points cannot follow the moving walls of "
                          "constant/geometry",
                          "frozen");
+    open_ = OpenBoundaries<D>(*boundaries_, cloud_, geometry_, settings_.wallConditionsAt);
+    open_.restore(restartTravel_ ? &*restartTravel_ : nullptr);
     injectors_ = Injectors<D>(case_, geometry_);
     injectors_.restore(restartInjected_ ? &*restartInjected_ : nullptr, time_.time());
     volumes_ = makeVolumeDefinition<D>(settings_.volume);
@@ -229,8 +232,8 @@ void FlowSolver<D>::readState(double startTime) {
         const PointKind kind = cloud_.kinds()[i];
         if (kind == PointKind::inflow || kind == PointKind::outflow)
             throw InputError({file.string(), 0}, "kind",
-                             "0 (interior), 1 (freeSurface) or 2 (wall): meshfreeFoam has no inflow or outflow "
-                             "boundaries yet",
+                             "0 (interior), 1 (freeSurface) or 2 (wall): inflows and outflows are wall points whose patch "
+                             "has type inflow or outflow in system/gfdmSolution walls",
                              std::to_string(static_cast<int>(kind)) + " (" + toString(kind) + ") at point " +
                                  std::to_string(i));
     }
@@ -249,6 +252,7 @@ void FlowSolver<D>::readState(double startTime) {
             if (d.has(key)) *value = d.get<double>(key);
         initialVolume_ = d.get<double>("volumeExpected") - ledger_.volumeIn + ledger_.volumeOut;
         if (d.has("injected")) restartInjected_ = d.subDict("injected");
+        if (d.has("inflowTravel")) restartTravel_ = d.subDict("inflowTravel");
         if (d.has("nextId")) cloud_.continueIdsFrom(d.get<long>("nextId")); // older time folders lack it
         Log::info("Restart from " + file.string() + " (time index " + std::to_string(d.get<long>("timeIndex")) + ")");
     }
@@ -309,9 +313,10 @@ void FlowSolver<D>::movePoints() {
     lastGood_->deltaT0 = time_.deltaT0();
     lastGood_->ledger = ledger_;
     lastGood_->injected = injectors_.state();
+    lastGood_->travel = open_.state();
     lastGood_->valid = true;
     releases_.clear();
-    report_.injected = 0;
+    report_.injected = report_.inflowAdded = report_.outflowed = 0;
     if (settings_.movement == Movement::frozen) return;
     const double dt = time_.deltaT();
     const double a2 = settings_.movement == Movement::secondOrder ? 0.5 * dt * dt : 0.0;
@@ -385,7 +390,7 @@ void FlowSolver<D>::updateFluid() {
         if (settings_.movement != Movement::frozen)
             report_.pushedBack = boundaries_->keepBehindThinWalls(cloud_, lastGood_->valid ? lastGood_->cloud.positions() : std::vector<Vec<D>>{},
                                                                   settings_.management.wallDistance) +
-                                 keepInsideWalls(cloud_, boundaries_->walls(), settings_.management.wallDistance);
+                                 keepInsideWalls(cloud_, boundaries_->closedWalls(), settings_.management.wallDistance);
         updateSmoothingLengths();
         report_.hiddenWalls = boundaries_->hiddenWallPoints(cloud_, settings_.management.wallDistance, hiddenWalls_);
         complex_.hideWallPoints(hiddenWalls_);
@@ -558,7 +563,8 @@ double FlowSolver<D>::stableDeltaT() const {
 // <time>/cloud.vtp, <time>/uniform/time (what a restart needs besides the cloud) and cloud.pvd.
 template <int D>
 void FlowSolver<D>::writeState(const Cloud<D>& cloud, double time, std::int64_t timeIndex, double deltaT, double deltaT0,
-                               const FlowLedger& ledger, const std::map<std::string, std::int64_t>& injected) const {
+                               const FlowLedger& ledger, const std::map<std::string, std::int64_t>& injected,
+                               const std::map<std::string, double>& travel) const {
     // A new time folder appears whole (cloud and uniform/time) or not at all, so a restart from latestTime never
     // meets a cloud without its time-step history.
     writeDirectoryAtomically(case_.timeDir(time), [&](const std::filesystem::path& dir) {
@@ -583,6 +589,15 @@ void FlowSolver<D>::writeState(const Cloud<D>& cloud, double time, std::int64_t 
                 for (const auto& [name, count] : injected) os << "    " << name << " " << count << ";\n";
                 os << "}\n";
             }
+            // How far each inflow's fluid has moved since its last layer.
+            if (!travel.empty()) {
+                os << "inflowTravel\n{\n";
+                for (const auto& [name, s] : travel) {
+                    std::snprintf(line, sizeof line, "    %s %.17g;\n", name.c_str(), s);
+                    os << line;
+                }
+                os << "}\n";
+            }
         });
     });
     writePvd(case_.root());
@@ -591,7 +606,7 @@ void FlowSolver<D>::writeState(const Cloud<D>& cloud, double time, std::int64_t 
 template <int D>
 void FlowSolver<D>::write() {
     ScopedPhase phase(timers_, "I/O");
-    writeState(cloud_, time_.time(), time_.timeIndex(), time_.deltaT(), time_.deltaT0(), ledger_, injectors_.state());
+    writeState(cloud_, time_.time(), time_.timeIndex(), time_.deltaT(), time_.deltaT0(), ledger_, injectors_.state(), open_.state());
     startSolversAfresh();
 }
 
@@ -618,7 +633,7 @@ void FlowSolver<D>::fail(const std::string& what) {
     }
     if (lastGood_ && lastGood_->valid) {
         writeState(lastGood_->cloud, lastGood_->time, lastGood_->timeIndex, lastGood_->deltaT, lastGood_->deltaT0,
-                   lastGood_->ledger, lastGood_->injected);
+                   lastGood_->ledger, lastGood_->injected, lastGood_->travel);
         message += "; the last good state was written to " + case_.timeDir(lastGood_->time).string();
     }
     throw RuntimeError(message);
@@ -668,6 +683,15 @@ std::string FlowSolver<D>::logLine() const {
         std::snprintf(line, sizeof line, "  injected %zu", report_.injected);
         text += line;
     }
+    if (report_.inflowAdded > 0 || report_.outflowed > 0) {
+        std::snprintf(line, sizeof line, "  in %zu out %zu", report_.inflowAdded, report_.outflowed);
+        text += line;
+    }
+    if (open_.crowded() > 0) {
+        std::snprintf(line, sizeof line, "  (inflow points crowded out so far %zu)", open_.crowded());
+        text += line;
+    }
+
     if (report_.pushedBack > 0) {
         std::snprintf(line, sizeof line, "  pushed back from walls %zu", report_.pushedBack);
         text += line;

@@ -23,7 +23,7 @@
 // geometry and the spacing field h(x), shared with pointCloudGenerate), system/gfdmSolution,
 // system/gfdmSchemes (optional), constant/transportProperties, constant/g (FlowSettings.hpp), constant/geometry
 // (optional: the bodies that move walls, Bodies.hpp). Points of kind inflow or outflow are an InputError naming
-// the point: no boundary condition acts on them yet.
+// the point: inflows and outflows are wall patches whose condition is `inflow` or `outflow`.
 // A write produces <t>/cloud.vtp and <t>/uniform/time (time index, the last two steps, the expected
 // volume, the ledger of what entered and left, the injectors' releases so far), so a restart from latestTime
 // continues exactly where the run stopped.
@@ -32,6 +32,10 @@
 // due, after the merges and fills; updateMasses gives a release rho V_drop; the ledger (ledger()) books its exact
 // volume and the mass it got, and volumeExpected() follows it. A case may start with walls only when an injector
 // releases fluid at its start time.
+// Open patches (OpenBoundaries.hpp; walls of type inflow and outflow): in managePoints, on the moved cloud's
+// complex, the ledger books the inflows' flux (with representative masses rho q enters at their points), the points
+// that reached an outflow leave with their masses (booked), and the inflows' new layers are appended with the
+// management's new points (their fields interpolated, their velocity the inflow's).
 //
 // Walls (Boundaries.hpp): each wall patch has its condition (system/gfdmSolution `walls`) and, when a body of
 // constant/geometry carries it, a prescribed rigid motion: its points move with the body every step, and
@@ -53,6 +57,7 @@
 #include "flow/FlowSettings.hpp"
 #include "flow/FunctionObjects.hpp"
 #include "flow/Injectors.hpp"
+#include "flow/OpenBoundaries.hpp"
 #include "geometry/SpacingField.hpp"
 #include "gfdm/NeighbourSearch.hpp"
 #include "gfdm/Stencils.hpp"
@@ -82,6 +87,8 @@ struct StepReport {
     std::size_t hiddenWalls = 0;  ///< wall points covered by another, moving wall
     std::size_t removed = 0;      ///< points merged or deleted
     std::size_t injected = 0;     ///< points released by injectors (constant/injectionProperties) this step
+    std::size_t inflowAdded = 0;  ///< points inflow patches added this step
+    std::size_t outflowed = 0;    ///< fluid points removed beyond outflow patches this step
     int stencilPasses = 0;        ///< extra stencil computations after leaving out wall points without one
     SolveResult hydrostatic, velocity, pressure;
     double maxVelocity = 0;       ///< m/s
@@ -96,8 +103,23 @@ struct StepReport {
 
 /// The fluid that entered and left the case since its start [m³, kg; per metre in 2D] (uniform/time keeps it).
 struct FlowLedger {
-    double volumeIn = 0, volumeOut = 0; ///< the exact volumes released (whole drops) and removed
+    double volumeIn = 0, volumeOut = 0; ///< the exact volumes released (whole drops), let in and let out
     double massIn = 0, massOut = 0;     ///< the representative masses given to them (rho V without masses)
+    // Compensated (Kahan) sums: an open channel books a few dozen amounts per step for thousands of steps, and the
+    // ledger's totals grow far beyond the mass in the case (openChannel: ten times it after 8 s), so that plain sums
+    // left M - (M0 + in - out) at 8e-13 of M and growing.
+    void enter(double volume, double mass) { add(volumeIn, carry_[0], volume); add(massIn, carry_[1], mass); }
+    void enterMass(double mass) { add(massIn, carry_[1], mass); }
+    void leave(double volume, double mass) { add(volumeOut, carry_[2], volume); add(massOut, carry_[3], mass); }
+
+private:
+    static void add(double& sum, double& carry, double x) {
+        const double y = x - carry;
+        const double t = sum + y;
+        carry = (t - sum) - y;
+        sum = t;
+    }
+    double carry_[4] = {0, 0, 0, 0};
 };
 
 template <int D>
@@ -138,6 +160,8 @@ public:
     /// What entered and left since the case's start (cumulative over restarts).
     const FlowLedger& ledger() const { return ledger_; }
     const Injectors<D>& injectors() const { return injectors_; }
+    /// The inflow and outflow patches.
+    const OpenBoundaries<D>& openBoundaries() const { return open_; }
     /// This step's releases (their points' indices hold until the next managePoints).
     const std::vector<Release>& releases() const { return releases_; }
     /// The log line of the last step.
@@ -161,7 +185,13 @@ private:
     void fail(const std::string& what);
     void startSolversAfresh(); ///< the next matrices get fresh AMG hierarchies (see write())
     void writeState(const Cloud<D>& cloud, double time, std::int64_t timeIndex, double deltaT, double deltaT0,
-                    const FlowLedger& ledger, const std::map<std::string, std::int64_t>& injected) const;
+                    const FlowLedger& ledger, const std::map<std::string, std::int64_t>& injected,
+                    const std::map<std::string, double>& travel) const;
+    /// Book what entered through the inflow patches over the step (the ledger; with representative masses the mass
+    /// enters at the inflow points), on the complex of the moved cloud.
+    void bookInflow();
+    /// Book the points that leave through outflow patches (their masses, the ledger), before they are removed.
+    void bookOutflow(const std::vector<std::size_t>& gone);
     /// Release what the injectors have due by now (appended to the cloud; releases_, the ledger). Returns whether any.
     bool injectDue();
     /// The masses of this step's releases: rho V_drop shared in proportion to their points' volumes.
@@ -200,6 +230,8 @@ private:
     Injectors<D> injectors_;
     std::vector<Release> releases_; ///< this step's
     std::optional<Dictionary> restartInjected_; ///< uniform/time's `injected`, until the injectors are read
+    std::optional<Dictionary> restartTravel_;   ///< uniform/time's `inflowTravel`, until the open boundaries are made
+    OpenBoundaries<D> open_;                    ///< inflow and outflow patches
     bool measureVolumeChanges_ = false;
     std::vector<std::array<std::uint32_t, D + 1>> lastSimplices_; ///< the last complex's, sorted corners (measured runs)
     bool lastDisplaced_ = false; ///< the last step's volume was measured on displacedComplex_ (measured runs)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// FlowSolver's point management phase (step 5 of Algorithm 2): merges and new points from PointManagement, the
-// fields of the new points interpolated from the fluid around them, the masses of the removed ones handed over.
+// FlowSolver's point management phase (step 5 of Algorithm 2): merges and new points from PointManagement, what
+// enters through inflows and leaves through outflows (OpenBoundaries, the ledger), the fields of the new points
+// interpolated from the fluid around them, the masses of the removed ones handed over; then the injectors' drops.
 #include "flow/FlowSolver.hpp"
 
 #include "cloud/InitialFields.hpp"
@@ -16,32 +17,61 @@ namespace conflux {
 
 using namespace flowFields;
 
-// 5. Point management (METHOD §7): new points get interpolated fields, then flagged points go; then what the
+// 5. Point management (METHOD §7): the management's merges and new points, what the inflows let in and the
+// outflows take (booked in the ledger); new points get interpolated fields, then flagged points go; then what the
 // injectors release enters (its points follow the others).
 template <int D>
 void FlowSolver<D>::managePoints() {
     // The complex was built on the points before the changes; newIndex maps them to their indices after the
-    // removals, and the new points (added, then released) follow them.
+    // removals, and the new points (added, then let in, then released) follow them.
     std::vector<std::int64_t> newIndex(cloud_.size());
     for (std::size_t i = 0; i < newIndex.size(); ++i) newIndex[i] = static_cast<std::int64_t>(i);
+    const bool moving = settings_.movement != Movement::frozen;
     bool changed = false;
-    if (settings_.managePoints && settings_.movement != Movement::frozen) {
+    std::size_t firstAdded = cloud_.size();
+    std::vector<bool> remove(cloud_.size(), false);
+    std::size_t firstLayer = 0;          // the inflows' new points [firstLayer, firstLayer + enteredAt.size())
+    std::vector<std::size_t> enteredAt;  // the inflow point each came in at
+    if (settings_.managePoints && moving) {
         ScopedPhase phase(timers_, "management");
         const PointChanges<D> changes =
             conflux::managePoints(cloud_, complex_, boundaries_->walls(), geometry_.spacing, settings_.management);
-        std::size_t removed = 0;
-        for (bool r : changes.remove) removed += r;
+        firstAdded = changes.firstAdded;
+        remove = changes.remove;
         report_.added += cloud_.size() - changes.firstAdded;
-        report_.removed += removed;
-        if (cloud_.size() != changes.firstAdded || removed != 0) {
-            changed = true;
-            interpolateToNewPoints(changes.firstAdded, changes.remove);
-            if (settings_.masses.enabled) handOverMasses(changes.firstAdded, changes.remove);
-            newIndex.resize(changes.firstAdded);
-            std::int64_t next = 0;
-            for (std::size_t i = 0; i < newIndex.size(); ++i) newIndex[i] = changes.remove[i] ? -1 : next++;
-            cloud_.remove(changes.remove);
+    }
+    if (!open_.empty() && moving) {
+        ScopedPhase phase(timers_, "inflow and outflow");
+        bookInflow(); // on the complex of the moved cloud, before it changes
+        const std::vector<std::size_t> gone = open_.outflowed(cloud_, *boundaries_, settings_.management.wallDistance);
+        bookOutflow(gone);
+        for (std::size_t i : gone) remove[i] = true;
+        report_.outflowed = gone.size();
+        firstLayer = cloud_.size();
+        report_.inflowAdded = open_.addLayers(cloud_, *boundaries_, hiddenWalls_, time_.time(), time_.deltaT(),
+                                              geometry_.spacing.at(time_.time()), geometry_.spacingRatio, &enteredAt);
+        remove.resize(cloud_.size(), false);
+    }
+    std::size_t removed = 0;
+    for (bool r : remove) removed += r;
+    report_.removed += removed;
+    if (cloud_.size() != firstAdded || removed != 0) {
+        ScopedPhase phase(timers_, "management");
+        changed = true;
+        interpolateToNewPoints(firstAdded, remove);
+        // What enters moves as its inflow point makes it: v_wall + U (the condition's velocity there).
+        auto& v = cloud_.vectorField(velocityName);
+        for (std::size_t k = 0; k < enteredAt.size(); ++k) {
+            const std::size_t w = enteredAt[k];
+            const std::int32_t patch = cloud_.patch()[w];
+            v[firstLayer + k] = boundaries_->condition(patch).velocity(
+                time_.time(), boundaries_->wallVelocity(patch, cloud_.positions()[w]), cloud_.normals()[w], Vec<D>::Zero());
         }
+        if (settings_.masses.enabled) handOverMasses(firstAdded, remove);
+        newIndex.resize(firstAdded);
+        std::int64_t next = 0;
+        for (std::size_t i = 0; i < newIndex.size(); ++i) newIndex[i] = remove[i] ? -1 : next++;
+        cloud_.remove(remove);
     }
     if (!injectors_.empty()) {
         ScopedPhase phase(timers_, "injection");
@@ -54,16 +84,43 @@ void FlowSolver<D>::managePoints() {
     classifyFreeSurface(cloud_, complex_);
 }
 
+// What entered through the inflow patches over the step (OpenBoundaries::inflowVolumes): the ledger books the
+// volume; with representative masses rho q enters at the inflow point itself (its smoothing then shares it with the
+// new points, which take theirs from their neighbours as any added point does, the paper's §5.5).
+template <int D>
+void FlowSolver<D>::bookInflow() {
+    const std::vector<double> q = open_.inflowVolumes(cloud_, complex_, *boundaries_, time_.time(), time_.deltaT());
+    std::vector<double>* m = settings_.masses.enabled ? &cloud_.scalarField(massName) : nullptr;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+        if (q[i] == 0) continue;
+        ledger_.enter(q[i], settings_.rho * q[i]);
+        if (m) (*m)[i] += settings_.rho * q[i];
+    }
+}
+
+// Points that leave through an outflow take their mass with them (the ledger's massOut) and the volume it stands for
+// (m / rho; without representative masses their volume V_i of the last step, and rho V_i).
+template <int D>
+void FlowSolver<D>::bookOutflow(const std::vector<std::size_t>& gone) {
+    const auto& V = cloud_.scalarField(volumeName);
+    std::vector<double>* m = settings_.masses.enabled ? &cloud_.scalarField(massName) : nullptr;
+    for (std::size_t i : gone) {
+        const double mass = m ? (*m)[i] : settings_.rho * V[i];
+        ledger_.leave(mass / settings_.rho, mass);
+        if (m) (*m)[i] = 0; // nothing left to hand over
+    }
+}
+
 template <int D>
 bool FlowSolver<D>::injectDue() {
     if (injectors_.empty()) return false;
     const InjectionContext<D> context{geometry_, boundaries_->walls(), settings_.g};
     std::vector<Release> released = injectors_.inject(cloud_, time_.time(), context);
     for (const Release& r : released) {
-        ledger_.volumeIn += r.volume;
+        ledger_.enter(r.volume, 0.0);
         // With representative masses the drop's points get theirs once their volumes are known (updateMasses),
         // and the ledger books what they got; without, the mass is rho V.
-        if (!settings_.masses.enabled) ledger_.massIn += settings_.rho * r.volume;
+        if (!settings_.masses.enabled) ledger_.enterMass(settings_.rho * r.volume);
         report_.injected += r.count;
         releases_.push_back(r);
     }
@@ -162,6 +219,10 @@ void FlowSolver<D>::interpolateToNewPoints(std::size_t firstAdded, const std::ve
 // updateMasses, once their volume is known.
 template void FlowSolver<2>::managePoints();
 template void FlowSolver<3>::managePoints();
+template void FlowSolver<2>::bookInflow();
+template void FlowSolver<3>::bookInflow();
+template void FlowSolver<2>::bookOutflow(const std::vector<std::size_t>&);
+template void FlowSolver<3>::bookOutflow(const std::vector<std::size_t>&);
 template bool FlowSolver<2>::injectDue();
 template bool FlowSolver<3>::injectDue();
 template void FlowSolver<2>::interpolateToNewPoints(std::size_t, const std::vector<bool>&);

@@ -132,7 +132,7 @@ void FlowSolver<D>::giveReleasesTheirMasses() {
         }
         if (counted == 0)
             fail("injector " + r.injector + "'s release " + std::to_string(r.index) + " has no point in the fluid");
-        ledger_.massIn += given; // rho V_drop to round-off; booked as given, so that the ledger closes exactly
+        ledger_.enterMass(given); // rho V_drop to round-off; booked as given, so that the ledger closes exactly
     }
 }
 

@@ -83,6 +83,11 @@ template <int D> Keys energyKeys() {
     return Keys("energy", "kinetic and potential energy of the fluid (is a dam break nearly at rest?)");
 }
 
+template <int D> Keys ledgerKeys() {
+    return Keys("ledger", "what entered (drops, inflow patches) and left (outflow patches) since the run's start: "
+                          "volumes and masses, cumulative");
+}
+
 template <int D> Keys volumeBudgetKeys() {
     return Keys("volumeBudget", "where the fluid's volume goes: its changes by the movement, the point management and "
                                 "the volume correction (one more Delaunay complex per corrected step)");
@@ -116,6 +121,11 @@ std::unique_ptr<FunctionObject<D>> makeExtent(const Dictionary& d, const CheckCo
 template <int D>
 std::unique_ptr<FunctionObject<D>> makeEnergy(const Dictionary&, const CheckContext&, const FunctionObjectSetup& setup) {
     return std::make_unique<Energy<D>>(setup);
+}
+
+template <int D>
+std::unique_ptr<FunctionObject<D>> makeLedger(const Dictionary&, const CheckContext&, const FunctionObjectSetup& setup) {
+    return std::make_unique<Ledger<D>>(setup);
 }
 
 template <int D>
@@ -156,6 +166,7 @@ template <int D> const Selector<FunctionObject<D>, const FunctionObjectSetup&>& 
         t.add("conservation", conservationKeys<D>(), makeConservation<D>);
         t.add("extent", extentKeys<D>(), makeExtent<D>);
         t.add("energy", energyKeys<D>(), makeEnergy<D>);
+        t.add("ledger", ledgerKeys<D>(), makeLedger<D>);
         t.add("probes", probesKeys<D>(), makeProbes<D>);
         t.add("volumeBudget", volumeBudgetKeys<D>(), makeVolumeBudget<D>);
         t.add("regionMass", RegionMasses<D>::keys(), makeRegionMass<D>);
@@ -245,6 +256,18 @@ template <int D> void Conservation<D>::execute(const FlowFields<D>& f) {
     massExpected_ = f.rho * expected_;
     massError_ = std::abs(massExpected_ - mass_) / massExpected_;
     this->writeRow(f.time, {static_cast<double>(n), volume_, expected_, volumeError_, mass_, massExpected_, massError_});
+}
+
+// ---------------------------------------------------------------------------------------------
+// ledger
+
+template <int D> Ledger<D>::Ledger(const FunctionObjectSetup& setup) : FunctionObject<D>(setup) {
+    this->setHeader({"volumeIn", "volumeOut", "massIn", "massOut"},
+                    {"what entered and left since the run's start [m^3, kg] (per metre in 2D); a rate is the slope"});
+}
+
+template <int D> void Ledger<D>::execute(const FlowFields<D>& f) {
+    this->writeRow(f.time, {f.volumeIn, f.volumeOut, f.massIn, f.massOut});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -588,6 +611,8 @@ template class Conservation<2>;
 template class Conservation<3>;
 template class Extent<2>;
 template class Extent<3>;
+template class Ledger<2>;
+template class Ledger<3>;
 template class Energy<2>;
 template class Energy<3>;
 template class Probes<2>;

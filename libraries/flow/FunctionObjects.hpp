@@ -43,6 +43,8 @@
 //  * energy: `time kinetic potential`: Σ ½ m |v|² and -Σ m g·x over the fluid points (interior, free
 //    surface, isolated; m = m̂ with representative masses, else rho V) [J, J/m in 2D]. The dam break's
 //    "nearly at rest" is kinetic(t) against potential(0) - potential(t).
+//  * ledger: `time volumeIn volumeOut massIn massOut`: what entered (drops, inflow patches) and left (outflow
+//    patches) since the run's start [m³, kg; per metre in 2D], cumulative: a flow rate is the slope.
 //  * probes: `time p_0 p_1 ... Ux_0 Uy_0 Ux_1 ...`: fields at the locations by the GFDM interpolation
 //    (gfdm/Interpolation.hpp, the `stencil` settings of system/gfdmSchemes when the case has one) over
 //    the points in the fluid, with h of the fluid point nearest the location (the mean fluid h when
@@ -243,6 +245,12 @@ private:
     double kinetic_ = 0, potential_ = 0;
 };
 
+template <int D> class Ledger : public FunctionObject<D> {
+public:
+    explicit Ledger(const FunctionObjectSetup& setup);
+    void execute(const FlowFields<D>& fields) override;
+};
+
 template <int D> class VolumeBudget : public FunctionObject<D> {
 public:
     explicit VolumeBudget(const FunctionObjectSetup& setup);
@@ -333,6 +341,8 @@ extern template class Extent<2>;
 extern template class Extent<3>;
 extern template class Energy<2>;
 extern template class Energy<3>;
+extern template class Ledger<2>;
+extern template class Ledger<3>;
 extern template class VolumeBudget<2>;
 extern template class VolumeBudget<3>;
 extern template class RegionMass<2>;

@@ -30,7 +30,7 @@ check "the total only exits 0 (got $rc)" test "$rc" -eq 0
 check "says there are no regions" grep -q "no .*massRegions and no -regions: the total mass only" "$work/total.out"
 check "skips time 0 and says why" grep -q "without a 'mass' field skipped: 0 " "$work/total.out"
 check "writes mass.dat with a named header" grep -q "^# time nPoints mass inflow outflow massLedger closureError$" "$(dat)"
-check "the header says what inflow and outflow are" grep -q "^# inflow, outflow: the mass that entered (injected drops) and left since time" "$(dat)"
+check "the header says what inflow and outflow are" grep -q "^# inflow, outflow: the mass that entered (injected drops, inflow patches) and left (outflow patches) since time" "$(dat)"
 check "one row per time with masses (0.01 0.02)" test "$(rows)" -eq 2
 check "no temporary file is left" test -z "$(find "$work/$case/postProcessing" -name '*.tmp.*')"
 check "M = rho V = 1000 x 0.5 x 0.3 kg/m" close "$(column mass 0.02)" 150 0.01

@@ -93,7 +93,7 @@ expectFailure wallWithoutPatch "0/cloud.vtp" "'patch'" "an index into the 1 wall
 newCase inflowPoint
 setCloudValue "$work/inflowPoint/0/cloud.vtp" kind 0 3 Int32
 setCloudValue "$work/inflowPoint/0/cloud.vtp" patch 0 -1 Int32
-expectFailure inflowPoint "0/cloud.vtp" "'kind'" "meshfreeFoam has no inflow or outflow boundaries yet" "3 (inflow) at point 0"
+expectFailure inflowPoint "0/cloud.vtp" "'kind'" "inflows and outflows are wall points whose patch" "3 (inflow) at point 0"
 
 newCase diverging
 sed -i "s/tolerance       1e-10;/tolerance 1e-15; maxIter 1; directFallback no;/" "$work/diverging/system/gfdmSolution"
@@ -147,6 +147,8 @@ for name in motion wall geometry body rotatingMotion; do
 done
 check "-printDict motion lists tabulatedRotatingMotion" grep -q tabulatedRotatingMotion "$work/print.motion"
 check "-printDict wall lists movingWall" grep -q movingWall "$work/print.wall"
+check "-printDict wall lists inflow and its table" grep -q "table" "$work/print.wall"
+check "-printDict wall lists outflow" grep -q outflow "$work/print.wall"
 
 newCase movingTank
 printf 'bodies\n{\n    tank { motion { type linearMotion; velocity (0.5 0); } }\n}\n' > "$work/movingTank/constant/geometry"

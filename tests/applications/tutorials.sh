@@ -34,6 +34,11 @@ if [ "$case" = standingWave ]; then
     sed -i 's/^spacing .*/spacing         { h 0.04; }/' system/pointCloudDict
     sed -i 's/^maxDeltaT .*/maxDeltaT       0.004;/; s/^endTime .*/endTime         2.4;/' system/controlDict
 fi
+if [ "$case" = openChannel ]; then
+    # The coarse version: h 0.03 instead of 0.02, to the same 6 s (the tutorial takes about 5 minutes for both
+    # methods, this one under a minute). Its figures are checked below against its own measured values.
+    sed -i 's/^spacing .*/spacing         { h 0.03; }/' system/pointCloudDict
+fi
 if [ "$case" = dropsFalling ]; then
     # The coarse version: to t = 0.6 s (7 drops: the first ones have slid off the plate into the container) instead
     # of 3 s (the tutorial takes about an hour for both methods). Its figures are checked below against its own
@@ -256,6 +261,26 @@ if [ "$case" = dropsFalling ]; then
     below "${epsS:-1}" 0.048 && below "${epsMaxS:-1}" 0.33 ||
         { echo "FAILED: standard eps_V $epsS (largest $epsMaxS) > 0.048 (0.33)"; failures=$((failures + 1)); }
     echo "dropsFalling (coarse): volumeExpected $expected, eps_V $eps (largest $epsMax) corrected, $epsS ($epsMaxS) standard, |v|max $v1 and $v2 m/s, mass error $dm"
+fi
+if [ "$case" = openChannel ]; then
+    # Issue 25 (coarse): the ledger closes (Allrun's massReport -tolerance 1e-12 stops it otherwise); over the last
+    # second what leaves matches what enters and the volume in the channel is steady; the volume follows the ledger.
+    # Measured (this test's run, h 0.03, 5-6 s): outflow against inflow +0.15 % and -12.8 %, the volume within
+    # 0.25 % and 0.50 % of its mean, the volume error at most 1.35e-2 and 0.48 over the run (corrected, standard: the
+    # standard method's volume falls short of what the ledger says stayed, as it loses volume while the stream
+    # flows). Bounds: about three times the corrected figures, and the standard method's with a margin.
+    checks=$((checks + 6))
+    for run in corrected standard; do
+        if [ "$run" = corrected ]; then RATE=0.5; DEV=0.8; ERR=0.04; else RATE=20; DEV=1.5; ERR=0.8; fi
+        read -r rate deviation error < <(awk -v m="$run" '$0 == "== volume-corrected method" { on = m == "corrected" }
+            $0 == "== standard method" { on = m == "standard" }
+            on && /^over t/ { r = $(NF - 1); gsub(/[(+]/, "", r) } on && /^volume over/ { d = $10; e = $NF }
+            END { r = r < 0 ? -r : r; print r, d, e }' Allrun.out)
+        echo "openChannel (coarse, $run): outflow against inflow ${rate} %, volume deviation ${deviation} %, volume error ${error}"
+        below "${rate:-99}" "$RATE" || { echo "FAILED: $run outflow differs from the inflow by $rate % > $RATE %"; failures=$((failures + 1)); }
+        below "${deviation:-99}" "$DEV" || { echo "FAILED: $run volume deviates by $deviation % > $DEV %"; failures=$((failures + 1)); }
+        below "${error:-1}" "$ERR" || { echo "FAILED: $run volume error $error > $ERR"; failures=$((failures + 1)); }
+    done
 fi
 ./Allclean
 [ -e 0 ] && { echo "FAILED: Allclean left 0/"; failures=$((failures + 1)); }

@@ -35,7 +35,7 @@ int run(const Case& theCase, TimeControl& time) {
         time.advance(time.nextDeltaT(solver.stableDeltaT()));
         solver.movePoints();      // x^{n+1} = x^n + dt v^n + dt^2/2 a^n
         solver.updateFluid();     // Delaunay complex: wetted walls, free surface, normals
-        solver.managePoints();    // merge close points, fill holes, fields of new points; injected drops
+        solver.managePoints();    // merge, fill holes, inflow layers, outflow; fields of new points; injected drops
         solver.updateVolumes();   // V_i
         solver.updateMasses();    // representative masses of added and deleted points, smoothing, densities
         solver.solveFlow();       // hydrostatic pressure, viscous predictor, projection

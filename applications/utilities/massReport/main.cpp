@@ -9,7 +9,8 @@
 // (masses/RegionMasses.hpp), and the ledger M(t) = M(0) + inflow - outflow with its closure error
 // |M - ledger| / ledger. M(0) is Σ m̂ at the case's first time whose cloud has a `mass` field (the cloud of
 // pointCloudGenerate has none: the solver sets m̂ = ρV at the start and conserves it). inflow and outflow are
-// what entered (the masses the solver gave the drops of constant/injectionProperties) and left between M(0)'s
+// what entered (the masses the solver gave the drops of constant/injectionProperties and let in through inflow
+// patches) and left (through outflow patches) between M(0)'s
 // time and t, from the ledger the solver writes in <t>/uniform/time (massIn, massOut since the case's start; a time
 // folder without it: nothing entered). Writes postProcessing/massReport/mass.dat (and
 // mass.png with -plot). Exit code 2 when the closure error exceeds -tolerance at a selected time, 1 for
@@ -168,7 +169,7 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
 
     table.comment("massReport: mass = sum of the representative masses m over all points [kg" +
                   std::string(D == 2 ? "/m (2D)" : "") + "]; <region>Mass, <region>Points: inside the region");
-    table.comment("inflow, outflow: the mass that entered (injected drops) and left since time " + startName +
+    table.comment("inflow, outflow: the mass that entered (injected drops, inflow patches) and left (outflow patches) since time " + startName +
                   " (the solver's ledger in <time>/uniform/time)");
     table.comment("massLedger = M(0) + inflow - outflow, M(0) = mass at time " + startName +
                   " (the first time with a mass field); closureError = |mass - massLedger| / massLedger");

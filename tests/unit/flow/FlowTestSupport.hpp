@@ -17,10 +17,36 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 
 namespace conflux::test {
+
+/// The sum of the representative masses of every point of the cloud (walls included).
+template <int D> double totalMass(const Cloud<D>& cloud) {
+    double m = 0;
+    for (double x : cloud.scalarField("mass")) m += x;
+    return m;
+}
+
+/// How far two clouds of the same run are apart: the same ids in the same order, the largest distance between
+/// their points and difference of their masses (a restart against the run that went on).
+struct CloudDifference {
+    bool sameIds = false;
+    double position = 0, mass = 0;
+};
+template <int D> CloudDifference difference(const Cloud<D>& a, const Cloud<D>& b) {
+    CloudDifference d;
+    d.sameIds = a.ids() == b.ids();
+    if (!d.sameIds) d.position = d.mass = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; d.sameIds && i < a.size(); ++i) {
+        d.position = std::max(d.position, (a.positions()[i] - b.positions()[i]).norm());
+        d.mass = std::max(d.mass, std::abs(a.scalarField("mass")[i] - b.scalarField("mass")[i]));
+    }
+    return d;
+}
 
 inline std::string control(double endTime, double writeInterval) {
     return "startFrom latestTime; endTime " + std::to_string(endTime) +

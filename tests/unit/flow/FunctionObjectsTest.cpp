@@ -390,7 +390,7 @@ TEST(FunctionObjects, RejectsBadInputWithFileAndLine) {
     };
     std::string msg = inputError([&] { make("functions\n{\n    front { type extnt; }\n}\n"); });
     EXPECT_TRUE(contains(msg, "controlDict:3:")) << msg;
-    EXPECT_TRUE(contains(msg, "conservation energy extent probes")) << msg;
+    EXPECT_TRUE(contains(msg, "conservation energy extent ledger probes")) << msg;
     EXPECT_TRUE(contains(msg, "did you mean 'extent'?")) << msg;
 
     msg = inputError([&] {
@@ -443,7 +443,7 @@ TEST(FunctionObjects, ListsItsTypesForPrintDict) {
     const TypeTable& table = functionObjectSelector<3>();
     EXPECT_EQ(table.family(), "functionObject");
     EXPECT_EQ(table.typeNames(),
-              (std::vector<std::string>{"conservation", "energy", "extent", "probes", "regionMass", "volumeBudget"}));
+              (std::vector<std::string>{"conservation", "energy", "extent", "ledger", "probes", "regionMass", "volumeBudget"}));
     EXPECT_TRUE(contains(table.annotated(), "volumeExpected")) << table.annotated();
 }
 

@@ -44,11 +44,6 @@ std::unique_ptr<TestCase> dropsCase(bool masses, const std::string& injection = 
     return c;
 }
 
-double totalMass(const Cloud<2>& cloud) {
-    double m = 0;
-    for (double x : cloud.scalarField("mass")) m += x;
-    return m;
-}
 
 } // namespace
 
@@ -144,17 +139,11 @@ TEST(Injection, ARestartContinuesTheReleases) {
         EXPECT_EQ(run.solver().injectors().state().at("rain"), 2);
         EXPECT_DOUBLE_EQ(run.solver().ledger().volumeIn, 2 * dropVolume<2>(0.15));
     }
-    const Cloud<2> a = readCloud<2>(whole->path() / "0.3" / "cloud.vtp");
-    const Cloud<2> b = readCloud<2>(part->path() / "0.3" / "cloud.vtp");
-    ASSERT_EQ(a.size(), b.size());
-    double dx = 0, dm = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        EXPECT_EQ(a.ids()[i], b.ids()[i]);
-        dx = std::max(dx, (a.positions()[i] - b.positions()[i]).norm());
-        dm = std::max(dm, std::abs(a.scalarField("mass")[i] - b.scalarField("mass")[i]));
-    }
-    EXPECT_LE(dx, 1e-12);
-    EXPECT_LE(dm, 1e-15);
+    const CloudDifference d = difference(readCloud<2>(whole->path() / "0.3" / "cloud.vtp"),
+                                         readCloud<2>(part->path() / "0.3" / "cloud.vtp"));
+    EXPECT_TRUE(d.sameIds);
+    EXPECT_LE(d.position, 1e-12);
+    EXPECT_LE(d.mass, 1e-15);
 }
 
 // Centres drawn in a region: inside it, the same for a given seed, and apart for another seed.

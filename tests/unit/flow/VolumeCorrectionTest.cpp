@@ -24,11 +24,6 @@ const std::string corrected = "walls { tank { type slip; } }\n"
                               "pressure { solver gmres; preconditioner boomerAMG; tolerance 1e-10; }\n"
                               "representativeMass { enabled yes; } volumeCorrection { enabled yes; }\n";
 
-double totalMass(const Cloud<2>& c) {
-    const auto& m = c.scalarField("mass");
-    return std::accumulate(m.begin(), m.end(), 0.0);
-}
-
 // Masses of the drop as generated, then its fluid points scaled about the centre so that its area changes
 // by the factor `area`; returns the case, ready to restart from time 0.
 void squeeze(const TestCase& c, double area) {
