@@ -112,14 +112,14 @@ TEST(OpenChannel, TheLedgerClosesEveryStepAndBooksWhatEnteredAndWhatLeft) {
         largestClosure = std::max(largestClosure, std::abs(m - (m0 + l.massIn - l.massOut)) / m);
         EXPECT_NEAR(l.massIn, 1000 * l.volumeIn, 1e-12 * l.massIn);
     }
-    EXPECT_LE(largestClosure, 1e-13);
+    EXPECT_LE(largestClosure, 1e-14); // measured 1.6e-15 (2D), 1.9e-15 (3D), 2.6e-15 (the drain)
     const FlowLedger& l = run.solver().ledger();
-    // The flux: U times the opening, within the complex's measure of it (its top face ends at the last inlet point).
-    EXPECT_NEAR(l.volumeIn, speed * depth * 0.8, 0.01 * speed * depth * 0.8);
+    // The flux: U times the opening, as the complex's faces of the opening measure it (0.1 m while it is all wet).
+    EXPECT_NEAR(l.volumeIn, speed * depth * 0.8, 1e-3 * speed * depth * 0.8); // measured: to 6 digits
     EXPECT_GT(left, 100u);          // the stream reached the outlet and points left there
     EXPECT_GT(outBooked, 0.1 * l.massIn);
     EXPECT_NEAR(outBooked, outCounted, 0.005 * outBooked);
-    EXPECT_LE(differing, steps / 50);
+    EXPECT_LE(differing, steps / 50); // measured: none of 313 steps
     EXPECT_GT(entered, 500u);       // layers of about 6 points every 1.1 spacings of travel
 }
 
@@ -129,7 +129,7 @@ TEST(OpenChannel, TheStandardMethodBooksVolumesAtRho) {
     SolverRun<2> run(c);
     run.toEnd();
     const FlowLedger& l = run.solver().ledger();
-    EXPECT_NEAR(l.volumeIn, speed * depth * 0.5, 0.01 * speed * depth * 0.5);
+    EXPECT_NEAR(l.volumeIn, speed * depth * 0.5, 1e-3 * speed * depth * 0.5);
     EXPECT_DOUBLE_EQ(l.massIn, 1000 * l.volumeIn);
     EXPECT_GT(l.volumeOut, 0);
     EXPECT_NEAR(l.massOut, 1000 * l.volumeOut, 1e-12 * l.massOut);
@@ -206,7 +206,7 @@ TEST(OpenChannel, AVelocityTableRampsTheInflow) {
     SolverRun<2> run(c);
     run.toEnd();
     // The ramp lets in half of 0.2 s at full speed, then 0.1 s at full speed.
-    EXPECT_NEAR(run.solver().ledger().volumeIn, speed * depth * (0.1 + 0.1), 0.01 * speed * depth * 0.2);
+    EXPECT_NEAR(run.solver().ledger().volumeIn, speed * depth * (0.1 + 0.1), 1e-3 * speed * depth * 0.2);
 }
 
 // An inflow that turns with its body injects on the moved patch: each new point lies one spacing (plus the excess
@@ -331,11 +331,11 @@ walls
         const double m = totalMass(run.solver().cloud());
         largestClosure = std::max(largestClosure, std::abs(m - (m0 + l.massIn - l.massOut)) / m);
     }
-    EXPECT_LE(largestClosure, 1e-13);
+    EXPECT_LE(largestClosure, 1e-14); // measured 1.6e-15 (2D), 1.9e-15 (3D), 2.6e-15 (the drain)
     EXPECT_GT(added, 200u);
     EXPECT_GT(left, 50u);
     // U times the opening (0.2 x 0.1 m), as the complex's faces on the inlet measure it.
-    EXPECT_NEAR(run.solver().ledger().volumeIn, 1.0 * 0.02 * 0.6, 0.03 * 0.012);
+    EXPECT_NEAR(run.solver().ledger().volumeIn, 1.0 * 0.02 * 0.6, 3e-3 * 0.012); // measured 3.5e-4 short
 }
 
 // An outflow region: an outflow wall whose shape is a solid (fluidSide outside) takes what reaches it. Water in a
@@ -368,7 +368,7 @@ walls
         largestClosure = std::max(largestClosure, std::abs(m - (m0 - l.massOut)) / m0);
         EXPECT_EQ(l.massIn, 0);
     }
-    EXPECT_LE(largestClosure, 1e-13);
+    EXPECT_LE(largestClosure, 1e-14); // measured 1.6e-15 (2D), 1.9e-15 (3D), 2.6e-15 (the drain)
     EXPECT_GT(left, 20u); // measured: 119 points, 31 % of the water in 0.3 s
     // What left is gone from the tank: the fluid's volume fell by it (to the volume error of the run).
     const double vOut = run.solver().ledger().volumeOut;
