@@ -32,6 +32,10 @@ void FlowSolver<D>::managePoints() {
     std::vector<bool> remove(cloud_.size(), false);
     std::size_t firstLayer = 0;          // the inflows' new points [firstLayer, firstLayer + enteredAt.size())
     std::vector<std::size_t> enteredAt;  // the inflow point each came in at
+    if (!open_.empty() && moving) {
+        ScopedPhase phase(timers_, "inflow and outflow");
+        bookInflow(); // on the complex of the moved cloud, before anything is added to it
+    }
     if (settings_.managePoints && moving) {
         ScopedPhase phase(timers_, "management");
         const PointChanges<D> changes =
@@ -42,7 +46,6 @@ void FlowSolver<D>::managePoints() {
     }
     if (!open_.empty() && moving) {
         ScopedPhase phase(timers_, "inflow and outflow");
-        bookInflow(); // on the complex of the moved cloud, before it changes
         const std::vector<std::size_t> gone = open_.outflowed(cloud_, *boundaries_, settings_.management.wallDistance);
         bookOutflow(gone);
         for (std::size_t i : gone) remove[i] = true;

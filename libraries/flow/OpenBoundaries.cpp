@@ -4,6 +4,7 @@
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 #include "flow/FlowFieldNames.hpp"
+#include "volumes/BoundaryAreas.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -170,32 +171,26 @@ std::size_t OpenBoundaries<D>::addLayers(Cloud<D>& cloud, const Boundaries<D>& b
 template <int D>
 std::vector<double> OpenBoundaries<D>::inflowVolumes(const Cloud<D>& cloud, const FluidComplex<D>& complex,
                                                      const Boundaries<D>& boundaries, double t, double dt) const {
-    CONFLUX_ASSERT(complex.size() == cloud.size());
     std::vector<double> volume(cloud.size(), 0.0);
     const std::vector<WallSurface<D>>& walls = boundaries.walls();
-    std::vector<double> area(cloud.size());
     for (const Patch& patch : inflows_) {
         const WallSurface<D>& wall = walls[static_cast<std::size_t>(patch.wall)];
-        const auto onSurface = [&](std::uint32_t v) {
-            return std::abs(wall.shape->signedDistance(cloud.positions()[v])) <= 0.01 * cloud.h()[v];
-        };
-        std::fill(area.begin(), area.end(), 0.0);
-        for (const OpenFace<D>& f : complex.openFaces()) {
-            if (!f.onWall) continue;
-            // A face of the opening: every corner on the patch's surface, and each corner a point of the patch or
-            // an edge point where another wall meets it (the floor's corner: its normal is a blend). A point of
-            // another wall that lies flat on the same plane (the gate above an opening, normal along the patch's)
-            // ends the opening: its faces are no part of it.
-            bool opening = true;
+        // A face of the opening: every corner within 0.01 h of the patch's surface, and each a point of the patch
+        // or an edge point where another wall meets it (the floor's corner: its normal is a blend). A point of
+        // another wall that lies flat on the same plane (the gate above an opening, normal along the patch's)
+        // ends the opening: its faces are no part of it.
+        const auto ofTheOpening = [&](const OpenFace<D>& f) {
+            if (!f.onWall) return false;
             for (std::uint32_t v : f.vertices) {
-                const bool own = cloud.kinds()[v] == PointKind::wall && cloud.patch()[v] == patch.index;
                 const Vec<D>& x = cloud.positions()[v];
-                opening = opening && onSurface(v) &&
-                          (own || std::abs(cloud.normals()[v].dot(inwardNormal(wall, x))) < 0.99);
+                const bool own = cloud.kinds()[v] == PointKind::wall && cloud.patch()[v] == patch.index;
+                if (std::abs(wall.shape->signedDistance(x)) > 0.01 * cloud.h()[v]) return false;
+                if (!own && std::abs(cloud.normals()[v].dot(inwardNormal(wall, x))) >= 0.99) return false;
             }
-            if (!opening) continue;
-            for (std::uint32_t v : f.vertices) area[v] += f.size / D;
-        }
+            return true;
+        };
+        const std::vector<double> area =
+            boundaryAreas<D>(cloud, complex, std::function<bool(const OpenFace<D>&)>(ofTheOpening));
         const Vec<D> u = *boundaries.condition(patch.index).entryVelocity(t - 0.5 * dt);
         for (std::size_t i = 0; i < cloud.size(); ++i)
             if (area[i] > 0) volume[i] += dt * area[i] * std::max(0.0, u.dot(inwardNormal(wall, cloud.positions()[i])));

@@ -76,7 +76,7 @@ public:
                           double dt, const SpacingField<D>& spacing, double spacingRatio,
                           std::vector<std::size_t>* from = nullptr);
     /// The volume that entered through each inflow point over the step (t - dt, t] [m³; m² in 2D]: dt A_i
-    /// max(0, U.n_in); zero elsewhere. The complex must be built on the cloud.
+    /// max(0, U.n_in); zero elsewhere. The complex must be built on the cloud as it is (RuntimeError otherwise).
     std::vector<double> inflowVolumes(const Cloud<D>& cloud, const FluidComplex<D>& complex,
                                       const Boundaries<D>& boundaries, double t, double dt) const;
 

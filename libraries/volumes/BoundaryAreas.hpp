@@ -9,6 +9,7 @@
 // Usage:
 //     std::vector<double> A = boundaryAreas(cloud, complex);                        // every open face
 //     std::vector<double> Aout = boundaryAreas(cloud, complex, BoundaryFaces::open); // not on a wall
+//     std::vector<double> Ain = boundaryAreas(cloud, complex, [&](const OpenFace<2>& f) { ... });  // chosen faces
 //
 // Notes: faces selects the open faces counted: all; wall (onWall: every corner a wall point, the
 // wetted wall); open (the others: where the fluid ends on the free surface or at an inflow/outflow
@@ -21,6 +22,7 @@
 
 #include "cloud/FluidComplex.hpp"
 
+#include <functional>
 #include <vector>
 
 namespace conflux {
@@ -30,8 +32,16 @@ enum class BoundaryFaces { all, wall, open };
 template <int D>
 std::vector<double> boundaryAreas(const Cloud<D>& cloud, const FluidComplex<D>& complex,
                                   BoundaryFaces faces = BoundaryFaces::all);
+/// The same over the open faces for which counts(face) holds (an inflow's opening: flow/OpenBoundaries.hpp).
+template <int D>
+std::vector<double> boundaryAreas(const Cloud<D>& cloud, const FluidComplex<D>& complex,
+                                  const std::function<bool(const OpenFace<D>&)>& counts);
 
 extern template std::vector<double> boundaryAreas<2>(const Cloud<2>&, const FluidComplex<2>&, BoundaryFaces);
 extern template std::vector<double> boundaryAreas<3>(const Cloud<3>&, const FluidComplex<3>&, BoundaryFaces);
+extern template std::vector<double> boundaryAreas<2>(const Cloud<2>&, const FluidComplex<2>&,
+                                                     const std::function<bool(const OpenFace<2>&)>&);
+extern template std::vector<double> boundaryAreas<3>(const Cloud<3>&, const FluidComplex<3>&,
+                                                     const std::function<bool(const OpenFace<3>&)>&);
 
 } // namespace conflux
