@@ -92,6 +92,11 @@ const Keys& gfdmSolutionKeys() {
             .defaultValue("0")
             .min(0)
             .max(2);
+        correction.word("boundaryAsks", "method displacement: the volume asked of wall rows (Neumann) and free-surface "
+                                        "rows (q = 0), which the solve cannot deliver: dropped (the paper), or handed "
+                                        "to the interior rows of their supports (walls, wallsAndSurface)")
+            .defaultValue("dropped")
+            .oneOf({"dropped", "walls", "wallsAndSurface"});
         correction.scalar("tolerance", "relative residual of the artificial-pressure solve (method displacement): "
                                        "a point is asked at most gamma of its volume per step, so the volume needs "
                                        "only a few digits of it")
@@ -177,6 +182,9 @@ FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::str
     s.correction.maxDisplacement = correction.get<double>("maxDisplacement");
     s.correction.tolerance = correction.get<double>("tolerance");
     s.correction.surfaceDisplacement = correction.get<double>("surfaceDisplacement");
+    const std::string asks = correction.get<std::string>("boundaryAsks");
+    using Asks = VolumeCorrectionSettings::BoundaryAsks;
+    s.correction.boundaryAsks = asks == "walls" ? Asks::walls : asks == "wallsAndSurface" ? Asks::wallsAndSurface : Asks::dropped;
     s.correction.method = correction.get<std::string>("method") == "pressure" ? CorrectionMethod::pressure
                                                                                 : CorrectionMethod::displacement;
     if (s.correction.enabled && !s.masses.enabled)

@@ -61,6 +61,9 @@ struct VolumeCorrectionSettings {
     /// method displacement: the free-surface points also move along their normals by this share of the volume
     /// they ask (FlowSolver::displaceSurface; 0: off)
     double surfaceDisplacement = 0;
+    /// method displacement: hand the volume asked of wall rows (and, with AndSurface, of free-surface rows) to the
+    /// interior rows of their supports, whose divergence the solve does deliver (FlowSolver::handOverAsks)
+    enum class BoundaryAsks : std::uint8_t { dropped, walls, wallsAndSurface } boundaryAsks = BoundaryAsks::dropped;
 };
 
 template <int D>

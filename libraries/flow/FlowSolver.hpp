@@ -207,6 +207,7 @@ private:
     std::vector<double> volumeChangeAsked() const;
     bool displaceForVolume(); ///< the artificial displacement of correctVolume; whether it moved points
     /// surfaceDisplacement's part of the displacement, for the asks e (volumeChangeAsked)
+    void handOverAsks(std::vector<double>& e) const;
     void displaceSurface(const std::vector<double>& e, std::vector<Vec<D>>& dx) const;
     void measureMovementOfSimplices(); ///< volumeChanges_'s movementAtSurface, ...AtWalls, ...Inside
     void measureClosedGaps();          ///< volumeChanges_'s closedGaps (after the complex of the moved points)

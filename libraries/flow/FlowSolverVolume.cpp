@@ -79,7 +79,8 @@ bool FlowSolver<D>::displaceForVolume() {
     if (!settings_.correction.enabled || settings_.correction.method != CorrectionMethod::displacement) return false;
     ScopedPhase phase(timers_, "volume correction");
     std::vector<Vec<D>> dx;
-    const std::vector<double> asked = volumeChangeAsked();
+    std::vector<double> asked = volumeChangeAsked();
+    if (settings_.correction.boundaryAsks != VolumeCorrectionSettings::BoundaryAsks::dropped) handOverAsks(asked);
     report_.artificial = active_->solveArtificialDisplacement(asked, settings_.correction.tolerance, dx);
     // The system is the projection's; when the Krylov solver fails on it, the matrix has a near-null mode
     // (3D dam break: an odd-even mode on close pairs of points near the floor), and its exact solution
@@ -110,6 +111,41 @@ bool FlowSolver<D>::displaceForVolume() {
         if (isFluidKind(cloud_.kinds()[i])) x[i] += dx[k];
     }
     return true;
+}
+
+// boundaryAsks walls | wallsAndSurface: the rows of wall points hold a Neumann condition and those of free-surface
+// points q = 0, so the solve drops what they ask; a film or a fluid in a narrow channel (a screw conveyor) has few
+// other rows. Each such row's ask e_k V_k goes to the rows of its support that carry the divergence, in proportion
+// to V_j exp(-2 r²/h²); it stays dropped where the support has none.
+template <int D>
+void FlowSolver<D>::handOverAsks(std::vector<double>& e) const {
+    const bool surface = settings_.correction.boundaryAsks == VolumeCorrectionSettings::BoundaryAsks::wallsAndSurface;
+    const auto& V = cloud_.scalarField(volumeName);
+    const auto& x = cloud_.positions();
+    std::vector<double> handed(e.size(), 0.0);
+    for (std::size_t k = 0; k < e.size(); ++k) {
+        if (e[k] == 0 || active_->enforcesDivergence(k)) continue;
+        const bool wall = cloud_.kinds()[active_->toFull[k]] == PointKind::wall;
+        if (!wall && !surface) continue;
+        const std::size_t i = active_->toFull[k];
+        double sum = 0;
+        const auto columns = active_->stencils.columns(k);
+        for (std::uint32_t j : columns) {
+            if (!active_->enforcesDivergence(j)) continue;
+            const std::size_t fj = active_->toFull[j];
+            sum += V[fj] * std::exp(-2 * (x[fj] - x[i]).squaredNorm() / (cloud_.h()[i] * cloud_.h()[i]));
+        }
+        if (!(sum > 0)) continue;
+        const double ask = e[k] * V[i];
+        for (std::uint32_t j : columns) {
+            if (!active_->enforcesDivergence(j)) continue;
+            const std::size_t fj = active_->toFull[j];
+            const double w = V[fj] * std::exp(-2 * (x[fj] - x[i]).squaredNorm() / (cloud_.h()[i] * cloud_.h()[i]));
+            handed[j] += ask * w / sum / V[fj];
+        }
+        e[k] = 0;
+    }
+    for (std::size_t k = 0; k < e.size(); ++k) e[k] += handed[k];
 }
 
 // surfaceDisplacement: the free-surface rows of the artificial-pressure solve hold q = 0, so it does not deliver
@@ -149,6 +185,7 @@ void FlowSolver<D>::displaceSurface(const std::vector<double>& e, std::vector<Ve
     template void FlowSolver<D>::correctVolume();                                                                 \
     template void FlowSolver<D>::measureAsked();                                                                  \
     template bool FlowSolver<D>::displaceForVolume();                                                             \
+    template void FlowSolver<D>::handOverAsks(std::vector<double>&) const;                                        \
     template void FlowSolver<D>::displaceSurface(const std::vector<double>&, std::vector<Vec<D>>&) const;
 CONFLUX_FLOW_SOLVER_VOLUME(2)
 CONFLUX_FLOW_SOLVER_VOLUME(3)

@@ -58,7 +58,8 @@
 //    and the ledger M(t0) + inflow − outflow with its closure error; M(t0) is the total at the first
 //    execute of this run (a restart starts a new ledger with its new file); inflow is the mass the injectors'
 //    releases got since, outflow what left. Needs representative masses (RuntimeError at the first
-//    execute otherwise).
+//    execute otherwise). A region with `frame BODY;` moves with that body of constant/geometry (given where
+//    it is at t = 0: the wheel arch of a car); an unknown body is an InputError at the first execute.
 //  * volumeBudget: `time volume movement management correction`: where the fluid's volume goes. volume is
 //    the fluid complex's volume (its admissible simplices: fluid and wetted wall points, spray left out; with
 //    the default delaunayDual definition and no spray it is conservation's volume) after each step; the

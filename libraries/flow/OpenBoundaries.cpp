@@ -23,6 +23,10 @@ namespace {
 /// point management would merge only in the next step.
 constexpr double crowding = 0.5;
 
+/// An inflow point injects when its inward normal lies within 60 degrees of U: a flat opening's points all do; of
+/// a closed inlet body (a disc that turns with a screw) only the face U leaves through.
+constexpr double facingCosine = 0.5;
+
 /// Whether x lies on the fluid side of every wall but `except`, at least `clearance` from each.
 template <int D>
 bool clearOfOtherWalls(const std::vector<WallSurface<D>>& walls, int except, const Vec<D>& x, double clearance) {
@@ -125,13 +129,25 @@ std::size_t OpenBoundaries<D>::addLayers(Cloud<D>& cloud, const Boundaries<D>& b
     for (Patch& patch : inflows_) {
         const WallSurface<D>& wall = walls[static_cast<std::size_t>(patch.wall)];
         const std::optional<Vec<D>> u = boundaries.condition(patch.index).entryVelocity(t - 0.5 * dt);
-        std::vector<std::size_t> points;
-        Vec<D> meanInward = Vec<D>::Zero();
+        // The points whose inward normal faces U inject (the face of an inlet disc on a body that the fluid
+        // enters through, not its back or rim); when none does (U = 0, or the fluid flows back out), all of them,
+        // so that the travel owed is kept.
+        std::vector<std::size_t> points, facing;
+        Vec<D> meanInward = Vec<D>::Zero(), meanFacing = Vec<D>::Zero();
         for (std::size_t i = 0; i < before; ++i) {
             if (cloud.kinds()[i] != PointKind::wall || cloud.patch()[i] != patch.index) continue;
             if (!hidden.empty() && hidden[i]) continue;
+            const Vec<D> inward = inwardNormal(wall, cloud.positions()[i]);
             points.push_back(i);
-            meanInward += inwardNormal(wall, cloud.positions()[i]);
+            meanInward += inward;
+            if (inward.dot(*u) > facingCosine * u->norm()) {
+                facing.push_back(i);
+                meanFacing += inward;
+            }
+        }
+        if (!facing.empty()) {
+            points.swap(facing);
+            meanInward = meanFacing;
         }
         if (points.empty() || !(meanInward.norm() > 0)) continue;
         meanInward.normalize();

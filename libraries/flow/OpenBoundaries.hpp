@@ -23,7 +23,9 @@
 // the shape at x_w), so that it is Δx behind the layer before it, and s -= Δx. A point whose new point would lie
 // within Δx/2 of another wall, or beyond it, adds none (the corner with the floor), nor one that would land within
 // Δx/2 of a fluid point already there (a layer that lags: crowded()). The inflow area is the
-// patch's points: give the inlet a bounded shape or `wallPoints wetted`, or it injects wherever it has points.
+// patch's points whose inward normal lies within 60 degrees of U (of a closed inlet body, a disc on a turning
+// screw, the face the fluid leaves through; the travel is along their mean normal): give the inlet a bounded shape
+// or `wallPoints wetted`, or it injects wherever it has such points.
 // A new point enters with the velocity of the inflow point it came from (v_wall + U, the condition's), its other
 // fields interpolated (METHOD §7.4). The travel is written in uniform/time (`inflowTravel`), so a restart
 // continues the sequence.

@@ -25,7 +25,9 @@ template <int D> const Keys& RegionMasses<D>::keys() {
         Keys keys("massRegions", "named regions for massReport: the representative mass inside each");
         keys.anyDict("regions", "one entry per region: NAME { type box; min (0 0); max (1 1); } with any shape "
                                 "(-printDict shape: box, sphere, cylinder (3D), halfSpace, polygon (2D), union, "
-                                "intersection, difference); closed: boundary points count")
+                                "intersection, difference); closed: boundary points count; `frame BODY;` in "
+                                "an entry: the region is given where body BODY of constant/geometry is at t = 0 "
+                                "and moves with it")
             .required();
         return keys;
     }();
@@ -42,10 +44,17 @@ template <int D> RegionMasses<D> RegionMasses<D>::fromRegions(const Dictionary& 
     for (const std::string& name : list.keys()) {
         if (!list.isDict(name))
             throw InputError(list.whereOf(name), name, "a region sub-dictionary NAME { type box; ... } (any shape)");
-        const Dictionary& d = list.subDict(name);
+        Dictionary d = list.subDict(name);
+        std::string frame;
+        SourceLocation frameWhere;
+        if (d.has("frame")) {
+            frame = d.get<std::string>("frame");
+            frameWhere = d.whereOf("frame");
+            d.remove("frame"); // the shape's own keys are checked without it
+        }
         // makeShape reports an unknown type (listing the valid ones) or a bad key at its file:line.
         std::shared_ptr<const Shape<D>> shape = makeShape<D>(d);
-        regions.push_back({name, std::move(shape), d.get<std::string>("type"), list.whereOf(name)});
+        regions.push_back({name, std::move(shape), d.get<std::string>("type"), list.whereOf(name), frame, frameWhere});
     }
     return RegionMasses(std::move(regions));
 }
@@ -56,14 +65,31 @@ template <int D> bool RegionMasses<D>::contains(std::size_t k, const Vec<D>& x, 
     return regions_[k].shape->signedDistance(x) <= 1e-9 * h;
 }
 
+template <int D> bool RegionMasses<D>::moving() const {
+    for (const MassRegion<D>& r : regions_)
+        if (!r.frame.empty()) return true;
+    return false;
+}
+
 template <int D>
 RegionMassTally RegionMasses<D>::measure(const Cloud<D>& cloud, const std::vector<double>& mass,
-                                         const std::vector<char>* counted) const {
+                                         const std::vector<char>* counted,
+                                         const std::vector<const RigidState<D>*>* placements) const {
     const std::size_t n = cloud.size();
     if (mass.size() != n || (counted && counted->size() != n))
         throw RuntimeError("RegionMasses: the cloud has " + std::to_string(n) + " points, the masses " +
                            std::to_string(mass.size()) +
                            (counted ? ", the mask " + std::to_string(counted->size()) : std::string()));
+    if (placements && placements->size() != regions_.size())
+        throw RuntimeError("RegionMasses: " + std::to_string(placements->size()) + " placements for " +
+                           std::to_string(regions_.size()) + " regions");
+    std::vector<const RigidState<D>*> placed(regions_.size(), nullptr);
+    for (std::size_t k = 0; k < regions_.size(); ++k) {
+        if (placements) placed[k] = (*placements)[k];
+        if (!regions_[k].frame.empty() && !placed[k])
+            throw RuntimeError("RegionMasses: region '" + regions_[k].name + "' moves with body '" + regions_[k].frame +
+                               "', but no placement of it was given");
+    }
     RegionMassTally t;
     t.mass.assign(regions_.size(), 0.0);
     t.count.assign(regions_.size(), 0);
@@ -74,7 +100,7 @@ RegionMassTally RegionMasses<D>::measure(const Cloud<D>& cloud, const std::vecto
         t.total += mass[i];
         ++t.points;
         for (std::size_t k = 0; k < regions_.size(); ++k)
-            if (contains(k, x[i], h[i])) {
+            if (contains(k, placed[k] ? placed[k]->origin(x[i]) : x[i], h[i])) {
                 t.mass[k] += mass[i];
                 ++t.count[k];
             }

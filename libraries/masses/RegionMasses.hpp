@@ -28,6 +28,9 @@
 // overlap and need not cover the fluid. The ledger's expected mass is M(0) + inflow − outflow and
 // closureError(M) = |M − expected| / expected.
 //
+// A region with `frame BODY;` is given where body BODY of constant/geometry is at t = 0 and moves with it (a wheel
+// arch of a car that drives): measure() then needs the body's placement at that time for it (placements[k], as
+// Boundaries::placement or Bodies::states give it; RuntimeError without).
 // Notes: masses in kg (kg/m in 2D), positions in m. Region shapes have the dimension of the case (2D
 // `cylinder` does not exist: use `circle` or `box`). read() throws InputError with file:line for a
 // missing `regions`, an entry that is not a sub-dictionary, or a bad shape (an unknown type lists the
@@ -39,6 +42,7 @@
 #include "cloud/Cloud.hpp"
 #include "core/Dictionary.hpp"
 #include "core/Keys.hpp"
+#include "geometry/RigidMotion.hpp"
 
 #include <memory>
 #include <string>
@@ -51,6 +55,8 @@ template <int D> struct MassRegion {
     std::shared_ptr<const Shape<D>> shape;
     std::string type;     ///< the shape's type name as written ("box"), for reports
     SourceLocation where; ///< the region's entry, for reports
+    std::string frame;    ///< the body it moves with (empty: fixed in space)
+    SourceLocation frameWhere; ///< the `frame` entry
 };
 
 struct RegionMassTally {
@@ -78,9 +84,13 @@ public:
     /// Region k closed-contains x (signed distance <= 1e-9 h).
     bool contains(std::size_t k, const Vec<D>& x, double h) const;
 
-    /// The total and per-region masses of a cloud; mass[i] is m̂ of point i; counted (optional) masks points.
+    /// Whether some region moves with a body.
+    bool moving() const;
+    /// The total and per-region masses of a cloud; mass[i] is m̂ of point i; counted (optional) masks points;
+    /// placements (optional, one per region, null for a fixed one): where each moving region's body is now.
     RegionMassTally measure(const Cloud<D>& cloud, const std::vector<double>& mass,
-                            const std::vector<char>* counted = nullptr) const;
+                            const std::vector<char>* counted = nullptr,
+                            const std::vector<const RigidState<D>*>* placements = nullptr) const;
 
 private:
     std::vector<MassRegion<D>> regions_;

@@ -150,6 +150,25 @@ run wrongDimension
 expectFailure wrongDimension "massRegions:1" "min"
 cp "$work/goodRegions" "$work/$case/system/massRegions"
 
+# A region with a frame moves with its body: constant/geometry moves the tank at (1 0) m/s (written after the run:
+# massReport only places the regions), so at t = 0.02 the region given at [0, 0.25] x [0, 0.1] lies at
+# [0.02, 0.27] x [0, 0.1] and holds what the fixed box there holds. An unknown body: an error at the frame's line.
+case=masses
+cp "$work/$case/system/massRegions" "$work/goodRegions"
+printf 'bodies { tank { motion { type linearMotion; velocity (1 0); } } }\n' > "$work/$case/constant/geometry"
+printf 'regions\n{\n    riding { type box; min (0 0); max (0.25 0.1); frame tank; }\n    there  { type box; min (0.02 0); max (0.27 0.1); }\n}\n' \
+    > "$work/$case/system/massRegions"
+run frame -time 0.02
+check "a region with a frame: exit 0 (got $rc)" test "$rc" -eq 0
+check "it moved with its body: it holds what the box where the body took it holds" \
+    close "$(column ridingMass 0.02)" "$(column thereMass 0.02)" 1e-12
+check "and the same points" test "$(column ridingPoints 0.02)" = "$(column therePoints 0.02)"
+sed -i 's/frame tank;/frame car;/' "$work/$case/system/massRegions"
+run unknownFrame -time 0.02
+expectFailure unknownFrame "massRegions:3" "frame" "a body of constant/geometry (tank)" "'car'"
+rm "$work/$case/constant/geometry"
+cp "$work/goodRegions" "$work/$case/system/massRegions"
+
 # A case without masses at all (only the generated cloud).
 case=noMasses
 mkdir -p "$work/$case"

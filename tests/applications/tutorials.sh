@@ -45,6 +45,11 @@ if [ "$case" = dropsFalling ]; then
     # measured values.
     sed -i 's/^endTime .*/endTime         0.6;/' system/controlDict
 fi
+if [ "$case" = screwConveyor ]; then
+    # The coarse version: a revolution and a half (to t = 0.1885 s) instead of three (the tutorial takes about 3
+    # minutes for both methods side by side). Its figures are checked below against its own measured values.
+    sed -i 's/^endTime .*/endTime         0.188495559;/' system/controlDict
+fi
 ./Allrun > Allrun.out 2>&1 || { echo "FAILED: Allrun of $case"; cat Allrun.out; cat log.* 2>/dev/null | tail -20; exit 1; }
 cat Allrun.out
 failures=0
@@ -281,6 +286,27 @@ if [ "$case" = openChannel ]; then
         below "${deviation:-99}" "$DEV" || { echo "FAILED: $run volume deviates by $deviation % > $DEV %"; failures=$((failures + 1)); }
         below "${error:-1}" "$ERR" || { echo "FAILED: $run volume error $error > $ERR"; failures=$((failures + 1)); }
     done
+fi
+if [ "$case" = screwConveyor ]; then
+    # Issue 30 (coarse, 1.5 revolutions): the ledger closes (Allrun's massReport -tolerance 1e-12 stops it otherwise),
+    # the corrected run keeps the volume that entered while the standard one loses it where the flight passes the
+    # casing, and the corrected material gets further to the right. Measured (the tutorial's run to 1.5 revolutions,
+    # and a second run of the same settings): the corrected volume 0.84 % and 0.71 % below what entered at the end,
+    # at most 2.7 % and 2.8 % in any step; the standard one 27.5 % below (the paper: all of it lost in two or three
+    # revolutions); fronts 0.061 m against 0.046 m. Bounds: about three times the corrected figures (the flow is
+    # chaotic at the flight's edge), and half the standard loss.
+    checks=$((checks + 4))
+    read -r last largest < <(awk '$0 == "== volume-corrected method" { on = 1 } $0 == "== standard method" { on = 0 }
+        on && /^volume against/ { l = $10; m = $13; gsub(/[(%+-]/, "", l); gsub(/[(%+-]/, "", m); print l, m }' Allrun.out)
+    read -r lastS largestS < <(awk '$0 == "== standard method" { on = 1 }
+        on && /^volume against/ { l = $10; m = $13; gsub(/[(%+-]/, "", l); gsub(/[(%+-]/, "", m); print l, m }' Allrun.out)
+    front=$(awk '!/^#/ { x = $2 } END { print x }' postProcessing/front/0/front.dat)
+    frontS=$(awk '!/^#/ { x = $2 } END { print x }' standard/postProcessing/front/0/front.dat)
+    echo "screwConveyor (coarse): volume against the ledger ${last} % at the end, largest ${largest} % (corrected); ${lastS} %, ${largestS} % (standard); fronts $front and $frontS m"
+    below "${last:-99}" 2.5 || { echo "FAILED: corrected volume ${last} % off the ledger at the end > 2.5 %"; failures=$((failures + 1)); }
+    below "${largest:-99}" 8 || { echo "FAILED: corrected volume ${largest} % off the ledger at most > 8 %"; failures=$((failures + 1)); }
+    below 12 "${lastS:-0}" || { echo "FAILED: the standard run lost ${lastS} % (< 12 %: it kept what the paper says it loses)"; failures=$((failures + 1)); }
+    below "${frontS:-1}" "${front:-0}" || { echo "FAILED: the corrected front $front m is behind the standard one ($frontS m)"; failures=$((failures + 1)); }
 fi
 ./Allclean
 [ -e 0 ] && { echo "FAILED: Allclean left 0/"; failures=$((failures + 1)); }

@@ -14,12 +14,14 @@
 // time and t, from the ledger the solver writes in <t>/uniform/time (massIn, massOut since the case's start; a time
 // folder without it: nothing entered). Writes postProcessing/massReport/mass.dat (and
 // mass.png with -plot). Exit code 2 when the closure error exceeds -tolerance at a selected time, 1 for
-// bad input.
+// bad input. A region with `frame BODY;` moves with that body of constant/geometry (masses/RegionMasses.hpp):
+// massReport places it where the body is at each time.
 #include "cloud/CloudIO.hpp"
 #include "core/Arguments.hpp"
 #include "core/Log.hpp"
 #include "core/ResultTable.hpp"
 #include "core/TimeSelection.hpp"
+#include "geometry/Bodies.hpp"
 #include "masses/RegionMasses.hpp"
 
 #include <cmath>
@@ -82,6 +84,40 @@ template <int D> RegionMasses<D> readRegions(const Case& theCase, const Argument
     return RegionMasses<D>(std::vector<MassRegion<D>>{});
 }
 
+/// Where each region is at time t: null for a fixed one, the placement of its body for one with a `frame`
+/// (InputError at the frame's entry for a body constant/geometry does not have).
+template <int D>
+std::vector<const RigidState<D>*> placementsAt(const RegionMasses<D>& regions, const Bodies<D>& bodies, double t,
+                                               std::vector<RigidState<D>>& states) {
+    states = bodies.states(t);
+    std::vector<const RigidState<D>*> placed(regions.regions().size(), nullptr);
+    for (std::size_t k = 0; k < placed.size(); ++k) {
+        const MassRegion<D>& r = regions.regions()[k];
+        if (r.frame.empty()) continue;
+        std::vector<std::string> names;
+        for (std::size_t b = 0; b < bodies.size(); ++b) {
+            if (bodies.body(b).name == r.frame) placed[k] = &states[b];
+            names.push_back(bodies.body(b).name);
+        }
+        if (!placed[k])
+            throw InputError(r.frameWhere, "frame",
+                             "a body of constant/geometry (" + (names.empty() ? std::string("none") : joinWords(names)) + ")",
+                             "'" + r.frame + "'");
+    }
+    return placed;
+}
+
+/// The bodies of constant/geometry, for regions that move with one (none: an empty set).
+template <int D> Bodies<D> caseBodies(const Case& theCase, const RegionMasses<D>& regions) {
+    if (!regions.moving()) return Bodies<D>();
+    std::vector<std::string> walls;
+    const Dictionary cloudDict = theCase.readSystem("pointCloudDict");
+    if (cloudDict.has("walls"))
+        for (const Dictionary* w : cloudDict.dictList("walls")) walls.push_back(w->get<std::string>("name"));
+    if (!std::filesystem::exists(theCase.constant("geometry"))) return Bodies<D>(); // every frame is then unknown
+    return readBodies<D>(theCase.readConstant("geometry"), walls);
+}
+
 std::string plotScript(const ResultTable& table, const std::vector<std::string>& regionColumns,
                        const std::filesystem::path& dat, const std::filesystem::path& png) {
     std::ostringstream gp;
@@ -110,6 +146,8 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
     }
     std::string regionSource;
     const RegionMasses<D> regions = readRegions<D>(theCase, a, regionSource);
+    const Bodies<D> bodies = caseBodies<D>(theCase, regions);
+    std::vector<RigidState<D>> states;
 
     const auto fileOf = [&](const TimeDirectory& t) { return theCase.root() / t.name / "cloud.vtp"; };
     // M(0): the first time of the case with masses (read again below if it is also selected; clouds are small
@@ -120,7 +158,8 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
     for (const TimeDirectory& t : selection.all) {
         const Cloud<D> cloud = readCloud<D>(fileOf(t));
         if (!cloud.hasScalarField(massField)) continue;
-        ledger.emplace(regions.measure(cloud, cloud.scalarField(massField)).total);
+        const std::vector<const RigidState<D>*> placed = placementsAt(regions, bodies, t.time, states);
+        ledger.emplace(regions.measure(cloud, cloud.scalarField(massField), nullptr, &placed).total);
         startName = t.name;
         startInOut = ledgerAt(theCase.root() / t.name);
         break;
@@ -143,7 +182,8 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
             skipped.push_back(t.name);
             continue;
         }
-        const RegionMassTally tally = regions.measure(cloud, cloud.scalarField(massField));
+        const std::vector<const RigidState<D>*> placed = placementsAt(regions, bodies, t.time, states);
+        const RegionMassTally tally = regions.measure(cloud, cloud.scalarField(massField), nullptr, &placed);
         // The ledger since M(0)'s time: what entered and left between it and t.
         const std::pair<double, double> inOut = ledgerAt(theCase.root() / t.name);
         ledger->add(inOut.first - startInOut.first - ledger->inflow(), inOut.second - startInOut.second - ledger->outflow());

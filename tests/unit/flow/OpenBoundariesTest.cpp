@@ -63,6 +63,45 @@ void expectInputError(const std::string& scene, const std::string& walls, const 
     }
 }
 
+/// A 2D tank with a wall 'inlet' of the given shape that the body 'inlet' turns about `origin` at 1 rad/s, the inlet
+/// an inflow at U = (1, 0): the cloud generated, the boundaries and the open patches built at t = 0.
+struct TurningInlet {
+    PointCloudSpec<2> spec;
+    Cloud<2> cloud;
+    std::vector<SourceLocation> at;
+    std::unique_ptr<Boundaries<2>> boundaries;
+    std::unique_ptr<OpenBoundaries<2>> open;
+
+    TurningInlet(const std::string& inletWall, const std::string& origin) {
+        spec = readPointCloudSpec<2>(Dictionary::readString("dimension 2;\nspacing { h 0.03; }\n"
+                                                            "fluid { type box; min (0 0); max (0.3 0.3); }\nwalls\n(\n"
+                                                            "    { name tank;  shape { type box; min (-0.5 -0.1); max (0.5 0.5); } fluidSide inside; }\n"
+                                                            "    " + inletWall + "\n);\n"));
+        cloud = generatePointCloud(spec);
+        const Dictionary walls = Dictionary::readString("tank { type slip; } inlet { type inflow; velocity (1 0); }");
+        std::vector<std::shared_ptr<const BoundaryCondition<2>>> conditions;
+        for (const std::string& p : cloud.wallPatches()) {
+            conditions.push_back(wallConditionSelector<2>().create(walls.subDict(p), {.dimension = 2}));
+            at.push_back(walls.whereOf(p));
+        }
+        const Dictionary geometry = Dictionary::readString(
+            "bodies { inlet { motion { type rotatingMotion; origin " + origin + "; omega 1; } } }");
+        boundaries = std::make_unique<Boundaries<2>>(conditions, at, cloud.wallPatches(), spec.walls,
+                                                     readBodies<2>(geometry, {"tank", "inlet"}), 0.0);
+        open = std::make_unique<OpenBoundaries<2>>(*boundaries, cloud, spec, at);
+    }
+
+    /// Turn the inlet to time t and add the layers due over (t - dt, t]: how many, appended from index `first`,
+    /// from[k] the inflow point the k-th entered at.
+    std::size_t layersAt(double t, double dt, std::vector<std::size_t>& from, std::size_t& first) {
+        boundaries->moveWalls(cloud, t);
+        std::vector<char> hidden;
+        boundaries->hiddenWallPoints(cloud, 0.2, hidden);
+        first = cloud.size();
+        return open->addLayers(cloud, *boundaries, hidden, t, dt, spec.spacing, spec.spacingRatio, &from);
+    }
+};
+
 } // namespace
 
 // Every step: the cloud's mass is what it started with plus what entered minus what left, to round-off; what
@@ -213,36 +252,13 @@ TEST(OpenChannel, AVelocityTableRampsTheInflow) {
 // travel) from the inlet where it is now, in front of the point it entered at, and enters with the body's velocity
 // there plus U.
 TEST(OpenBoundaries, AMovingInflowInjectsOnThePatchWhereItIsNow) {
-    const Dictionary d = Dictionary::readString(R"(
-dimension 2;
-spacing { h 0.03; }
-fluid { type box; min (0 0); max (0.3 0.3); }
-walls
-(
-    { name tank;  shape { type box; min (-0.5 -0.1); max (0.5 0.5); } fluidSide inside; }
-    { name inlet; shape { type halfSpace; point (0 0.15); normal (-1 0); } fluidSide inside; }
-);
-)");
-    const PointCloudSpec<2> spec = readPointCloudSpec<2>(d);
-    Cloud<2> cloud = generatePointCloud(spec);
-    const Dictionary walls = Dictionary::readString("tank { type slip; } inlet { type inflow; velocity (1 0); }");
-    std::vector<std::shared_ptr<const BoundaryCondition<2>>> conditions;
-    std::vector<SourceLocation> at;
-    for (const std::string& p : cloud.wallPatches()) {
-        conditions.push_back(wallConditionSelector<2>().create(walls.subDict(p), {.dimension = 2}));
-        at.push_back(walls.whereOf(p));
-    }
-    const Dictionary geometry = Dictionary::readString(
-        "bodies { inlet { motion { type rotatingMotion; origin (0 0.15); omega 1; } } }");
-    Boundaries<2> boundaries(conditions, at, cloud.wallPatches(), spec.walls, readBodies<2>(geometry, {"tank", "inlet"}), 0.0);
-    OpenBoundaries<2> open(boundaries, cloud, spec, at);
+    TurningInlet scene("{ name inlet; shape { type halfSpace; point (0 0.15); normal (-1 0); } fluidSide inside; }", "(0 0.15)");
+    Cloud<2>& cloud = scene.cloud;
+    Boundaries<2>& boundaries = *scene.boundaries;
     const double t = 0.2, dt = 0.015; // 1.35 spacings of travel at U.n_in = cos(0.2)
-    boundaries.moveWalls(cloud, t);
-    std::vector<char> hidden;
-    boundaries.hiddenWallPoints(cloud, 0.2, hidden);
     std::vector<std::size_t> from;
-    const std::size_t first = cloud.size();
-    const std::size_t added = open.addLayers(cloud, boundaries, hidden, t, dt, spec.spacing, spec.spacingRatio, &from);
+    std::size_t first = 0;
+    const std::size_t added = scene.layersAt(t, dt, from, first);
     ASSERT_GT(added, 5u);
     ASSERT_EQ(from.size(), added);
     const WallSurface<2>& inlet = boundaries.walls()[1];
@@ -261,6 +277,34 @@ walls
         const Vec<2> expected = Vec<2>(-r.y(), r.x()) + Vec<2>(1, 0);
         const BoundaryCondition<2>& c = boundaries.condition(cloud.patch()[from[k]]);
         EXPECT_LT((c.velocity(t, boundaries.wallVelocity(cloud.patch()[from[k]], w), n, Vec<2>::Zero()) - expected).norm(), 1e-12);
+    }
+}
+
+// A closed inlet body on a turning body (the inlet disc of tutorials/screwConveyor): only the face whose inward
+// normal lies within 60 degrees of U injects, each new point in front of that face where it is now; the back and
+// the sides of the body add nothing.
+TEST(OpenBoundaries, AClosedInletBodyInjectsThroughTheFaceUFacesOnly) {
+    TurningInlet scene("{ name inlet; shape { type box; min (-0.2 0.1); max (-0.15 0.2); } fluidSide outside; }", "(-0.175 0.15)");
+    Cloud<2>& cloud = scene.cloud;
+    Boundaries<2>& boundaries = *scene.boundaries;
+    const Vec<2> centre(-0.175, 0.15);
+    const double t = 0.2, dt = 0.015;
+    std::vector<std::size_t> from;
+    std::size_t first = 0;
+    const std::size_t added = scene.layersAt(t, dt, from, first);
+    // The +x face (0.1 long, 0.0111 spacing): its points, corners included, 9 to 11 of them.
+    EXPECT_GE(added, 8u);
+    EXPECT_LE(added, 11u);
+    ASSERT_EQ(from.size(), added);
+    const WallSurface<2>& inlet = boundaries.walls()[1];
+    const Vec<2> n(std::cos(0.2), std::sin(0.2)); // the turned +x face's outward normal
+    const double dx = 0.37 * 0.03, excess = dt * std::cos(0.2) - dx;
+    for (std::size_t k = 0; k < added; ++k) {
+        const Vec<2>& y = cloud.positions()[first + k];
+        const Vec<2>& w = cloud.positions()[from[k]];
+        EXPECT_NEAR((w - centre).dot(n), 0.025, 1e-9);                   // its point is on the turned +x face
+        EXPECT_NEAR(inlet.shape->signedDistance(y), dx + excess, 1e-9);  // in front of that face, where it is now
+        EXPECT_LT(((y - w) - (dx + excess) * n).norm(), 1e-9);
     }
 }
 

@@ -231,4 +231,44 @@ TEST(VolumeCorrection, NonPositiveMaxDisplacementIsRejectedWithFileLine) {
     }
 }
 
+// boundaryAsks: a layer 0.04 m deep on the floor (five points; no gravity) shortened by 1 % along the floor after
+// its masses were set. Its wall and free-surface rows ask a fifth of what it asks, which the solve drops (the
+// paper's way); handed to the interior rows of their supports, the first step delivers more of it.
+TEST(VolumeCorrection, BoundaryAsksHandedToInteriorRowsAreDelivered) {
+    const std::string layer = "dimension 2; spacing { h 0.02; } spacingRatio 0.37;\n"
+                              "fluid { type box; min (0.1 0); max (0.4 0.04); }\n"
+                              "walls ( { name tank; shape { type box; min (0 0); max (0.5 0.5); } fluidSide inside; } );\n";
+    const auto firstStep = [&](const std::string& asks) {
+        std::string solution = corrected;
+        solution.replace(solution.find("volumeCorrection { enabled yes; }"), std::string("volumeCorrection { enabled yes; }").size(),
+                         "volumeCorrection { enabled yes; boundaryAsks " + asks + "; }");
+        TestCase c(layer, control(0.05, 1) + "functions { budget { type volumeBudget; } }\n", solution,
+                   "rho 1000; nu 1e-6;", "value (0 0);");
+        {
+            SolverRun<2> first(c);
+            first.solver().write();
+        }
+        const auto file = c.path() / "0" / "cloud.vtp";
+        Cloud<2> cloud = readCloud<2>(file);
+        for (std::size_t i = 0; i < cloud.size(); ++i)
+            if (cloud.kinds()[i] != PointKind::wall) cloud.positions()[i].x() = 0.25 + 0.99 * (cloud.positions()[i].x() - 0.25);
+        writeCloud(cloud, file, 0.0);
+        SolverRun<2> run(c);
+        run.step();
+        const VolumeChanges& sums = dynamic_cast<const VolumeBudget<2>*>(run.functions().find("budget"))->sums();
+        return std::array<double, 3>{sums.correction / sums.asked, (sums.askedAtSurface + sums.askedAtWalls) / sums.asked,
+                                     sums.volume / run.solver().initialVolume() - 1};
+    };
+    const auto dropped = firstStep("dropped"), walls = firstStep("walls"), both = firstStep("wallsAndSurface");
+    std::printf("    delivered / asked in the first step: %.3f dropped, %.3f walls, %.3f wallsAndSurface (wall and surface "
+                "rows ask %.3f of it); volume error after it %.2e, %.2e, %.2e\n",
+                dropped[0], walls[0], both[0], dropped[1], dropped[2], walls[2], both[2]);
+    // Measured: 0.700 dropped, 0.758 walls, 0.875 wallsAndSurface (the wall and surface rows ask 0.208); the volume
+    // after it -2.57e-3, -2.04e-3 and -9.75e-4 off V0 (shortened by 1e-2). Bounds: half the measured gains.
+    EXPECT_GT(dropped[1], 0.15); // the boundary rows ask a fifth
+    EXPECT_GT(walls[0], dropped[0] + 0.03);
+    EXPECT_GT(both[0], walls[0] + 0.06);
+    EXPECT_LT(std::abs(both[2]), 0.5 * std::abs(dropped[2]));
+}
+
 } // namespace conflux::test

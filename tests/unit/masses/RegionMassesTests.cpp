@@ -38,6 +38,15 @@ Cloud<2> randomCloud(std::size_t n, unsigned seed) {
     return cloud;
 }
 
+/// A box-typed region of that name and shape (its entry and frame left empty).
+MassRegion<2> regionOf(std::string name, std::shared_ptr<const Shape<2>> shape) {
+    MassRegion<2> r;
+    r.name = std::move(name);
+    r.shape = std::move(shape);
+    r.type = "box";
+    return r;
+}
+
 // One overload, so a braced list of regions is never mistaken for a RegionMasses to copy.
 RegionMasses<2> regionsOf(std::vector<MassRegion<2>> regions) {
     return RegionMasses<2>(std::move(regions));
@@ -61,6 +70,42 @@ TEST(RegionMasses, UsageSnippetReadsEveryRegionInOrder) {
     EXPECT_EQ(regions.regions()[1].type, "sphere");
     EXPECT_EQ(regions.regions()[3].name, "basin");
     EXPECT_EQ(regions.regions()[3].where.line, 7);
+    EXPECT_EQ(regions.regions()[3].frame, "");
+    EXPECT_FALSE(regions.moving());
+}
+
+// A region with a frame moves with its body: given where the body is at t = 0, it holds the points that sit in it
+// where the body has moved to (turned and shifted), exactly the points the fixed region would hold at the body's
+// t = 0 placement; without the body's placement measure() refuses.
+TEST(RegionMasses, ARegionWithAFrameMovesWithItsBody) {
+    const auto regions = RegionMasses<2>::read(Dictionary::readString(
+        "regions { fixed { type box; min (0.05 0.02); max (0.1 0.08); } "
+        "riding { type box; min (0.05 0.02); max (0.1 0.08); frame car; } }", "massRegions"));
+    const Cloud<2> cloud = randomCloud(4000, 7);
+    const std::vector<double>& m = cloud.scalarField("mass");
+    // The car turned by 0.3 rad and moved by (0.12, 0.03): carry the cloud with it, so that in the car's frame every
+    // point sits where it was.
+    RigidState<2> car;
+    car.R << std::cos(0.3), -std::sin(0.3), std::sin(0.3), std::cos(0.3);
+    car.c = Vec<2>(0.12, 0.03);
+    Cloud<2> carried = cloud;
+    for (Vec<2>& x : carried.positions()) x = car.place(x);
+    const RigidState<2> start; // the car where it was at t = 0
+    const std::vector<const RigidState<2>*> atStart{nullptr, &start}, now{nullptr, &car};
+    const RegionMassTally before = regions.measure(cloud, m, nullptr, &atStart);
+    const RegionMassTally after = regions.measure(carried, m, nullptr, &now);
+    ASSERT_GT(before.count[0], 50u);
+    EXPECT_EQ(before.count[1], before.count[0]); // at t = 0 the riding region is the fixed one
+    EXPECT_EQ(before.mass[1], before.mass[0]);
+    EXPECT_EQ(after.count[1], before.count[0]); // it went with the car and its points
+    EXPECT_NEAR(after.mass[1], before.mass[0], 1e-12 * before.mass[0]);
+    EXPECT_LT(after.count[0], before.count[0] / 2); // the fixed one stayed behind
+    EXPECT_DOUBLE_EQ(after.total, before.total);
+    EXPECT_TRUE(regions.moving());
+    EXPECT_EQ(regions.regions()[1].frame, "car");
+    EXPECT_EQ(regions.regions()[1].frameWhere.line, 1);
+    const std::string message = messageOf<RuntimeError>([&] { regions.measure(carried, m); });
+    EXPECT_NE(message.find("region 'riding' moves with body 'car'"), std::string::npos) << message;
 }
 
 TEST(RegionMasses, TotalsAndRegionMassesMatchABruteForceSum) {
@@ -96,7 +141,7 @@ TEST(RegionMasses, RegionsAreClosedSoBoundaryPointsCount) {
     cloud.add(Vec<2>(1 + 1e-6, 0.5), PointKind::interior, Vec<2>::Zero(), 0.1); // 1e-5 h outside
     cloud.scalarField("mass") = {1, 2, 4};
     const RegionMasses<2> regions =
-        regionsOf({{"tank", std::make_shared<Box<2>>(Vec<2>(0, 0), Vec<2>(1, 1)), "box", {}}});
+        regionsOf({regionOf("tank", std::make_shared<Box<2>>(Vec<2>(0, 0), Vec<2>(1, 1)))});
     const RegionMassTally t = regions.measure(cloud, cloud.scalarField("mass"));
     EXPECT_DOUBLE_EQ(t.mass[0], 3);
     EXPECT_EQ(t.count[0], 2u);
@@ -109,7 +154,7 @@ TEST(RegionMasses, AMaskLeavesPointsOut) {
     std::vector<char> counted(cloud.size(), 1);
     counted[0] = counted[10] = 0;
     const RegionMasses<2> regions =
-        regionsOf({{"all", std::make_shared<Box<2>>(Vec<2>(-1, -1), Vec<2>(1, 1)), "box", {}}});
+        regionsOf({regionOf("all", std::make_shared<Box<2>>(Vec<2>(-1, -1), Vec<2>(1, 1)))});
     const RegionMassTally t = regions.measure(cloud, m, &counted);
     double expected = 0;
     for (std::size_t i = 0; i < cloud.size(); ++i)
@@ -188,10 +233,10 @@ TEST(RegionMasses, MismatchedMassesAndRepeatedNamesAreRejected) {
                   .find("the cloud has 5 points, the masses 4"),
               std::string::npos);
     const auto box = std::make_shared<Box<2>>(Vec<2>(0, 0), Vec<2>(1, 1));
-    EXPECT_NE(messageOf<std::invalid_argument>([&] { regionsOf({{"a", box, "box", {}}, {"a", box, "box", {}}}); })
+    EXPECT_NE(messageOf<std::invalid_argument>([&] { regionsOf({regionOf("a", box), regionOf("a", box)}); })
                   .find("two regions named 'a'"),
               std::string::npos);
-    EXPECT_NE(messageOf<std::invalid_argument>([] { regionsOf({{"a", nullptr, "box", {}}}); }).find("'a' has no shape"),
+    EXPECT_NE(messageOf<std::invalid_argument>([] { regionsOf({regionOf("a", nullptr)}); }).find("'a' has no shape"),
               std::string::npos);
 }
 
