@@ -2,7 +2,7 @@
 # Applications and tutorials as a user runs them (shell scripts, judged by exit code).
 add_test(NAME pointCloudGenerate.commandLineAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pointCloudGenerate.sh ${CMAKE_BINARY_DIR}/bin)
-foreach(tutorial adaptiveRefinement damBreak damBreak3D droplet dropsFalling hydrostatic movingTank movingTank3D openChannel screwConveyor standingWave stirredTank wavemaker)
+foreach(tutorial adaptiveRefinement damBreak damBreak3D droplet dropsFalling hydrostatic movingTank movingTank3D openChannel screwConveyor standingWave stirredTank waterCrossing wavemaker)
   add_test(NAME tutorial.${tutorial} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tutorials.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin ${tutorial})
 endforeach()
 add_test(NAME stl.tanksAsStlFilesAndBadInput COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stl.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)

@@ -50,6 +50,13 @@ if [ "$case" = screwConveyor ]; then
     # minutes for both methods side by side). Its figures are checked below against its own measured values.
     sed -i 's/^endTime .*/endTime         0.188495559;/' system/controlDict
 fi
+if [ "$case" = waterCrossing ]; then
+    # The coarse version: h 0.2 instead of 0.135 (four points across the water's depth) and to t = 0.4 s, while the car
+    # gathers speed and its bow wave forms (the tutorial takes about 10 minutes for both methods side by side). Its
+    # figures are checked below against its own measured values.
+    sed -i 's/^spacing .*/spacing         { h 0.2; }/' system/pointCloudDict
+    sed -i 's/^endTime .*/endTime         0.4;/' system/controlDict
+fi
 ./Allrun > Allrun.out 2>&1 || { echo "FAILED: Allrun of $case"; cat Allrun.out; cat log.* 2>/dev/null | tail -20; exit 1; }
 cat Allrun.out
 failures=0
@@ -307,6 +314,28 @@ if [ "$case" = screwConveyor ]; then
     below "${largest:-99}" 8 || { echo "FAILED: corrected volume ${largest} % off the ledger at most > 8 %"; failures=$((failures + 1)); }
     below 12 "${lastS:-0}" || { echo "FAILED: the standard run lost ${lastS} % (< 12 %: it kept what the paper says it loses)"; failures=$((failures + 1)); }
     below "${frontS:-1}" "${front:-0}" || { echo "FAILED: the corrected front $front m is behind the standard one ($frontS m)"; failures=$((failures + 1)); }
+fi
+if [ "$case" = waterCrossing ]; then
+    # Issue 30 (coarse, to 0.4 s): the ledger closes (Allrun's massReport -tolerance 1e-12 stops it otherwise), the water
+    # under the car and everywhere else (regions that ride with the car) add up to the total at every written time, the
+    # corrected volume stays near the start's, the water rises under the car, and no point runs away (the wheels' rims
+    # move at twice the car's speed). Measured (this test's run): the regions add up to 1.7e-9 (the 9 digits of
+    # mass.dat), the volume change at 0.4 s -0.86 % corrected and -5.56 % standard, the water in the car's footprint
+    # up to z = 0.345 m (the underbody at 0.25 m), |v|max 6.0 m/s (the rims). Bounds: about three times the corrected
+    # change and below the standard one's; above the underbody; twice the rims' speed.
+    checks=$((checks + 6))
+    sum=$(awk '/^regions: under the car/ { print $(NF - 3) }' Allrun.out)
+    read -r change changeS < <(awk '/^volume change at/ { v = $8; gsub(/[%+-]/, "", v); printf "%s ", v } END { print "" }' Allrun.out)
+    rise=$(awk '/^the water rose under the car/ { print $10; exit }' Allrun.out)
+    vmax() { grep '^Time' "$1" | awk '{ for (i = 1; i < NF; i++) if ($i == "|v|max" && $(i + 1) > m) m = $(i + 1) } END { print m + 0 }'; }
+    v1=$(vmax log.meshfreeFoam)
+    echo "waterCrossing (coarse): regions add up to ${sum}, volume change ${change} % (corrected) ${changeS} % (standard), water under the car up to z = ${rise} m, |v|max ${v1} m/s"
+    below "${sum:-1}" 1e-8 || { echo "FAILED: the regions' masses miss the total by ${sum}"; failures=$((failures + 1)); }
+    below "${change:-99}" 2.5 || { echo "FAILED: corrected volume change ${change} % > 2.5 %"; failures=$((failures + 1)); }
+    below 0.28 "${rise:-0}" || { echo "FAILED: the water under the car rose only to ${rise} m (< 0.28)"; failures=$((failures + 1)); }
+    below "${v1:-99}" 12 || { echo "FAILED: |v|max ${v1} m/s > 12"; failures=$((failures + 1)); }
+    below "${change:-99}" "${changeS:-0}" || { echo "FAILED: the corrected run changed its volume more than the standard one (${change} % against ${changeS} %)"; failures=$((failures + 1)); }
+    [ -s volume.png ] || { echo "FAILED: no volume.png"; failures=$((failures + 1)); }
 fi
 ./Allclean
 [ -e 0 ] && { echo "FAILED: Allclean left 0/"; failures=$((failures + 1)); }
