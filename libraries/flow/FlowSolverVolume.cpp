@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace conflux {
 
@@ -123,26 +124,26 @@ void FlowSolver<D>::handOverAsks(std::vector<double>& e) const {
     const auto& V = cloud_.scalarField(volumeName);
     const auto& x = cloud_.positions();
     std::vector<double> handed(e.size(), 0.0);
+    std::vector<std::pair<std::uint32_t, double>> receivers; // (row, weight) of one boundary row's support
     for (std::size_t k = 0; k < e.size(); ++k) {
         if (e[k] == 0 || active_->enforcesDivergence(k)) continue;
         const bool wall = cloud_.kinds()[active_->toFull[k]] == PointKind::wall;
         if (!wall && !surface) continue;
         const std::size_t i = active_->toFull[k];
+        const double h2 = cloud_.h()[i] * cloud_.h()[i];
+        receivers.clear();
         double sum = 0;
-        const auto columns = active_->stencils.columns(k);
-        for (std::uint32_t j : columns) {
+        for (std::uint32_t j : active_->stencils.columns(k)) {
             if (!active_->enforcesDivergence(j)) continue;
             const std::size_t fj = active_->toFull[j];
-            sum += V[fj] * std::exp(-2 * (x[fj] - x[i]).squaredNorm() / (cloud_.h()[i] * cloud_.h()[i]));
+            const double w = V[fj] * std::exp(-2 * (x[fj] - x[i]).squaredNorm() / h2);
+            receivers.emplace_back(j, w);
+            sum += w;
         }
         if (!(sum > 0)) continue;
+        // Row j receives ask w_j / sum of volume, a relative change of that over V_j.
         const double ask = e[k] * V[i];
-        for (std::uint32_t j : columns) {
-            if (!active_->enforcesDivergence(j)) continue;
-            const std::size_t fj = active_->toFull[j];
-            const double w = V[fj] * std::exp(-2 * (x[fj] - x[i]).squaredNorm() / (cloud_.h()[i] * cloud_.h()[i]));
-            handed[j] += ask * w / sum / V[fj];
-        }
+        for (const auto& [j, w] : receivers) handed[j] += ask * w / sum / V[active_->toFull[j]];
         e[k] = 0;
     }
     for (std::size_t k = 0; k < e.size(); ++k) e[k] += handed[k];

@@ -358,11 +358,9 @@ template <int D> void RegionMass<D>::execute(const FlowFields<D>& f) {
         throw RuntimeError("function object " + this->name() + " (regionMass): the case carries no representative "
                            "masses; turn them on in system/gfdmSolution: representativeMass { enabled yes; }");
     // A region that moves with a body: where its body is now (an unknown body: InputError at its `frame` entry).
-    std::vector<const RigidState<D>*> placements(regions_.regions().size(), nullptr);
-    for (std::size_t k = 0; k < placements.size(); ++k) {
-        const MassRegion<D>& r = regions_.regions()[k];
-        if (!r.frame.empty()) placements[k] = &placementOf(BodyFrame{r.frame, r.frameWhere}, f);
-    }
+    const std::vector<const RigidState<D>*> placements = regions_.placements(
+        [&](const std::string& body) { return f.boundaries ? f.boundaries->placement(body) : nullptr; },
+        f.boundaries ? f.boundaries->bodyNames() : std::vector<std::string>{});
     tally_ = regions_.measure(f.cloud, *f.mass, nullptr, &placements);
     if (!ledger_) {
         ledger_.emplace(tally_.total);

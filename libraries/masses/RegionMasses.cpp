@@ -72,6 +72,23 @@ template <int D> bool RegionMasses<D>::moving() const {
 }
 
 template <int D>
+std::vector<const RigidState<D>*>
+RegionMasses<D>::placements(const std::function<const RigidState<D>*(const std::string&)>& placementOf,
+                            const std::vector<std::string>& bodyNames) const {
+    std::vector<const RigidState<D>*> placed(regions_.size(), nullptr);
+    for (std::size_t k = 0; k < regions_.size(); ++k) {
+        const MassRegion<D>& r = regions_[k];
+        if (r.frame.empty()) continue;
+        placed[k] = placementOf(r.frame);
+        if (!placed[k])
+            throw InputError(r.frameWhere, "frame",
+                             "a body of constant/geometry (" + (bodyNames.empty() ? std::string("none") : joinWords(bodyNames)) + ")",
+                             "'" + r.frame + "'");
+    }
+    return placed;
+}
+
+template <int D>
 RegionMassTally RegionMasses<D>::measure(const Cloud<D>& cloud, const std::vector<double>& mass,
                                          const std::vector<char>* counted,
                                          const std::vector<const RigidState<D>*>* placements) const {

@@ -44,6 +44,7 @@
 #include "core/Keys.hpp"
 #include "geometry/RigidMotion.hpp"
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -86,6 +87,12 @@ public:
 
     /// Whether some region moves with a body.
     bool moving() const;
+    /// One placement per region for measure(): null for a fixed one; for one with a `frame`, placementOf(body) (the
+    /// body's placement now). A body placementOf does not know (null) is an InputError at the region's `frame` entry
+    /// naming the bodies there are (bodyNames).
+    std::vector<const RigidState<D>*>
+    placements(const std::function<const RigidState<D>*(const std::string&)>& placementOf,
+               const std::vector<std::string>& bodyNames) const;
     /// The total and per-region masses of a cloud; mass[i] is m̂ of point i; counted (optional) masks points;
     /// placements (optional, one per region, null for a fixed one): where each moving region's body is now.
     RegionMassTally measure(const Cloud<D>& cloud, const std::vector<double>& mass,

@@ -84,27 +84,21 @@ template <int D> RegionMasses<D> readRegions(const Case& theCase, const Argument
     return RegionMasses<D>(std::vector<MassRegion<D>>{});
 }
 
-/// Where each region is at time t: null for a fixed one, the placement of its body for one with a `frame`
-/// (InputError at the frame's entry for a body constant/geometry does not have).
+/// Where each region is at time t (RegionMasses::placements): its body's placement for one with a `frame`.
 template <int D>
 std::vector<const RigidState<D>*> placementsAt(const RegionMasses<D>& regions, const Bodies<D>& bodies, double t,
                                                std::vector<RigidState<D>>& states) {
+    if (!regions.moving()) return {};
     states = bodies.states(t);
-    std::vector<const RigidState<D>*> placed(regions.regions().size(), nullptr);
-    for (std::size_t k = 0; k < placed.size(); ++k) {
-        const MassRegion<D>& r = regions.regions()[k];
-        if (r.frame.empty()) continue;
-        std::vector<std::string> names;
-        for (std::size_t b = 0; b < bodies.size(); ++b) {
-            if (bodies.body(b).name == r.frame) placed[k] = &states[b];
-            names.push_back(bodies.body(b).name);
-        }
-        if (!placed[k])
-            throw InputError(r.frameWhere, "frame",
-                             "a body of constant/geometry (" + (names.empty() ? std::string("none") : joinWords(names)) + ")",
-                             "'" + r.frame + "'");
-    }
-    return placed;
+    std::vector<std::string> names;
+    for (std::size_t b = 0; b < bodies.size(); ++b) names.push_back(bodies.body(b).name);
+    return regions.placements(
+        [&](const std::string& body) -> const RigidState<D>* {
+            for (std::size_t b = 0; b < names.size(); ++b)
+                if (names[b] == body) return &states[b];
+            return nullptr;
+        },
+        names);
 }
 
 /// The bodies of constant/geometry, for regions that move with one (none: an empty set).
@@ -159,7 +153,7 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
         const Cloud<D> cloud = readCloud<D>(fileOf(t));
         if (!cloud.hasScalarField(massField)) continue;
         const std::vector<const RigidState<D>*> placed = placementsAt(regions, bodies, t.time, states);
-        ledger.emplace(regions.measure(cloud, cloud.scalarField(massField), nullptr, &placed).total);
+        ledger.emplace(regions.measure(cloud, cloud.scalarField(massField), nullptr, placed.empty() ? nullptr : &placed).total);
         startName = t.name;
         startInOut = ledgerAt(theCase.root() / t.name);
         break;
@@ -183,7 +177,7 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
             continue;
         }
         const std::vector<const RigidState<D>*> placed = placementsAt(regions, bodies, t.time, states);
-        const RegionMassTally tally = regions.measure(cloud, cloud.scalarField(massField), nullptr, &placed);
+        const RegionMassTally tally = regions.measure(cloud, cloud.scalarField(massField), nullptr, placed.empty() ? nullptr : &placed);
         // The ledger since M(0)'s time: what entered and left between it and t.
         const std::pair<double, double> inOut = ledgerAt(theCase.root() / t.name);
         ledger->add(inOut.first - startInOut.first - ledger->inflow(), inOut.second - startInOut.second - ledger->outflow());
