@@ -144,11 +144,16 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     f_.assign(n, 0.0);
     // The acceleration of each wall point's Neumann condition: the wall's, with the normal part that of the
     // fluid sliding along it (the Gaussian-weighted mean velocity of its fluid neighbours; WallMotion).
+    // Its part in the hydrostatic system, hydrostaticAcceleration: what is the same at every point of the wall (a
+    // translating wall's acceleration, or the translating frame's a turning wall rides on; WallMotion); the rest
+    // goes with the projection (dynamicNeumann).
     neumannAcceleration.assign(n, Vec<D>::Zero());
+    hydrostaticAcceleration.assign(n, Vec<D>::Zero());
     for (std::size_t k = 0; k < n; ++k) {
         if (cloud.kinds()[k] != PointKind::wall) continue;
         const WallMotion<D>& wall = wallMotion[k];
         neumannAcceleration[k] = wall.acceleration;
+        hydrostaticAcceleration[k] = wall.frameAcceleration;
         if (!wall.needsSliding()) continue;
         const Vec<D> nk = stencils.normal(k);
         const Vec<D> u = fluidMean(k, velocity_).value_or(wall.velocity);
@@ -167,6 +172,7 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     // tests/benchmark/damBreakStudy went worse with the extension: 3 fronts above 5 % (1 before), a run with
     // 3.4 % of the energy left (at most 2.0 % before), written-time volume errors up to 9.7 % (8.0 %). So 2D
     // keeps p = 0.
+    dynamicNeumann.assign(n, 0.0);
     std::vector<std::uint32_t> near;
     const auto extendedSurfacePressure = [&](std::size_t k) {
         search.within(cloud.positions()[k], 2 * cloud.h()[k], near);
@@ -174,10 +180,10 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
         for (const std::uint32_t j : near) {
             if (cloud.kinds()[j] != PointKind::freeSurface) continue;
             const Vec<D> d = cloud.positions()[k] - cloud.positions()[j];
-            // The wall's own acceleration takes part, as in its Neumann condition: the fluid at rest in an
+            // A translating wall's acceleration takes part, as in its Neumann condition: the fluid at rest in an
             // accelerating tank has the hydrostatic field of g - a.
             if (d.squaredNorm() < nearest)
-                nearest = d.squaredNorm(), value = std::min(0.0, rho * (g - neumannAcceleration[k]).dot(d));
+                nearest = d.squaredNorm(), value = std::min(0.0, rho * (g - hydrostaticAcceleration[k]).dot(d));
         }
         return value;
     };
@@ -188,10 +194,19 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
             conditions_[k] = Condition::dirichlet(0.0); // an outflow onto the air: a drain, a free outfall
         else if (aboveWater[k])
             conditions_[k] = Condition::dirichlet(D == 3 ? extendedSurfacePressure(k) : 0.0);
-        else if (cloud.kinds()[k] == PointKind::wall)
-            conditions_[k] = Condition::neumann(
-                condition(k).hydrostaticNormalGradient(rho, g, neumannAcceleration[k], stencils.normal(k)));
-        else
+        else if (cloud.kinds()[k] == PointKind::wall) {
+            // The normal momentum balance dp/dn = rho (g - a).n in two parts, each with the pressure field it drives:
+            // gravity and the frame's uniform acceleration here (a linear field), the rest in the projection. With a
+            // turning wall's acceleration here the hydrostatic field of a tank turning with its water is harmonic
+            // with the wall's centripetal flux, r^2 - 2 z^2 (not the forced vortex's r^2), and the projection must
+            // take most of it off again; the one-sided gradients of the two large fields near the walls and the
+            // surface do not cancel, and the water swelled by 12.5 % in 0.25 s (tutorials/rotatingTank/README.md).
+            const Vec<D> nk = stencils.normal(k);
+            const Vec<D> dynamic = neumannAcceleration[k] - hydrostaticAcceleration[k];
+            conditions_[k] =
+                Condition::neumann(condition(k).hydrostaticNormalGradient(rho, g, hydrostaticAcceleration[k], nk));
+            dynamicNeumann[k] = condition(k).hydrostaticNormalGradient(rho, Vec<D>::Zero(), dynamic, nk);
+        } else
             conditions_[k] = Condition::pde();
     }
     matrix_.reset(static_cast<GlobalIndex>(n));
@@ -219,6 +234,9 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
             rhs_[k] = stencils.laplacianRow(k, 0.0, -1.0, f_[k], conditions_[k], row.values);
         }
     }
+    hydrostaticNeumannRow_.assign(n, 0);
+    for (std::size_t k = 0; k < n; ++k)
+        hydrostaticNeumannRow_[k] = conditions_[k].type == Condition::Type::neumann;
     keyPressureRows();
     pressureSolver.setMatrix(matrix_, rowKeys_);
     const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, pHyd);
@@ -318,7 +336,8 @@ template <int D>
 SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicted, double dt, double rho, double beta,
                                              const std::vector<double>& fullOldDivergence,
                                              const std::vector<double>& artificialDivergence) {
-    // Δp_dyn = rho/dt (div v* + beta div v^n); rows as in the hydrostatic system, Neumann data 0, except at
+    // Δp_dyn = rho/dt (div v* + beta div v^n); rows as in the hydrostatic system, Neumann data -rho a.n (0 at
+    // walls at rest), except at
     // the water line (contactLine): p_dyn = 0 there (METHOD §6.2 item 4). A Neumann row there leaves the
     // wall value an unconstrained one-sided extrapolation (it reached 25 kPa next to a surface point 0.45 h
     // away in the dam break), whose gradient throws the neighbouring surface point off: the dam break blew
@@ -327,8 +346,27 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
     // only in those rows, so (with reuseSetup > 1) the hydrostatic hierarchy preconditions it.
     const std::size_t n = cloud.size();
     if (n == 0) return nothingToSolve();
-    const std::vector<double> div = stencils.divergence(predicted);
-    if (std::find(contactLine.begin(), contactLine.end(), 1) != contactLine.end()) {
+    // The fluid's v* is its velocity of the last step carried to where it moved (plus gravity's and p_hyd's
+    // increments), while a wall row holds the wall's velocity now: what the fluid there will have after the
+    // projection, not before it. The part of it that the projection's share of the acceleration makes in the step,
+    // dt a (a = neumannAcceleration - hydrostaticAcceleration: a turning wall's, the sliding), is taken off for
+    // the divergence, so that the fluid rows next to the wall see one field; p_dyn's Neumann data -rho a.n puts
+    // it back at the wall. Where the wall's velocity comes from the fluid (slip: its tangential part is the
+    // fluid's, carried like it), only the normal part is taken off.
+    std::vector<Vec<D>> carried = predicted;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (cloud.kinds()[k] != PointKind::wall) continue;
+        Vec<D> a = neumannAcceleration[k] - hydrostaticAcceleration[k];
+        if (a.isZero(0)) continue;
+        if (condition(k).usesFluidVelocity()) {
+            const Vec<D> nk = stencils.normal(k);
+            a = a.dot(nk) * nk;
+        }
+        carried[k] -= dt * a;
+    }
+    const std::vector<double> div = stencils.divergence(carried);
+    const bool ownMatrix = std::find(contactLine.begin(), contactLine.end(), 1) != contactLine.end();
+    if (ownMatrix) {
         conditions_.resize(n);
         f_.assign(n, 0.0);
         for (std::size_t k = 0; k < n; ++k) {
@@ -353,6 +391,13 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
         // break, p_dyn 18 kPa, and kicked the fluid points next to it to several m/s). The interior rows next
         // to the wall carry the divergence constraint; the wall row keeps Δp and the Neumann condition.
         rhs_[k] = enforcesDivergence(k) ? -divergenceSource : 0.0;
+        // A Neumann row of a moving wall: its data -rho a.n (the row's coefficients are the matrix's).
+        const bool neumannRow = ownMatrix ? conditions_[k].type == Condition::Type::neumann : hydrostaticNeumannRow_[k];
+        if (neumannRow && dynamicNeumann[k] != 0) {
+            const CsrMatrix::Row row = matrix_.row(static_cast<LocalIndex>(k));
+            rowScratch_.assign(row.values.begin(), row.values.end());
+            rhs_[k] = stencils.laplacianRow(k, 0.0, -1.0, 0.0, Condition::neumann(dynamicNeumann[k]), rowScratch_);
+        }
     }
     return solveWithFreshSetupOnFailure(pressureSolver, pDyn);
 }

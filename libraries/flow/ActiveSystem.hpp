@@ -93,9 +93,14 @@ struct ActiveSystem {
     }
     std::vector<VelocityRow> velocityRows;
     std::vector<WallMotion<D>> wallMotion; ///< of the wall at each active wall point (at rest elsewhere)
-    /// The acceleration in each wall point's hydrostatic Neumann condition (its normal part the fluid's,
+    /// The acceleration of the fluid at each wall point for its Neumann condition (its normal part the fluid's,
     /// WallMotion::fluidNormalAcceleration; the last solveHydrostatic's)
     std::vector<Vec<D>> neumannAcceleration;
+    /// Its part in the hydrostatic rows, rho (g - a).n: the wall's uniform acceleration (WallMotion::frameAcceleration)
+    std::vector<Vec<D>> hydrostaticAcceleration;
+    /// The projection's Neumann data at each wall row, -rho a.n with a the rest, neumannAcceleration -
+    /// hydrostaticAcceleration (0 elsewhere and at walls at rest; the last solveHydrostatic's)
+    std::vector<double> dynamicNeumann;
     std::vector<double> pHyd, pDyn;
     std::vector<Vec<D>> pressureGradient; ///< grad p_hyd of the last hydrostatic solve
     NeighbourSearch<D> search;
@@ -111,6 +116,8 @@ private:
     void filterSurface(std::vector<Vec<D>>& v) const;
     void limitCorrection(const std::vector<Vec<D>>& predicted, std::vector<Vec<D>>& v) const;
     static SolveResult nothingToSolve();
+    std::vector<char> hydrostaticNeumannRow_; ///< the hydrostatic matrix's Neumann rows (the projection may re-use it)
+    std::vector<double> rowScratch_;
     bool holdUndominatedRows();
     enum class DirectFallback { yes, no };
     /// tolerance 0: the solver's own. matrix: the one the solver has (matrix_, or velocityMatrix_).

@@ -188,6 +188,14 @@ template <int D> WallMotion<D> Boundaries<D>::wallMotion(std::int32_t patch, con
     m.velocity = s.velocity(x);
     m.acceleration = s.acceleration(x);
     m.spin = s.spin();
+    const auto turns = [](const RigidState<D>& state) { return !(state.dR.isZero(0) && state.ddR.isZero(0)); };
+    if (!turns(s)) {
+        m.frameAcceleration = m.acceleration;
+    } else {
+        const int parent = bodies_.body(static_cast<std::size_t>(b)).parent;
+        if (parent >= 0 && !turns(states_[static_cast<std::size_t>(parent)]))
+            m.frameAcceleration = states_[static_cast<std::size_t>(parent)].acceleration(x);
+    }
     return m;
 }
 

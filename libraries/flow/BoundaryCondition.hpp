@@ -18,10 +18,13 @@
 //     double an = motion.fluidNormalAcceleration(normal, fluidVelocity);   // in dp/dn = rho (g.n - an)
 //
 // The rows (METHOD §4.3): the viscous predictor holds a wall point's velocity as given by velocity(); the
-// hydrostatic pressure has the embedded Neumann condition dp/dn = rho (g - a).n with a.n the normal
-// acceleration of the fluid that slides along the wall (WallMotion::fluidNormalAcceleration); the projection
-// has dp_dyn/dn = 0, since the predictor already carries the wall's normal velocity; and the water line takes
-// p_dyn = 0 (ActiveSystem).
+// pressure has the embedded Neumann condition dp/dn = rho (g - a).n with a.n the normal acceleration of the
+// fluid that slides along the wall (WallMotion::fluidNormalAcceleration), in two parts: the hydrostatic system
+// takes gravity and the acceleration that is the same at all the wall's points (WallMotion::frameAcceleration: a
+// tilted gravity, whose linear field it solves exactly), the projection the rest (a turning wall's, the sliding
+// along a curved or turning one), with the divergence of what the fluid's velocity carries
+// (ActiveSystem::solveProjection);
+// and the water line takes p_dyn = 0 (ActiveSystem).
 // fluidMean is the Gaussian-weighted mean velocity of the fluid points in the wall point's stencil (zero when
 // it has none); velocity() only uses it when usesFluidVelocity().
 // Open patches (issue 25): an inflow holds v = v_wall + U(t) at its points (U constant, `velocity`, or a `table`
@@ -48,6 +51,9 @@ template <int D> struct WallMotion {
     Vec<D> acceleration = Vec<D>::Zero();
     Mat<D> spin = Mat<D>::Zero();      ///< the body's angular velocity: spin r = omega x r
     Mat<D> curvature = Mat<D>::Zero(); ///< the derivative of the wall's normal (out of the fluid) along the wall
+    /// The part of acceleration that is the same at every point of the wall: all of it for a wall that only
+    /// translates, the translating parent's for a turning wall that rides on one (a wheel on a car), else 0
+    Vec<D> frameAcceleration = Vec<D>::Zero();
 
     /// Whether the normal acceleration of the fluid depends on how it slides (a rotating or a curved wall).
     bool needsSliding() const { return !spin.isZero(0) || !curvature.isZero(0); }

@@ -5,6 +5,7 @@
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 #include "flow/Boundaries.hpp"
+#include "flow/InterfaceHeight.hpp"
 #include "gfdm/Interpolation.hpp"
 #include "gfdm/NeighbourSearch.hpp"
 
@@ -41,23 +42,6 @@ std::string written(const Dictionary& d, const std::string& key) {
         text += t.str();
     }
     return "'" + text + "'";
-}
-
-/// The optional `frame` of extent and probes.
-std::optional<BodyFrame> frameOf(const Dictionary& d) {
-    if (!d.has("frame")) return std::nullopt;
-    return BodyFrame{d.get<std::string>("frame"), d.whereOf("frame")};
-}
-
-/// The placement now of the frame's body (InputError at its entry naming the bodies when there is none such).
-template <int D>
-const RigidState<D>& placementOf(const BodyFrame& frame, const FlowFields<D>& f) {
-    const RigidState<D>* state = f.boundaries ? f.boundaries->placement(frame.body) : nullptr;
-    if (state) return *state;
-    const std::vector<std::string> names = f.boundaries ? f.boundaries->bodyNames() : std::vector<std::string>{};
-    throw InputError(frame.where, "frame",
-                     "a body of constant/geometry (" + (names.empty() ? std::string("none") : joinWords(names)) + ")",
-                     "'" + frame.body + "'");
 }
 
 template <int D> Keys conservationKeys() {
@@ -143,11 +127,7 @@ std::unique_ptr<FunctionObject<D>> makeRegionMass(const Dictionary& d, const Che
 template <int D>
 std::unique_ptr<FunctionObject<D>> makeProbes(const Dictionary& d, const CheckContext&,
                                               const FunctionObjectSetup& setup) {
-    std::vector<Vec<D>> locations;
-    for (const Eigen::VectorXd& x : d.getVectorList("locations", D))
-        locations.push_back(x);
-    if (locations.empty())
-        throw InputError(d.whereOf("locations"), "locations", "a list of at least one location", "()");
+    std::vector<Vec<D>> locations = locationsOf<D>(d);
     const auto fields = d.get<std::vector<std::string>>("fields");
     if (fields.empty()) throw InputError(d.whereOf("fields"), "fields", "a list of at least one field", "()");
     StencilSettings settings;
@@ -157,6 +137,35 @@ std::unique_ptr<FunctionObject<D>> makeProbes(const Dictionary& d, const CheckCo
 }
 
 } // namespace
+
+std::optional<BodyFrame> frameOf(const Dictionary& d) {
+    if (!d.has("frame")) return std::nullopt;
+    return BodyFrame{d.get<std::string>("frame"), d.whereOf("frame")};
+}
+
+template <int D>
+const RigidState<D>& placementOf(const BodyFrame& frame, const FlowFields<D>& f) {
+    const RigidState<D>* state = f.boundaries ? f.boundaries->placement(frame.body) : nullptr;
+    if (state) return *state;
+    const std::vector<std::string> names = f.boundaries ? f.boundaries->bodyNames() : std::vector<std::string>{};
+    throw InputError(frame.where, "frame",
+                     "a body of constant/geometry (" + (names.empty() ? std::string("none") : joinWords(names)) + ")",
+                     "'" + frame.body + "'");
+}
+
+template <int D> std::vector<Vec<D>> locationsOf(const Dictionary& d) {
+    std::vector<Vec<D>> locations;
+    for (const Eigen::VectorXd& x : d.getVectorList("locations", D))
+        locations.push_back(x);
+    if (locations.empty())
+        throw InputError(d.whereOf("locations"), "locations", "a list of at least one location", "()");
+    return locations;
+}
+
+template std::vector<Vec<2>> locationsOf<2>(const Dictionary&);
+template std::vector<Vec<3>> locationsOf<3>(const Dictionary&);
+template const RigidState<2>& placementOf(const BodyFrame&, const FlowFields<2>&);
+template const RigidState<3>& placementOf(const BodyFrame&, const FlowFields<3>&);
 
 template <int D> const Selector<FunctionObject<D>, const FunctionObjectSetup&>& functionObjectSelector() {
     static const Selector<FunctionObject<D>, const FunctionObjectSetup&> table = [] {
@@ -170,6 +179,7 @@ template <int D> const Selector<FunctionObject<D>, const FunctionObjectSetup&>& 
         t.add("probes", probesKeys<D>(), makeProbes<D>);
         t.add("volumeBudget", volumeBudgetKeys<D>(), makeVolumeBudget<D>);
         t.add("regionMass", RegionMasses<D>::keys(), makeRegionMass<D>);
+        t.add("interfaceHeight", interfaceHeightKeys<D>(), makeInterfaceHeight<D>);
         return t;
     }();
     return table;

@@ -153,6 +153,13 @@ template <int D> struct FlowFields {
     double volumeIn = 0, volumeOut = 0, massIn = 0, massOut = 0;
 };
 
+/// The optional `frame NAME;` of a function object's dictionary.
+std::optional<BodyFrame> frameOf(const Dictionary& d);
+/// The `locations` of probes and interfaceHeight (InputError at the entry when the list is empty).
+template <int D> std::vector<Vec<D>> locationsOf(const Dictionary& d);
+/// Where the frame's body is now (InputError at the `frame` entry, naming the bodies, when there is none such).
+template <int D> const RigidState<D>& placementOf(const BodyFrame& frame, const FlowFields<D>& fields);
+
 /// What every function object is built with besides its dictionary.
 struct FunctionObjectSetup {
     std::string name;     ///< the entry's name in `functions` (names the output folder and file)

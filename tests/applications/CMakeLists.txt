@@ -2,7 +2,7 @@
 # Applications and tutorials as a user runs them (shell scripts, judged by exit code).
 add_test(NAME pointCloudGenerate.commandLineAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pointCloudGenerate.sh ${CMAKE_BINARY_DIR}/bin)
-foreach(tutorial adaptiveRefinement damBreak damBreak3D droplet dropsFalling hydrostatic movingTank movingTank3D openChannel screwConveyor standingWave stirredTank waterCrossing wavemaker)
+foreach(tutorial adaptiveRefinement damBreak damBreak3D droplet dropsFalling hydrostatic movingTank movingTank3D openChannel rotatingTank screwConveyor standingWave stirredTank waterCrossing wavemaker)
   add_test(NAME tutorial.${tutorial} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tutorials.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin ${tutorial})
 endforeach()
 add_test(NAME stl.tanksAsStlFilesAndBadInput COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stl.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin)
@@ -27,4 +27,5 @@ add_test(NAME report.generatorSmokeRun
 # The longest tests first (ctest -j schedules by cost; a fresh clone has no timings of its own yet).
 set_tests_properties(tutorial.wavemaker PROPERTIES COST 600)
 set_tests_properties(tutorial.movingTank3D PROPERTIES COST 200)
+set_tests_properties(tutorial.rotatingTank PROPERTIES COST 200)
 set_tests_properties(tutorial.damBreak PROPERTIES COST 90)

@@ -57,6 +57,12 @@ if [ "$case" = waterCrossing ]; then
     sed -i 's/^spacing .*/spacing         { h 0.2; }/' system/pointCloudDict
     sed -i 's/^endTime .*/endTime         0.4;/' system/controlDict
 fi
+if [ "$case" = rotatingTank ]; then
+    # The coarse version: h 0.025 and to t = 3 s instead of 0.02 and 4 s (the tutorial takes about 5 minutes for both
+    # methods; this one under 3). Its figures are checked below against its own measured values.
+    sed -i 's/^\( *h  *\)0.02;/\10.025;/' system/pointCloudDict
+    sed -i 's/^endTime .*/endTime         3;/' system/controlDict
+fi
 ./Allrun > Allrun.out 2>&1 || { echo "FAILED: Allrun of $case"; cat Allrun.out; cat log.* 2>/dev/null | tail -20; exit 1; }
 cat Allrun.out
 failures=0
@@ -183,10 +189,11 @@ if [ "$case" = movingTank ]; then
     echo "movingTank: slope off a/g by $slope %, largest volume change $dv"
 fi
 if [ "$case" = movingTank3D ]; then
-    # The turning cylinder on the accelerating carriage: the surface tilts to a/g within 2 % (measured -0.8 %), the
-    # water does not turn (slip: the swirl 0.05 m off the axis measured 3.1e-3 m/s, 0.3 % of the wall's speed;
-    # bound 2 %, within 10x of it; 5 % before issue 28) and follows the carriage (3.0e-3 m/s; bound 0.02). The
-    # standard method's 3D volume grows here (1.15 % by 2.5 s; bound 3 %).
+    # The turning cylinder on the accelerating carriage: the surface tilts to a/g within 2 % (measured -1.13 %; -0.8 %
+    # before the projection took the turning walls' acceleration), the water does not turn (slip: the swirl 0.05 m off
+    # the axis measured 3.2e-3 m/s, 0.3 % of the wall's speed; bound 2 %, within 10x of it; 5 % before issue 28) and
+    # follows the carriage (1.75e-3 m/s; bound 0.02). The standard method's 3D volume grows here (1.44 % by 2.5 s,
+    # 1.15 % before; bound 3 %).
     checks=$((checks + 4))
     slope=$(awk '/^mean surface slope/ { for (i = 2; i <= NF; i++) if ($i == "%)") { v = $(i - 1) + 0; print (v < 0 ? -v : v) } }' Allrun.out)
     read -r carriage swirl < <(awk '/^water on the axis/ { for (i = 1; i <= NF; i++) if ($i == "m/s;") c = $(i - 1); else if ($i == "m/s") s = $(i - 1); print c, s }' Allrun.out)
@@ -236,7 +243,8 @@ if [ "$case" = stirredTank ]; then
     # swirl at r = 0.085 m 0.037, 0.040 and 0.013 m/s (the paddle's tip 0.28 m/s; bound: it turns the paddle's
     # way), rise wall - axis 1.4, 4.1 and 3.5 mm (solid-body rotation 5.2 mm; bound: the wall stands higher), largest
     # volume change 4.4, 4.0 and 4.2 % (the moving blades lose or gain volume with the movement, more with longer
-    # steps: the tutorial itself loses 10.9 % by 2 s; bound 8 %).
+    # steps: the tutorial itself loses 10.9 % by 2 s; bound 8 %). Since the projection takes the paddle's acceleration
+    # (seed 1): swirl 0.030 m/s, rise 4.6 mm, volume change 4.6 % (the tutorial gains 10.2 % by 2 s).
     checks=$((checks + 3))
     dv=$(awk '/^points in the solver/ { for (i = 1; i <= NF; i++) if ($i == "largest") { v = $(i + 1) + 0; print (v < 0 ? -v : v) } }' Allrun.out)
     rise=$(awk '/^rise wall - axis/ { print $10 }' Allrun.out)
@@ -300,7 +308,8 @@ if [ "$case" = screwConveyor ]; then
     # casing, and the corrected material gets further to the right. Measured (the tutorial's run to 1.5 revolutions,
     # and a second run of the same settings): the corrected volume 0.84 % and 0.71 % below what entered at the end,
     # at most 2.7 % and 2.8 % in any step; the standard one 27.5 % below (the paper: all of it lost in two or three
-    # revolutions); fronts 0.061 m against 0.046 m. Bounds: about three times the corrected figures (the flow is
+    # revolutions); fronts 0.061 m against 0.046 m. Since the projection takes the turning screw's acceleration
+    # (tutorials/rotatingTank): 0.88 % and 2.23 % corrected, 36.3 % standard, fronts 0.060 and 0.046 m. Bounds: about three times the corrected figures (the flow is
     # chaotic at the flight's edge), and half the standard loss.
     checks=$((checks + 4))
     read -r last largest < <(awk '$0 == "== volume-corrected method" { on = 1 } $0 == "== standard method" { on = 0 }
@@ -321,7 +330,8 @@ if [ "$case" = waterCrossing ]; then
     # corrected volume stays near the start's, the water rises under the car, and no point runs away (the wheels' rims
     # move at twice the car's speed). Measured (this test's run): the regions add up to 1.7e-9 (the 9 digits of
     # mass.dat), the volume change at 0.4 s -0.86 % corrected and -5.56 % standard, the water in the car's footprint
-    # up to z = 0.345 m (the underbody at 0.25 m), |v|max 6.0 m/s (the rims). Bounds: about three times the corrected
+    # up to z = 0.345 m (the underbody at 0.25 m), |v|max 6.0 m/s (the rims); since the projection takes the turning
+    # wheels' acceleration, 2.0e-9, -0.73 %, -5.28 %, 0.337 m and 6.0 m/s. Bounds: about three times the corrected
     # change and below the standard one's; above the underbody; twice the rims' speed.
     checks=$((checks + 6))
     sum=$(awk '/^regions: under the car/ { print $(NF - 3) }' Allrun.out)
@@ -336,6 +346,22 @@ if [ "$case" = waterCrossing ]; then
     below "${v1:-99}" 12 || { echo "FAILED: |v|max ${v1} m/s > 12"; failures=$((failures + 1)); }
     below "${change:-99}" "${changeS:-0}" || { echo "FAILED: the corrected run changed its volume more than the standard one (${change} % against ${changeS} %)"; failures=$((failures + 1)); }
     [ -s volume.png ] || { echo "FAILED: no volume.png"; failures=$((failures + 1)); }
+fi
+if [ "$case" = rotatingTank ]; then
+    # Issue 23 (validation-data §K): the water spun up to the forced vortex, its surface heights (each radius zeroed at
+    # rest) over the last second against the paraboloid, with the paper's method. Measured (this coarse run): largest
+    # error of the mean heights 2.5 % of the rise (the tutorial, h 0.02 to 4 s: 2.3 %), corrected volume change at
+    # most 0.21 %, the standard's +29 % (before the projection took the turning wall's acceleration the standard run
+    # filled the tank and stopped at 1.8 s). Bounds: 4 % (the acceptance is 3 % for the tutorial), 1 %, and the
+    # standard above the corrected.
+    checks=$((checks + 4))
+    heights=$(awk '/^largest error of the mean heights/ { print $7; exit }' Allrun.out)
+    read -r dv dvS < <(awk '/^volume change: largest/ { v = $4; sub(",", "", v); v += 0; printf "%s ", (v < 0 ? -v : v) } END { print "" }' Allrun.out)
+    echo "rotatingTank (coarse): largest height error ${heights} % of the rise, volume change ${dv} (corrected) ${dvS} (standard)"
+    below "${heights:-99}" 4 || { echo "FAILED: surface heights ${heights} % of the rise off the paraboloid (> 4 %)"; failures=$((failures + 1)); }
+    below "${dv:-1}" 0.01 || { echo "FAILED: corrected volume change ${dv} > 0.01"; failures=$((failures + 1)); }
+    below "${dv:-1}" "${dvS:-0}" || { echo "FAILED: the corrected volume changed more than the standard one (${dv} against ${dvS})"; failures=$((failures + 1)); }
+    [ -s surface.png ] || { echo "FAILED: no surface.png"; failures=$((failures + 1)); }
 fi
 ./Allclean
 [ -e 0 ] && { echo "FAILED: Allclean left 0/"; failures=$((failures + 1)); }

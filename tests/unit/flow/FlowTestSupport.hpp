@@ -21,6 +21,8 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace conflux::test {
 
@@ -56,8 +58,12 @@ inline std::string control(double endTime, double writeInterval) {
 
 class TestCase : public TempDir {
 public:
+    /// files: more (path, text) pairs written before the cloud is generated (an STL its pointCloudDict reads).
     TestCase(const std::string& pointCloudDict, const std::string& controlDict, const std::string& gfdmSolution,
-             const std::string& transport = "rho 1000; nu 1e-6;", const std::string& g = "value (0 -9.81);") {
+             const std::string& transport = "rho 1000; nu 1e-6;", const std::string& g = "value (0 -9.81);",
+             const std::vector<std::pair<std::string, std::string>>& files = {}) {
+        for (const auto& [file, text] : files)
+            write(file, text);
         write("system/pointCloudDict", pointCloudDict);
         write("system/controlDict", controlDict);
         write("system/gfdmSolution", gfdmSolution);
@@ -75,11 +81,16 @@ public:
     /// Give every fluid point of the initial cloud the velocity u (a fluid moving with its tank).
     template <int D>
     void setInitialVelocity(const Vec<D>& u) const {
+        setInitialVelocity<D>([&](const Vec<D>&) { return u; });
+    }
+    /// Give every fluid point x of the initial cloud the velocity u(x).
+    template <int D, class Field>
+    void setInitialVelocity(const Field& u) const {
         const auto file = path() / "0" / "cloud.vtp";
         Cloud<D> cloud = readCloud<D>(file);
         auto& v = cloud.vectorField("velocity");
         for (std::size_t i = 0; i < cloud.size(); ++i)
-            if (cloud.kinds()[i] != PointKind::wall) v[i] = u;
+            if (cloud.kinds()[i] != PointKind::wall) v[i] = u(cloud.positions()[i]);
         writeCloud(cloud, file, 0.0);
     }
 };

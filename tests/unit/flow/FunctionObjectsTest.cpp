@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // FunctionObjects: conservation, extent and probes on a hand-made cloud; files, headers, bad input.
 #include "flow/FunctionObjects.hpp"
+#include "flow/InterfaceHeight.hpp"
 
 #include "../core/TestSupport.hpp"
 
@@ -390,7 +391,7 @@ TEST(FunctionObjects, RejectsBadInputWithFileAndLine) {
     };
     std::string msg = inputError([&] { make("functions\n{\n    front { type extnt; }\n}\n"); });
     EXPECT_TRUE(contains(msg, "controlDict:3:")) << msg;
-    EXPECT_TRUE(contains(msg, "conservation energy extent ledger probes")) << msg;
+    EXPECT_TRUE(contains(msg, "conservation energy extent interfaceHeight ledger probes")) << msg;
     EXPECT_TRUE(contains(msg, "did you mean 'extent'?")) << msg;
 
     msg = inputError([&] {
@@ -443,7 +444,7 @@ TEST(FunctionObjects, ListsItsTypesForPrintDict) {
     const TypeTable& table = functionObjectSelector<3>();
     EXPECT_EQ(table.family(), "functionObject");
     EXPECT_EQ(table.typeNames(),
-              (std::vector<std::string>{"conservation", "energy", "extent", "ledger", "probes", "regionMass", "volumeBudget"}));
+              (std::vector<std::string>{"conservation", "energy", "extent", "interfaceHeight", "ledger", "probes", "regionMass", "volumeBudget"}));
     EXPECT_TRUE(contains(table.annotated(), "volumeExpected")) << table.annotated();
 }
 
@@ -469,4 +470,82 @@ TEST(FunctionObjects, WorksInThreeDimensions) {
     EXPECT_NEAR(functions.conservation().volumeError(), 0, 1e-12);
     EXPECT_DOUBLE_EQ(dynamic_cast<const Extent<3>*>(functions.find("top"))->value(), 0.5);
     EXPECT_NEAR(dynamic_cast<const Probes<3>*>(functions.find("p"))->values()[0], 1 + 0.5 - 0.25 + 1.0, 1e-11);
+}
+
+namespace {
+
+/// Free-surface points on the plane z = 0.3 + 0.2 x - 0.1 y (their normals its own), scattered unevenly about
+/// the lines of interfaceHeight, over a sheet z = 0.1 facing up below it, and interior points in between.
+Cloud<3> tiltedSurface(std::vector<char>& inFluid) {
+    Cloud<3> cloud;
+    const Vec<3> n = Vec<3>(-0.2, 0.1, 1).normalized();
+    for (int j = 0; j < 12; ++j)
+        for (int i = 0; i < 12; ++i) {
+            const double x = 0.021 * i + 0.004 * std::sin(7.0 * j), y = 0.019 * j + 0.005 * std::cos(3.0 * i);
+            cloud.add(Vec<3>(x, y, 0.3 + 0.2 * x - 0.1 * y), PointKind::freeSurface, n, 0.04);
+            cloud.add(Vec<3>(x, y, 0.1), PointKind::freeSurface, Vec<3>(0, 0, 1), 0.04);
+            cloud.add(Vec<3>(x, y, 0.2), PointKind::interior, Vec<3>::Zero(), 0.04);
+        }
+    inFluid.assign(cloud.size(), 1);
+    cloud.scalarField("volume").assign(cloud.size(), 1e-5); // for conservation, always on
+    return cloud;
+}
+
+} // namespace
+
+TEST(FunctionObjects, InterfaceHeightIsExactOnAPlaneSurfaceAndTakesTheTopOne) {
+    CaseDir dir;
+    std::vector<char> inFluid;
+    const Cloud<3> cloud = tiltedSurface(inFluid);
+    const Dictionary d = functionsDict(R"(f {
+        height { type interfaceHeight; locations ((0.1 0.1 0) (0.205 0.03 5) (3 3 0)); }
+        along  { type interfaceHeight; locations ((0.1 0.1 0)); direction (0 0 2); radius 0.5; }
+    })");
+    FunctionObjects<3> functions(Case(dir.path()), &d.subDict("f"), 0, 1);
+    FlowFields<3> fields{cloud, inFluid, 0.1, 1e-3, 1, 1000.0, nullptr};
+    fields.g = Vec<3>(0, 0, -9.81);
+    functions.execute(fields);
+    const auto* height = dynamic_cast<const InterfaceHeight<3>*>(functions.find("height"));
+    ASSERT_NE(height, nullptr);
+    // The tangent planes meet the line on the plane, whatever the points' scatter about it (a plain mean of
+    // their heights would be off by the slope times their mean offset).
+    EXPECT_NEAR(height->heights()[0], 0.3 + 0.02 - 0.01, 1e-12);
+    EXPECT_NEAR(height->heights()[1], 0.3 + 0.041 - 0.003, 1e-12);
+    EXPECT_GT(height->counts()[0], 3u);
+    EXPECT_TRUE(std::isnan(height->heights()[2])); // no surface near the line
+    EXPECT_EQ(height->counts()[2], 0u);
+    const auto* along = dynamic_cast<const InterfaceHeight<3>*>(functions.find("along"));
+    EXPECT_NEAR(along->heights()[0], 0.31, 1e-12);
+    EXPECT_LT(along->counts()[0], height->counts()[0]); // half the radius: fewer points
+
+    const std::vector<std::string> text = lines(datFile(dir, "height", "0"));
+    ASSERT_GE(text.size(), 3u);
+    EXPECT_EQ(text[0], "# time height_0 height_1 height_2 count_0 count_1 count_2");
+    const std::vector<double> row = numbers(text.back());
+    ASSERT_EQ(row.size(), 7u);
+    EXPECT_NEAR(row[1], 0.31, 1e-8);
+    EXPECT_TRUE(std::isnan(row[3]));
+}
+
+TEST(FunctionObjects, InterfaceHeightWithoutGravityNeedsADirection) {
+    CaseDir dir;
+    std::vector<char> inFluid;
+    const Cloud<3> cloud = tiltedSurface(inFluid);
+    const Dictionary d = functionsDict("f {\n height { type interfaceHeight; locations ((0.1 0.1 0)); }\n}\n");
+    FunctionObjects<3> functions(Case(dir.path()), &d.subDict("f"), 0, 1);
+    try {
+        functions.execute(FlowFields<3>{cloud, inFluid, 0.1, 1e-3, 1, 1000.0, nullptr});
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.keyword(), "direction");
+        EXPECT_NE(std::string(e.what()).find("controlDict:2"), std::string::npos) << e.what();
+    }
+    const Dictionary zero = functionsDict("f {\n h { type interfaceHeight; locations ((0 0 0));\n direction (0 0 0); }\n}\n");
+    try {
+        FunctionObjects<3> bad(Case(dir.path()), &zero.subDict("f"), 0, 1);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.keyword(), "direction");
+        EXPECT_NE(std::string(e.what()).find("controlDict:3"), std::string::npos) << e.what();
+    }
 }

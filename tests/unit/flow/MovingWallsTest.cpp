@@ -172,6 +172,90 @@ const std::string pistonWalls = "walls { tank { type slip; } piston { type slip;
 
 // The floor under a piston that slides over it, and the piston below the floor, take no part; they do again
 // once uncovered.
+namespace {
+
+/// The water of the forced vortex in a cylinder of radius R turning at omega (still depth H): a closed ASCII STL of
+/// the solid r <= 1.2 R, -0.1 H <= z <= z_c + omega^2 r^2 / (2 g) (the tank's walls cut it to the tank), with
+/// z_c = H - omega^2 R^2 / (4 g), so that its volume in the tank is the still water's.
+std::string forcedVortexStl(double R, double H, double omega, double g) {
+    const double zc = H - omega * omega * R * R / (4 * g), Rs = 1.2 * R, zb = -0.1 * H;
+    const auto top = [&](double r) { return zc + omega * omega * r * r / (2 * g); };
+    const int nt = 96, nr = 24;
+    std::ostringstream out;
+    out << std::setprecision(10) << "solid water\n";
+    const auto facet = [&](const Vec<3>& a, const Vec<3>& b, const Vec<3>& c) {
+        const Vec<3> n = (b - a).cross(c - a).normalized();
+        out << " facet normal " << n.x() << ' ' << n.y() << ' ' << n.z() << "\n  outer loop\n";
+        for (const Vec<3>* p : {&a, &b, &c})
+            out << "   vertex " << p->x() << ' ' << p->y() << ' ' << p->z() << '\n';
+        out << "  endloop\n endfacet\n";
+    };
+    const auto at = [&](double r, int i, double z) {
+        const double t = 2 * std::numbers::pi * (i % nt) / nt;
+        return Vec<3>(r * std::cos(t), r * std::sin(t), z);
+    };
+    for (int i = 0; i < nt; ++i) {
+        for (int j = 0; j < nr; ++j) {
+            const double r0 = Rs * j / nr, r1 = Rs * (j + 1) / nr;
+            if (j == 0) {
+                facet(at(0, 0, zb), at(r1, i + 1, zb), at(r1, i, zb));
+                facet(at(0, 0, top(0)), at(r1, i, top(r1)), at(r1, i + 1, top(r1)));
+                continue;
+            }
+            facet(at(r0, i, zb), at(r1, i + 1, zb), at(r1, i, zb));
+            facet(at(r0, i, zb), at(r0, i + 1, zb), at(r1, i + 1, zb));
+            facet(at(r0, i, top(r0)), at(r1, i, top(r1)), at(r1, i + 1, top(r1)));
+            facet(at(r0, i, top(r0)), at(r1, i + 1, top(r1)), at(r0, i + 1, top(r0)));
+        }
+        facet(at(Rs, i, zb), at(Rs, i + 1, zb), at(Rs, i + 1, top(Rs)));
+        facet(at(Rs, i, zb), at(Rs, i + 1, top(Rs)), at(Rs, i, top(Rs)));
+    }
+    out << "endsolid water\n";
+    return out.str();
+}
+
+} // namespace
+
+// validation-data §K: a tank turning with its water (no slip) holds the forced vortex, v = omega x r with the
+// paraboloid surface, for ever; here started in it (tutorials/rotatingTank spins it up). Before the projection
+// took a turning wall's acceleration (ActiveSystem::solveProjection; the hydrostatic system had it), the water
+// swelled: at h 0.02 by 12.5 % in 0.25 s, 0.06 m/s rms off the rotation; since, -0.4 % and 0.017 m/s.
+TEST(RotatingTank, TankTurningWithItsWaterKeepsTheForcedVortex) {
+    const double R = 0.1, H = 0.08, omega = 6, g = 9.81;
+    TestCase c("dimension 3; spacing { h 0.025; } spacingRatio 0.37; seed 1;\n"
+               "fluid { type intersection; shapes ( { type stl; file \"water.stl\"; featureAngle 30; }\n"
+               "  { type cylinder; point1 (0 0 0); point2 (0 0 0.15); radius 0.1; } ); }\n"
+               "walls ( { name tank; shape { type cylinder; point1 (0 0 0); point2 (0 0 0.15); radius 0.1; } "
+               "fluidSide inside; } );\n",
+               control(0.1, 0.1), "walls { tank { type movingWall; } }\n" + pressureSolver, "rho 1000; nu 2e-3;",
+               "value (0 0 -9.81);", {{"constant/triSurface/water.stl", forcedVortexStl(R, H, omega, g)}});
+    c.write("constant/geometry",
+            "bodies { tank { motion { type rotatingMotion; origin (0 0 0); axis (0 0 1); omega 6; } } }");
+    c.setInitialVelocity<3>([&](const Vec<3>& x) { return Vec<3>(-omega * x.y(), omega * x.x(), 0); });
+    SolverRun<3> run(c);
+    const double volume0 = run.solver().complex().volume();
+    run.toEnd();
+    const Cloud<3>& cloud = run.solver().cloud();
+    double sum = 0, rising = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (cloud.kinds()[i] == PointKind::wall) continue;
+        const Vec<3>& x = cloud.positions()[i];
+        sum += (cloud.vectorField("velocity")[i] - Vec<3>(-omega * x.y(), omega * x.x(), 0)).squaredNorm();
+        rising += cloud.vectorField("velocity")[i].z();
+        ++n;
+    }
+    const double rms = std::sqrt(sum / static_cast<double>(n)), volume = run.solver().complex().volume() / volume0 - 1;
+    std::printf("forced vortex after 0.1 s: |v - omega x r| rms %.2e m/s (omega R = %.2f), mean vz %+.2e m/s, volume "
+                "%+.2e\n",
+                rms, omega * R, rising / static_cast<double>(n), volume);
+    // Measured (build/tests/flowTests --gtest_filter='RotatingTank.*'): rms 0.0187 m/s, mean vz +0.010 m/s, volume
+    // -0.54 %; with the turning wall's acceleration in the hydrostatic system, 0.049 m/s, +0.043 m/s and +3.5 %.
+    // Bounds: 0.03 m/s and 1.5 %, between the two.
+    EXPECT_LT(rms, 0.03);
+    EXPECT_LT(std::abs(volume), 0.015);
+}
+
 TEST(MovingWalls, WallPointsAMovingWallCoversAreHidden) {
     TestCase c(pistonTank(0.04), control(0.2, 0.2), pistonWalls + pressureSolver);
     c.write("constant/geometry", "bodies { piston { motion { type linearMotion; velocity (0.25 0); } } }");
