@@ -82,8 +82,9 @@ public:
     virtual bool usesFluidVelocity() const = 0;
     /// Whether the condition holds on a moving wall (noSlip, v = 0, does not).
     virtual bool allowsMotion() const = 0;
-    /// dp_hyd/dn of the hydrostatic system at a wall point whose fluid accelerates at a (its normal part the
-    /// fluid's sliding along the wall): rho (g - a).n.
+    /// dp/dn at a wall point whose fluid accelerates at a (its normal part the fluid's sliding along the wall):
+    /// rho (g - a).n. The hydrostatic system asks it with gravity and the wall's uniform acceleration, the projection
+    /// with g = 0 and the rest (ActiveSystem).
     virtual double hydrostaticNormalGradient(double rho, const Vec<D>& g, const Vec<D>& a, const Vec<D>& n) const {
         return rho * (g - a).dot(n);
     }
