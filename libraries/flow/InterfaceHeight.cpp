@@ -85,15 +85,16 @@ InterfaceHeight<D>::InterfaceHeight(const FunctionObjectSetup& setup, std::vecto
 }
 
 template <int D> void InterfaceHeight<D>::execute(const FlowFields<D>& f) {
+    const RigidState<D>* frame = frame_ ? &placementOf(*frame_, f) : nullptr;
+    // up in the frame the heights are measured in: `direction` is given in it; gravity is the laboratory's.
     Vec<D> up;
     if (up_)
         up = *up_;
     else if (f.g.norm() > 0)
-        up = -f.g / f.g.norm();
+        up = frame ? Vec<D>(-(frame->R.transpose() * f.g) / f.g.norm()) : Vec<D>(-f.g / f.g.norm());
     else
         throw InputError(where_, "direction", "a direction for interfaceHeight '" + this->name() +
                                                   "' (constant/g is zero: there is no up)");
-    const RigidState<D>* frame = frame_ ? &placementOf(*frame_, f) : nullptr;
     const auto& kinds = f.cloud.kinds();
     const auto& x = f.cloud.positions();
     const auto& normals = f.cloud.normals();

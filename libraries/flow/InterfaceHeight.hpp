@@ -17,7 +17,7 @@
 // the coordinate along `direction` [m] and the number of points that gave it; nan where no point is near the line
 // (the line misses the fluid). With `frame BODY;` the locations and direction are given in the frame of that body
 // of constant/geometry (where it is at t = 0), move with it, and the height is measured in that frame (the
-// surface in a tank that tilts). Without gravity and without `direction`: an InputError at the first execute.
+// surface in a tank that tilts; without `direction`, up is -g turned into the body's frame). Without gravity and without `direction`: an InputError at the first execute.
 #pragma once
 
 #include "flow/FunctionObjects.hpp"
