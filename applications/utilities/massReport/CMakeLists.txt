@@ -1,2 +1,2 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-conflux_executable(massReport SOURCES main.cpp LIBS masses)
+conflux_executable(massReport SOURCES main.cpp LIBS masses parallel)

@@ -16,13 +16,21 @@
 // mass.png with -plot). Exit code 2 when the closure error exceeds -tolerance at a selected time, 1 for
 // bad input. A region with `frame BODY;` moves with that body of constant/geometry (masses/RegionMasses.hpp):
 // massReport places it where the body is at each time.
+//
+//     mpirun -np 2 massReport -case damBreak -parallel          # a decomposed case: processor<N>/<time>
+//
+// With -parallel each rank reads its own processor folder and the sums go through the communicator; the
+// table and the log come from rank 0 (the same figures as the serial report of the reconstructed case, up to
+// the order of the sums).
 #include "cloud/CloudIO.hpp"
 #include "core/Arguments.hpp"
 #include "core/Log.hpp"
 #include "core/ResultTable.hpp"
 #include "core/TimeSelection.hpp"
 #include "geometry/Bodies.hpp"
+#include "linearSolvers/MpiSession.hpp"
 #include "masses/RegionMasses.hpp"
+#include "parallel/ParallelRun.hpp"
 
 #include <cmath>
 #include <optional>
@@ -131,7 +139,17 @@ std::string plotScript(const ResultTable& table, const std::vector<std::string>&
     return gp.str();
 }
 
-template <int D> int report(const Case& theCase, const TimeSelection& selection, const Arguments& a) {
+/// The tally over every rank's points (collective).
+RegionMassTally summed(RegionMassTally t, const Communicator& world) {
+    t.total = world.sum(t.total);
+    t.points = static_cast<std::size_t>(world.sum(static_cast<std::int64_t>(t.points)));
+    for (double& m : t.mass) m = world.sum(m);
+    for (std::size_t& c : t.count) c = static_cast<std::size_t>(world.sum(static_cast<std::int64_t>(c)));
+    return t;
+}
+
+template <int D>
+int report(const Case& theCase, const ParallelRun& run, const TimeSelection& selection, const Arguments& a) {
     std::optional<double> tolerance;
     if (a.has("tolerance")) {
         tolerance = a.scalar("tolerance");
@@ -143,19 +161,31 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
     const Bodies<D> bodies = caseBodies<D>(theCase, regions);
     std::vector<RigidState<D>> states;
 
-    const auto fileOf = [&](const TimeDirectory& t) { return theCase.root() / t.name / "cloud.vtp"; };
+    const Communicator& world = run.world;
+    const auto fileOf = [&](const TimeDirectory& t) { return run.data / t.name / "cloud.vtp"; };
+    const auto readAt = [&](const TimeDirectory& t) { return together(world, [&] { return readCloud<D>(fileOf(t)); }); };
+    // Every rank must see the mass field where the others do (one decomposition of one run).
+    const auto hasMass = [&](const Cloud<D>& cloud) {
+        const int here = cloud.hasScalarField(massField) ? 1 : 0;
+        if (world.min(here) != world.max(here))
+            throw RuntimeError("the processor folders disagree on the 'mass' field at one time: not one decomposition");
+        return here == 1;
+    };
     // M(0): the first time of the case with masses (read again below if it is also selected; clouds are small
     // next to the run that wrote them).
     std::optional<MassLedger> ledger;
     std::string startName;
     std::pair<double, double> startInOut;
     for (const TimeDirectory& t : selection.all) {
-        const Cloud<D> cloud = readCloud<D>(fileOf(t));
-        if (!cloud.hasScalarField(massField)) continue;
+        const Cloud<D> cloud = readAt(t);
+        if (!hasMass(cloud)) continue;
         const std::vector<const RigidState<D>*> placed = placementsAt(regions, bodies, t.time, states);
-        ledger.emplace(regions.measure(cloud, cloud.scalarField(massField), nullptr, placed.empty() ? nullptr : &placed).total);
+        ledger.emplace(summed(regions.measure(cloud, cloud.scalarField(massField), nullptr,
+                                              placed.empty() ? nullptr : &placed),
+                              world)
+                           .total);
         startName = t.name;
-        startInOut = ledgerAt(theCase.root() / t.name);
+        startInOut = together(world, [&] { return ledgerAt(run.data / t.name); });
         break;
     }
     if (!ledger) throw noMass(fileOf(selection.all.back()));
@@ -170,16 +200,17 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
     ResultTable table(columns);
     std::vector<std::string> skipped, exceeded;
     for (const TimeDirectory& t : selection.times) {
-        const Cloud<D> cloud = readCloud<D>(fileOf(t));
-        if (!cloud.hasScalarField(massField)) {
+        const Cloud<D> cloud = readAt(t);
+        if (!hasMass(cloud)) {
             if (selection.explicitly) throw noMass(fileOf(t));
             skipped.push_back(t.name);
             continue;
         }
         const std::vector<const RigidState<D>*> placed = placementsAt(regions, bodies, t.time, states);
-        const RegionMassTally tally = regions.measure(cloud, cloud.scalarField(massField), nullptr, placed.empty() ? nullptr : &placed);
+        const RegionMassTally tally = summed(
+            regions.measure(cloud, cloud.scalarField(massField), nullptr, placed.empty() ? nullptr : &placed), world);
         // The ledger since M(0)'s time: what entered and left between it and t.
-        const std::pair<double, double> inOut = ledgerAt(theCase.root() / t.name);
+        const std::pair<double, double> inOut = together(world, [&] { return ledgerAt(run.data / t.name); });
         ledger->add(inOut.first - startInOut.first - ledger->inflow(), inOut.second - startInOut.second - ledger->outflow());
         const double error = ledger->closureError(tally.total);
         std::vector<double> row = {t.time,
@@ -214,9 +245,9 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
                   (list.empty() ? "" : ": " + list));
 
     const auto dir = theCase.root() / "postProcessing" / "massReport";
-    table.write(dir / "mass.dat");
+    if (world.rank() == 0) table.write(dir / "mass.dat");
     std::string log = table.text() + "\nWrote " + (dir / "mass.dat").string();
-    if (a.has("plot")) {
+    if (a.has("plot") && world.rank() == 0) {
         runGnuplot(dir / "mass.gp", plotScript(table, regionColumns, dir / "mass.dat", dir / "mass.png"));
         log += " and " + (dir / "mass.png").string();
     }
@@ -236,6 +267,7 @@ template <int D> int report(const Case& theCase, const TimeSelection& selection,
 } // namespace
 
 int main(int argc, char** argv) {
+    MpiSession mpi(argc, argv);
     Arguments args("massReport", "Total representative mass, mass inside named regions and the mass ledger, per time "
                                  "(postProcessing/massReport/mass.dat)");
     addTimeOptions(args);
@@ -246,10 +278,12 @@ int main(int argc, char** argv) {
         .printable(RegionMasses<2>::keys())
         .printable(shapeSelector<2>())
         .printable(shapeSelector<3>());
-    return runMain(args, argc, argv, [](const Arguments& a) {
+    addParallelOption(args);
+    return runMain(args, argc, argv, [&](const Arguments& a) {
         const Case theCase(a.casePath());
-        const TimeSelection selection = selectTimes(theCase, a, "cloud.vtp");
-        const int dimension = readCloudDimension(theCase.root() / selection.times.front().name / "cloud.vtp");
-        return dimension == 2 ? report<2>(theCase, selection, a) : report<3>(theCase, selection, a);
+        const ParallelRun run = parallelRun(theCase, a.has("parallel"), mpi.world());
+        const SelectedClouds clouds = selectClouds(run, a);
+        return clouds.dimension == 2 ? report<2>(theCase, run, clouds.selection, a)
+                                     : report<3>(theCase, run, clouds.selection, a);
     });
 }

@@ -1,2 +1,2 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-conflux_executable(volumeCheck SOURCES main.cpp ExpectedVolume.cpp RestLevel.cpp LIBS flow)
+conflux_executable(volumeCheck SOURCES main.cpp ExpectedVolume.cpp RestLevel.cpp LIBS flow parallel)

@@ -11,8 +11,9 @@
 namespace conflux {
 
 template <int D>
-ExpectedVolume<D>::ExpectedVolume(const Case& theCase, TimeDirectory firstTime, double alphaFS, double closingAlphaFS)
-    : case_(theCase), firstTime_(std::move(firstTime)), alphaFS_(alphaFS), closingAlphaFS_(closingAlphaFS) {
+ExpectedVolume<D>::ExpectedVolume(const Case& theCase, std::filesystem::path times, TimeDirectory firstTime,
+                                  std::function<double()> initialVolume)
+    : times_(std::move(times)), firstTime_(std::move(firstTime)), initialVolume_(std::move(initialVolume)) {
     if (!std::filesystem::exists(theCase.system("controlDict"))) return;
     const Dictionary control = theCase.readSystem("controlDict");
     if (!control.has("functions") || !control.isDict("functions")) return;
@@ -37,17 +38,12 @@ template <int D> double ExpectedVolume<D>::at(const TimeDirectory& t) {
         used_[constantSource_].push_back(t.name);
         return *constant_;
     }
-    const auto uniform = case_.root() / t.name / "uniform" / "time";
+    const auto uniform = times_ / t.name / "uniform" / "time";
     if (std::filesystem::exists(uniform)) {
         used_["volumeExpected of <time>/uniform/time (the run's initial volume)"].push_back(t.name);
         return Dictionary::readFile(uniform).get<double>("volumeExpected");
     }
-    if (!initial_) {
-        const Cloud<D> cloud = readCloud<D>(case_.root() / firstTime_.name / "cloud.vtp");
-        FluidComplex<D> complex;
-        complex.build(cloud, alphaFS_, closingAlphaFS_);
-        initial_ = complex.volume();
-    }
+    if (!initial_) initial_ = initialVolume_();
     used_["the Delaunay complex volume at the first time " + firstTime_.name + " (the solver's initial volume)"]
         .push_back(t.name);
     return *initial_;

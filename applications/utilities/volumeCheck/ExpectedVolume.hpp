@@ -7,11 +7,14 @@
 //   2. else volumeExpected of <t>/uniform/time, which the solver writes at every write time: the fluid
 //      volume at the start of the run, carried over restarts (the monitor's initialVolume);
 //   3. else (a time the solver did not write, e.g. the cloud of pointCloudGenerate) what the solver
-//      would take as the initial volume: the Delaunay complex's volume at the case's first time.
+//      would take as the initial volume: the Delaunay complex's volume at the case's first time (the
+//      caller computes it: volumeCheck -parallel sums it over the ranks).
 #pragma once
 
 #include "core/Case.hpp"
 
+#include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -21,9 +24,11 @@ namespace conflux {
 
 template <int D> class ExpectedVolume {
 public:
-    /// firstTime: the case's first time holding cloud.vtp; alphaFS, closingAlphaFS: the case's freeSurface
-    /// alpha and closingAlpha.
-    ExpectedVolume(const Case& theCase, TimeDirectory firstTime, double alphaFS, double closingAlphaFS);
+    /// times: where the time folders are (the case, or a rank's processor folder); firstTime: the first time
+    /// holding cloud.vtp there; initialVolume: the complex's volume at firstTime (called once, if rule 3 is
+    /// needed).
+    ExpectedVolume(const Case& theCase, std::filesystem::path times, TimeDirectory firstTime,
+                   std::function<double()> initialVolume);
 
     /// The expected volume at time t [m³]; InputError for an unreadable uniform/time.
     double at(const TimeDirectory& t);
@@ -32,9 +37,9 @@ public:
     std::vector<std::string> sources() const;
 
 private:
-    const Case& case_;
+    std::filesystem::path times_;
     TimeDirectory firstTime_;
-    double alphaFS_, closingAlphaFS_;
+    std::function<double()> initialVolume_;
     std::optional<double> constant_;
     std::string constantSource_;
     std::optional<double> initial_; // rule 3, computed once

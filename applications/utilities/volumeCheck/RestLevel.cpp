@@ -2,6 +2,8 @@
 // RestLevel: the tank from pointCloudDict and constant/g; the median free-surface height.
 #include "RestLevel.hpp"
 
+#include "parallel/PointExchange.hpp"
+
 #include "cloud/PointGenerator.hpp"
 
 #include <algorithm>
@@ -43,15 +45,18 @@ template <int D> Tank<D> readTank(const Case& theCase, const Vec<D>& g) {
     return tank;
 }
 
-template <int D> RestLevelResult restLevel(const Cloud<D>& cloud, const FluidComplex<D>& complex, const Tank<D>& tank) {
+template <int D>
+RestLevelResult restLevel(const Cloud<D>& cloud, std::size_t owned, const FluidComplex<D>& complex, const Tank<D>& tank,
+                          const Communicator& world) {
     Vec<D> up = Vec<D>::Zero();
     up[tank.axis] = tank.up;
     std::vector<double> heights;
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
+    for (std::size_t i = 0; i < owned; ++i) {
         if (!complex.isFluid(i) || !complex.isFreeSurface(i) || complex.isIsolated(i)) continue;
         if (complex.surfaceNormal(i).dot(up) < 0.5) continue; // cos 60°: the top of the pool, not its sides
         heights.push_back(tank.up * cloud.positions()[i][tank.axis]);
     }
+    if (world.size() > 1) heights = gatherValues(heights, world);
     if (heights.empty())
         throw RuntimeError("-restHeight: no free surface faces up (no fluid, or all of it in the air)");
     std::sort(heights.begin(), heights.end());
@@ -66,7 +71,9 @@ template <int D> RestLevelResult restLevel(const Cloud<D>& cloud, const FluidCom
 
 template Tank<2> readTank<2>(const Case&, const Vec<2>&);
 template Tank<3> readTank<3>(const Case&, const Vec<3>&);
-template RestLevelResult restLevel<2>(const Cloud<2>&, const FluidComplex<2>&, const Tank<2>&);
-template RestLevelResult restLevel<3>(const Cloud<3>&, const FluidComplex<3>&, const Tank<3>&);
+template RestLevelResult restLevel<2>(const Cloud<2>&, std::size_t, const FluidComplex<2>&, const Tank<2>&,
+                                      const Communicator&);
+template RestLevelResult restLevel<3>(const Cloud<3>&, std::size_t, const FluidComplex<3>&, const Tank<3>&,
+                                      const Communicator&);
 
 } // namespace conflux

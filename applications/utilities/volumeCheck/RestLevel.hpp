@@ -16,6 +16,8 @@
 // system/pointCloudDict; gravity (constant/g) must point along a coordinate axis.
 #pragma once
 
+#include "linearSolvers/Communicator.hpp"
+
 #include "cloud/FluidComplex.hpp"
 #include "core/Case.hpp"
 
@@ -39,7 +41,10 @@ struct RestLevelResult {
     std::size_t points = 0; ///< upward-facing free-surface points used
 };
 
-/// The level of the fluid of `cloud` (complex built on it); RuntimeError when no free surface faces up.
-template <int D> RestLevelResult restLevel(const Cloud<D>& cloud, const FluidComplex<D>& complex, const Tank<D>& tank);
+/// The level of the fluid of `cloud` (complex built on it) from its first `owned` points and those of the other
+/// ranks (collective; the median of all ranks' heights); RuntimeError when no free surface faces up.
+template <int D>
+RestLevelResult restLevel(const Cloud<D>& cloud, std::size_t owned, const FluidComplex<D>& complex, const Tank<D>& tank,
+                          const Communicator& world);
 
 } // namespace conflux

@@ -11,6 +11,13 @@
 // monitor finds it) and ε_V = |V - V_exp| / V_exp (Eq. 28). Writes postProcessing/volumeCheck/volumes.dat
 // (and volumes.png with -plot). Exit code 2 when ε_V of the gated definition exceeds -tolerance at any
 // selected time, 1 for bad input.
+//
+//     mpirun -np 2 volumeCheck -case damBreak -parallel   # a decomposed case: processor<N>/<time>
+//
+// With -parallel each rank reads its processor folder, appends the other ranks' points within the complex's
+// and the definitions' reach (haloReach h_max: parallel/Halo.hpp), computes the volumes of its own points and
+// sums them through the communicator; the table and the log come from rank 0. The totals are the serial
+// ones of the reconstructed case up to the order of the sums.
 #include "ExpectedVolume.hpp"
 #include "RestLevel.hpp"
 
@@ -20,6 +27,9 @@
 #include "core/ResultTable.hpp"
 #include "core/TimeSelection.hpp"
 #include "flow/FlowSettings.hpp"
+#include "linearSolvers/MpiSession.hpp"
+#include "parallel/Halo.hpp"
+#include "parallel/ParallelRun.hpp"
 #include "volumes/VolumeDefinition.hpp"
 
 #include <algorithm>
@@ -33,6 +43,35 @@ namespace {
 
 const SourceLocation commandLine{"command line", 0};
 const char* const defaultGate = "delaunayDual";
+
+// The halo's width in units of the largest h: an admissible simplex has its corners within 2 alpha h of each
+// other and its Delaunay test looks at points within that of them, the free-surface and wall flags look one
+// simplex further, and globalVoronoi clips a cell by the simplices of its two-ring. 4 alpha (alpha the larger of
+// the free-surface and the closing alpha, at least 1) holds all of it; measured: the totals of every definition
+// on 2 and 4 ranks equal the serial ones to round-off (tests/applications/parallel.sh).
+double haloReach(double alphaFS, double closingAlphaFS) { return 4 * std::max({alphaFS, closingAlphaFS, 1.0}); }
+
+// Σ size over the simplices this rank counts: those whose corner of the smallest global id is its own (each
+// simplex is counted by one rank).
+template <int D> double ownedSimplexVolume(const Cloud<D>& cloud, const FluidComplex<D>& complex, std::size_t owned) {
+    double v = 0;
+    for (const Simplex<D>& t : complex.simplices()) {
+        std::uint32_t first = t.vertices[0];
+        for (std::uint32_t k : t.vertices)
+            if (cloud.ids()[k] < cloud.ids()[first]) first = k;
+        if (first < owned) v += t.size;
+    }
+    return v;
+}
+
+// The volumes of this rank's points need its neighbours' points: the halo (none on one rank).
+template <int D> std::optional<Halo<D>> appendHalo(Cloud<D>& cloud, const FlowSettings<D>& settings, const ParallelRun& run) {
+    if (!run.parallel) return std::nullopt;
+    double hMax = 0;
+    for (double h : cloud.h()) hMax = std::max(hMax, h);
+    hMax = run.world.max(hMax);
+    return Halo<D>::append(cloud, haloReach(settings.alphaFS, settings.closingAlphaFS) * hMax, run.world);
+}
 
 std::string general(double x) {
     std::ostringstream os;
@@ -91,7 +130,8 @@ std::string plotScript(const ResultTable& table, const std::vector<std::string>&
     return gp.str();
 }
 
-template <int D> int check(const Case& theCase, const TimeSelection& selection, const Arguments& a) {
+template <int D>
+int check(const Case& theCase, const ParallelRun& run, const TimeSelection& selection, const Arguments& a) {
     const std::vector<std::string> definitions = chosenDefinitions<D>(a);
     const std::string gate = a.has("definition") ? definitions.front() : defaultGate;
     std::optional<double> tolerance;
@@ -102,10 +142,20 @@ template <int D> int check(const Case& theCase, const TimeSelection& selection, 
     }
     const bool rest = a.has("restHeight");
 
-    const auto fileOf = [&](const TimeDirectory& t) { return theCase.root() / t.name / "cloud.vtp"; };
-    const Cloud<D> first = readCloud<D>(fileOf(selection.times.front()));
+    const Communicator& world = run.world;
+    const auto fileOf = [&](const TimeDirectory& t) { return run.data / t.name / "cloud.vtp"; };
+    const auto readAt = [&](const TimeDirectory& t) { return together(world, [&] { return readCloud<D>(fileOf(t)); }); };
+    const Cloud<D> first = readAt(selection.times.front());
     const FlowSettings<D> settings = readFlowSettings<D>(theCase, first.wallPatches());
-    ExpectedVolume<D> expected(theCase, selection.all.front(), settings.alphaFS, settings.closingAlphaFS);
+    // What the solver takes as the initial volume: the complex's at the first time (over every rank's own points).
+    const auto initialVolume = [&] {
+        Cloud<D> cloud = readAt(selection.all.front());
+        const std::optional<Halo<D>> halo = appendHalo(cloud, settings, run);
+        FluidComplex<D> complex;
+        complex.build(cloud, settings.alphaFS, settings.closingAlphaFS);
+        return world.sum(halo ? ownedSimplexVolume(cloud, complex, halo->owned()) : complex.volume());
+    };
+    ExpectedVolume<D> expected(theCase, run.data, selection.all.front(), initialVolume);
     std::optional<Tank<D>> tank;
     if (rest) tank = readTank<D>(theCase, settings.g);
 
@@ -134,12 +184,20 @@ template <int D> int check(const Case& theCase, const TimeSelection& selection, 
 
     std::vector<std::string> exceeded;
     for (const TimeDirectory& t : selection.times) {
-        const Cloud<D> cloud = t.name == selection.times.front().name ? first : readCloud<D>(fileOf(t));
+        Cloud<D> cloud = t.name == selection.times.front().name ? first : readAt(t);
+        const std::optional<Halo<D>> halo = appendHalo(cloud, settings, run);
+        const std::size_t owned = halo ? halo->owned() : cloud.size();
         FluidComplex<D> complex;
         complex.build(cloud, settings.alphaFS, settings.closingAlphaFS);
-        std::size_t n = 0;
-        for (std::size_t i = 0; i < cloud.size(); ++i)
+        std::int64_t n = 0;
+        for (std::size_t i = 0; i < owned; ++i)
             n += complex.isFluid(i) || complex.isActiveWall(i);
+        n = world.sum(n);
+        // Which rule of ExpectedVolume applies must be the same on every rank (rule 3 is collective).
+        const int stored = std::filesystem::exists(run.data / t.name / "uniform" / "time") ? 1 : 0;
+        if (world.min(stored) != world.max(stored))
+            throw RuntimeError("time " + t.name + ": some processor folders have uniform/time and some not: not one "
+                               "decomposition");
         const double vExpected = expected.at(t);
         std::vector<double> row = {t.time, static_cast<double>(n), vExpected};
         for (std::size_t k = 0; k < defs.size(); ++k) {
@@ -148,17 +206,21 @@ template <int D> int check(const Case& theCase, const TimeSelection& selection, 
                 cloud.hasScalarField("volume") ? cloud.scalarField("volume") : std::vector<double>(cloud.size(), 0.0);
             double total = std::nan("");
             if (defs[k]) {
+                std::exception_ptr failure;
                 try {
                     defs[k]->compute(cloud, complex, V);
                     total = 0;
-                    for (std::size_t i = 0; i < cloud.size(); ++i)
+                    for (std::size_t i = 0; i < owned; ++i)
                         if (complex.isFluid(i) || complex.isActiveWall(i)) total += V[i];
                 } catch (const std::exception& e) {
                     // A definition that cannot work on this cloud (a field it needs is missing) must not hide
                     // the others; the gated one may not fail silently (nan never passes the tolerance).
-                    if (a.has("definition")) throw;
+                    if (a.has("definition")) failure = std::current_exception();
                     Log::warning("volumeCheck: definition " + definitions[k] + " at time " + t.name + ": " + e.what());
+                    total = std::nan("");
                 }
+                stopTogether(world, failure);
+                total = world.sum(total); // nan on any rank: nan
             }
             const double error = std::abs(total - vExpected) / vExpected;
             row.push_back(total);
@@ -167,7 +229,8 @@ template <int D> int check(const Case& theCase, const TimeSelection& selection, 
                 exceeded.push_back(t.name + " (" + general(error) + ")");
         }
         if (rest) {
-            const RestLevelResult level = restLevel(cloud, complex, *tank);
+            const RestLevelResult level =
+                together(world, [&] { return restLevel(cloud, owned, complex, *tank, world); });
             const double volume = level.height * tank->width;
             row.insert(row.end(), {level.height, level.spread, volume, std::abs(volume - vExpected) / vExpected});
         }
@@ -183,9 +246,9 @@ template <int D> int check(const Case& theCase, const TimeSelection& selection, 
                       "their interquartile range [m]; restVolume = restHeight x " +
                       general(tank->width) + " (tank width); meaningful once the fluid is at rest (paper 7.2)");
     const auto dir = theCase.root() / "postProcessing" / "volumeCheck";
-    table.write(dir / "volumes.dat");
+    if (world.rank() == 0) table.write(dir / "volumes.dat");
     std::string log = table.text() + "\nWrote " + (dir / "volumes.dat").string();
-    if (a.has("plot")) {
+    if (a.has("plot") && world.rank() == 0) {
         runGnuplot(dir / "volumes.gp", plotScript(table, definitions, rest, dir / "volumes.dat", dir / "volumes.png"));
         log += " and " + (dir / "volumes.png").string();
     }
@@ -205,6 +268,7 @@ template <int D> int check(const Case& theCase, const TimeSelection& selection, 
 } // namespace
 
 int main(int argc, char** argv) {
+    MpiSession mpi(argc, argv);
     Arguments args("volumeCheck", "Total fluid volume by every volume definition against the expected volume, per time "
                                   "(postProcessing/volumeCheck/volumes.dat)");
     addTimeOptions(args);
@@ -216,10 +280,12 @@ int main(int argc, char** argv) {
         .flag("plot", "draw postProcessing/volumeCheck/volumes.png (gnuplot)")
         .printable(volumeSelector<2>())
         .printable(volumeSelector<3>());
-    return runMain(args, argc, argv, [](const Arguments& a) {
+    addParallelOption(args);
+    return runMain(args, argc, argv, [&](const Arguments& a) {
         const Case theCase(a.casePath());
-        const TimeSelection selection = selectTimes(theCase, a, "cloud.vtp");
-        const int dimension = readCloudDimension(theCase.root() / selection.times.front().name / "cloud.vtp");
-        return dimension == 2 ? check<2>(theCase, selection, a) : check<3>(theCase, selection, a);
+        const ParallelRun run = parallelRun(theCase, a.has("parallel"), mpi.world());
+        const SelectedClouds clouds = selectClouds(run, a);
+        return clouds.dimension == 2 ? check<2>(theCase, run, clouds.selection, a)
+                                     : check<3>(theCase, run, clouds.selection, a);
     });
 }

@@ -1,0 +1,193 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
+# decomposeCloud, reconstructCloud and the -parallel utilities as a user runs them: the round trip of a 2D run
+# (every written time, its uniform/time) and of a 3D cloud bit for bit, by every method and with an empty
+# subdomain; volumeCheck and massReport with -parallel on 2 and 4 ranks (4 oversubscribed) against their serial
+# tables of the same case; and bad input (exit 1, a "--> FATAL ERROR:" line naming what was expected), never
+# a hang (every mpirun under a timeout).
+# Usage: parallel.sh SOURCE_DIR BIN_DIR MPIEXEC
+set -u
+src="$1"; bin="$2"; mpiexec="$3"
+. "$(dirname "$0")/TestFunctions"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+mpi() { # mpi N NAME APP ARGS...: APP on N ranks, output in $work/NAME.out, exit code in $rc (124: it hung)
+    local n="$1" name="$2" application="$3"; shift 3
+    timeout 120 "$mpiexec" -np "$n" --oversubscribe "$bin/$application" "$@" > "$work/$name.out" 2>&1
+    rc=$?
+}
+decompose() { # decompose CASE N METHOD [EXTRA KEYS]
+    printf 'numberOfSubdomains %s;\nmethod %s;\n%s\n' "$2" "$3" "${4:-}" > "$work/$1/system/decomposeCloudDict"
+    "$bin/decomposeCloud" -case "$work/$1" -force > "$work/decompose.out" 2>&1
+}
+# sameTables SERIAL PARALLEL: every column equal to 1e-10 relative (the *Error columns 1e-12 absolute: they are
+# differences of nearly equal numbers), nan where the other is nan, the same rows.
+sameTables() {
+    awk 'FNR == 1 { file++ } /^# time/ { for (i = 2; i <= NF; ++i) name[i - 1] = $i } !/^#/ {
+             if (file == 1) { for (i = 1; i <= NF; ++i) a[FNR, i] = $i; n1++ }
+             else { n2++; for (i = 1; i <= NF; ++i) { x = a[FNR, i]; y = $i
+                 if (x == "nan" || y == "nan") { if (x != y) bad++; continue }
+                 d = x - y; if (d < 0) d = -d; m = x < 0 ? -x : x
+                 if (name[i] ~ /Error$/ ? d > 1e-12 : d > 1e-10 * m) { bad++; print "differs: " name[i] " " x " " y } } } }
+         END { exit !(n1 == n2 && n1 > 0 && bad == 0) }' "$1" "$2"
+}
+
+# The fixture: the coarse still-water tutorial with representative masses, written at 0, 0.01 and 0.02.
+case=still
+cp -r "$src/tutorials/hydrostatic" "$work/$case"
+sed -i 's/h 0.02;/h 0.04;/' "$work/$case/system/pointCloudDict"
+sed -i 's/^endTime .*/endTime 0.02;/; s/^writeInterval .*/writeInterval 0.01;/' "$work/$case/system/controlDict"
+printf 'representativeMass { enabled yes; }\n' >> "$work/$case/system/gfdmSolution"
+"$bin/pointCloudGenerate" -case "$work/$case" -noReport > "$work/generate.out" 2>&1 &&
+    "$bin/meshfreeFoam" -case "$work/$case" > "$work/run.out" 2>&1
+check "the fixture runs (pointCloudGenerate, meshfreeFoam with masses)" test $? -eq 0
+
+# decomposeCloud: every time folder, the cloud and uniform/time, processor<N>/cloud.pvd, the log's balance.
+decompose $case 3 rcb
+check "decomposeCloud exits 0" test $? -eq 0
+for p in 0 1 2; do
+    for t in 0 0.01 0.02; do
+        check "processor$p/$t/cloud.vtp written" test -s "$work/$case/processor$p/$t/cloud.vtp"
+    done
+    check "processor$p/0.02/uniform/time copied" cmp -s "$work/$case/0.02/uniform/time" "$work/$case/processor$p/0.02/uniform/time"
+    check "processor$p/cloud.pvd written" grep -q 'file="0.02/cloud.vtp"' "$work/$case/processor$p/cloud.pvd"
+done
+check "the log gives each subdomain's points and the imbalance" grep -q "imbalance (largest / mean): 1$" "$work/decompose.out"
+check "no temporary file is left" test -z "$(find "$work/$case" -name '*.tmp.*')"
+
+# reconstructCloud: the clouds and uniform/time bit for bit, for every method, also with an empty subdomain.
+mkdir -p "$work/original"
+for t in 0 0.01 0.02; do cp -r "$work/$case/$t" "$work/original/$t"; done
+for method in rcb rib hsfc; do
+    for n in 1 2 5; do
+        decompose $case $n $method
+        rm -rf "$work/$case/0" "$work/$case/0.01" "$work/$case/0.02"
+        "$bin/reconstructCloud" -case "$work/$case" > "$work/reconstruct.out" 2>&1
+        check "reconstructCloud exits 0 ($method, $n subdomains)" test $? -eq 0
+        for t in 0 0.01 0.02; do
+            check "$t/cloud.vtp is the original bit for bit ($method, $n)" cmp -s "$work/original/$t/cloud.vtp" "$work/$case/$t/cloud.vtp"
+        done
+        check "uniform/time is the original ($method, $n)" cmp -s "$work/original/0.02/uniform/time" "$work/$case/0.02/uniform/time"
+    done
+done
+check "reconstructCloud rewrites cloud.pvd" grep -q 'file="0.01/cloud.vtp"' "$work/$case/cloud.pvd"
+rm -rf "$work/$case/0"
+"$bin/reconstructCloud" -case "$work/$case" -latestTime > "$work/latest.out" 2>&1
+check "-latestTime reconstructs one time" grep -q "1 times reconstructed" "$work/latest.out"
+"$bin/reconstructCloud" -case "$work/$case" -newTimes > "$work/new.out" 2>&1
+check "-newTimes reconstructs only the missing time 0" grep -q "1 times reconstructed" "$work/new.out"
+check "... bit for bit" cmp -s "$work/original/0/cloud.vtp" "$work/$case/0/cloud.vtp"
+
+# The dam break's cloud in 6 subdomains: the one on the dry right of the tank holds walls only. Its round trip,
+# and volumeCheck -parallel on 6 ranks (oversubscribed) against the serial table.
+dry=dry
+cp -r "$src/tutorials/damBreak" "$work/$dry"
+"$bin/pointCloudGenerate" -case "$work/$dry" -noReport > "$work/generateDry.out" 2>&1
+check "the dam break fixture generates" test $? -eq 0
+cp "$work/$dry/0/cloud.vtp" "$work/originalDry.vtp"
+"$bin/volumeCheck" -case "$work/$dry" > /dev/null 2>&1
+cp "$work/$dry/postProcessing/volumeCheck/volumes.dat" "$work/volumesDry.serial"
+decompose $dry 6 rcb
+check "a subdomain without fluid is written" grep -q "processor[0-9]: [0-9]* points, 0 of them fluid" "$work/decompose.out"
+mpi 6 volumesDry volumeCheck -case "$work/$dry" -parallel
+check "volumeCheck -parallel with a subdomain of dry walls exits 0 (got $rc)" test "$rc" -eq 0
+check "... the serial table" sameTables "$work/volumesDry.serial" "$work/$dry/postProcessing/volumeCheck/volumes.dat"
+rm "$work/$dry/0/cloud.vtp"
+"$bin/reconstructCloud" -case "$work/$dry" > /dev/null 2>&1
+check "... and its round trip bit for bit" cmp -s "$work/originalDry.vtp" "$work/$dry/0/cloud.vtp"
+
+# The 3D dam break's generated cloud: the round trip, 4 subdomains by RIB.
+case3=column
+cp -r "$src/tutorials/damBreak3D" "$work/$case3"
+sed -i 's/h               0.016;/h               0.032;/' "$work/$case3/system/pointCloudDict"
+"$bin/pointCloudGenerate" -case "$work/$case3" -noReport > "$work/generate3.out" 2>&1
+check "the 3D fixture generates" test $? -eq 0
+cp "$work/$case3/0/cloud.vtp" "$work/original3.vtp"
+decompose $case3 4 rib
+rm "$work/$case3/0/cloud.vtp"
+"$bin/reconstructCloud" -case "$work/$case3" > /dev/null 2>&1
+check "3D: reconstructCloud(decomposeCloud) is the cloud bit for bit" cmp -s "$work/original3.vtp" "$work/$case3/0/cloud.vtp"
+
+# -parallel: volumeCheck (with -restHeight) and massReport on 2 and 4 ranks against the serial tables.
+decompose $case 2 rcb
+"$bin/volumeCheck" -case "$work/$case" -restHeight > "$work/volumes.out" 2>&1
+cp "$work/$case/postProcessing/volumeCheck/volumes.dat" "$work/volumes.serial"
+cat > "$work/$case/system/massRegions" <<'REGIONS'
+regions
+{
+    left  { type box; min (-1 -1); max (0.2513 1); }
+    right { type halfSpace; point (0.2513 0); normal (-1 0); }
+}
+REGIONS
+"$bin/massReport" -case "$work/$case" > "$work/mass.out" 2>&1
+cp "$work/$case/postProcessing/massReport/mass.dat" "$work/mass.serial"
+for n in 2 4; do
+    decompose $case $n rcb
+    mpi $n volumes$n volumeCheck -case "$work/$case" -parallel -restHeight
+    check "volumeCheck -parallel on $n ranks exits 0 (got $rc)" test "$rc" -eq 0
+    check "volumeCheck -parallel on $n ranks: the serial table" sameTables "$work/volumes.serial" "$work/$case/postProcessing/volumeCheck/volumes.dat"
+    check "volumeCheck -parallel logs from rank 0 only" test "$(grep -c '^Wrote ' "$work/volumes$n.out")" -eq 1
+    mpi $n mass$n massReport -case "$work/$case" -parallel -tolerance 1e-12
+    check "massReport -parallel on $n ranks exits 0 (got $rc)" test "$rc" -eq 0
+    check "massReport -parallel on $n ranks: the serial table" sameTables "$work/mass.serial" "$work/$case/postProcessing/massReport/mass.dat"
+done
+# The 3D column on 4 ranks: every volume definition as the serial run.
+"$bin/volumeCheck" -case "$work/$case3" > /dev/null 2>&1
+cp "$work/$case3/postProcessing/volumeCheck/volumes.dat" "$work/volumes3.serial"
+decompose $case3 4 rcb
+mpi 4 volumes3 volumeCheck -case "$work/$case3" -parallel
+check "3D volumeCheck -parallel on 4 ranks: the serial table" sameTables "$work/volumes3.serial" "$work/$case3/postProcessing/volumeCheck/volumes.dat"
+
+# Bad input.
+app=decomposeCloud
+decompose $case 2 rcb
+run already
+expectFailure already "-force" "processor folders in"
+rm "$work/$case/system/decomposeCloudDict"
+run noDict
+expectFailure noDict "decomposeCloudDict" "decomposeCloud -printDict decomposeCloudDict"
+printf 'numberOfSubdomains 2;\nmethod scotch;\n' > "$work/$case/system/decomposeCloudDict"
+run badMethod -force
+expectFailure badMethod "decomposeCloudDict:2" "rcb rib hsfc"
+printf 'numberOfSubdomains 0;\nmethod rcb;\n' > "$work/$case/system/decomposeCloudDict"
+run zero -force
+expectFailure zero "decomposeCloudDict:1" "numberOfSubdomains"
+"$bin/decomposeCloud" -printDict decomposeCloudDict > "$work/print.out" 2>&1
+check "-printDict decomposeCloudDict documents the keys" grep -q "wallPointWeight" "$work/print.out"
+decompose $case 2 rcb
+mpi 2 twoRanks decomposeCloud -case "$work/$case" -force
+check "decomposeCloud under mpirun -np 2 fails (got $rc)" test "$rc" -eq 1
+check "... saying it runs on one process" grep -q "decomposeCloud on one process" "$work/twoRanks.out"
+
+app=reconstructCloud
+rm -rf "$work/$case/processor1/0.01"
+run missingTime
+expectFailure missingTime "processor1/0.01/cloud.vtp" "a time that every processor folder holds"
+mv "$work/$case/processor1" "$work/$case/processor7"
+run gap
+expectFailure gap "processor1 is missing"
+rm -rf "$work/$case"/processor*
+run none
+expectFailure none "run decomposeCloud first"
+
+app=volumeCheck
+decompose $case 2 rcb
+mpi 4 ranks volumeCheck -case "$work/$case" -parallel
+check "-parallel on 4 ranks for 2 subdomains exits 1 (got $rc)" test "$rc" -eq 1
+check "... saying how many ranks" grep -q "as many ranks as processor folders (2 in" "$work/ranks.out"
+mpi 2 noFlag volumeCheck -case "$work/$case"
+check "mpirun -np 2 without -parallel exits 1 (got $rc)" test "$rc" -eq 1
+check "... asking for -parallel" grep -q "keyword '-parallel'" "$work/noFlag.out"
+run serialFlag -parallel
+expectFailure serialFlag "as many ranks as processor folders"
+# One rank's cloud is broken: both ranks stop (no hang), the broken file is named.
+printf 'not a cloud' > "$work/$case/processor1/0.01/cloud.vtp"
+mpi 2 broken volumeCheck -case "$work/$case" -parallel
+check "a broken cloud on one rank stops both (got $rc, 124 is a hang)" test "$rc" -eq 1
+check "... naming the file" grep -q "processor1/0.01/cloud.vtp" "$work/broken.out"
+mpi 2 brokenMass massReport -case "$work/$case" -parallel
+check "massReport: a broken cloud on one rank stops both (got $rc)" test "$rc" -eq 1
+rm -rf "$work/$case/processor1/0.02"
+mpi 2 times massReport -case "$work/$case" -parallel -time 0.01
+check "processor folders of different times stop both (got $rc)" test "$rc" -eq 1
+check "... saying so" grep -q "processor folders hold different times" "$work/times.out"
+summary

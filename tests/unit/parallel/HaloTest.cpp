@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "ParallelTestSupport.hpp"
+
+#include "parallel/CloudParts.hpp"
+#include "parallel/Halo.hpp"
+#include "parallel/Partitioner.hpp"
+#include "parallel/PointExchange.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+using namespace conflux;
+
+namespace {
+
+// This rank's share of the common random cloud, cut by RCB into one part per rank.
+template <int D> Cloud<D> myShare(const Cloud<D>& all, const Communicator& world) {
+    DecompositionSettings s;
+    s.subdomains = world.size();
+    const std::vector<int> part = partitionPoints<D>(all.positions(), all.ids(), {}, s, Communicator::world());
+    return splitCloud(all, part, world.size())[static_cast<std::size_t>(world.rank())];
+}
+
+template <int D> void checkHalo() {
+    const Communicator world = Communicator::world();
+    const Cloud<D> all = test::randomCloud<D>(D == 2 ? 3000 : 4000);
+    Cloud<D> cloud = myShare(all, world);
+    const std::size_t owned = cloud.size();
+    const double width = 0.12;
+    const Halo<D> halo = Halo<D>::append(cloud, width, world);
+    ASSERT_EQ(halo.owned(), owned);
+    ASSERT_EQ(cloud.size(), owned + halo.size());
+    EXPECT_EQ(world.sum(static_cast<std::int64_t>(owned)), static_cast<std::int64_t>(all.size()));
+
+    // Every point of the whole cloud within `width` of an owned point is here (owned or halo), with its columns.
+    std::set<std::int64_t> here(cloud.ids().begin(), cloud.ids().end());
+    EXPECT_EQ(here.size(), cloud.size()) << "a point is both owned and in the halo, or twice in the halo";
+    std::size_t needed = 0;
+    for (std::size_t j = 0; j < all.size(); ++j) {
+        bool near = false;
+        for (std::size_t i = 0; i < owned && !near; ++i) near = (all.positions()[j] - cloud.positions()[i]).norm() <= width;
+        if (!near) continue;
+        ++needed;
+        EXPECT_TRUE(here.count(all.ids()[j])) << "id " << all.ids()[j] << " missing on rank " << world.rank();
+    }
+    EXPECT_GE(cloud.size(), needed);
+    for (std::size_t i = owned; i < cloud.size(); ++i) {
+        const auto id = static_cast<std::size_t>(cloud.ids()[i]);
+        EXPECT_EQ(cloud.positions()[i], all.positions()[id]);
+        EXPECT_EQ(cloud.kinds()[i], all.kinds()[id]);
+        EXPECT_EQ(cloud.patch()[i], all.patch()[id]);
+        EXPECT_EQ(cloud.scalarField("p")[i], all.scalarField("p")[id]);
+        EXPECT_EQ(cloud.vectorField("v")[i], all.vectorField("v")[id]);
+        EXPECT_NE(halo.owners()[i - owned], world.rank());
+    }
+
+    // update: the owners' new values reach the halo, in scalars, vectors and integers.
+    std::vector<double> s(cloud.size(), -1.0);
+    std::vector<Vec<D>> v(cloud.size(), Vec<D>::Constant(-1.0));
+    std::vector<std::int32_t> k(cloud.size(), -1);
+    for (std::size_t i = 0; i < owned; ++i) {
+        s[i] = 2.0 * static_cast<double>(cloud.ids()[i]);
+        v[i] = Vec<D>::Constant(3.0 * static_cast<double>(cloud.ids()[i]));
+        k[i] = static_cast<std::int32_t>(cloud.ids()[i]) + world.rank() * 100000;
+    }
+    halo.update(s);
+    halo.update(v);
+    halo.update(k);
+    for (std::size_t i = owned; i < cloud.size(); ++i) {
+        EXPECT_EQ(s[i], 2.0 * static_cast<double>(cloud.ids()[i]));
+        EXPECT_EQ(v[i], Vec<D>::Constant(3.0 * static_cast<double>(cloud.ids()[i])));
+        EXPECT_EQ(k[i], static_cast<std::int32_t>(cloud.ids()[i]) + halo.owners()[i - owned] * 100000);
+    }
+    halo.remove(cloud);
+    EXPECT_EQ(cloud.size(), owned);
+}
+
+} // namespace
+
+TEST(Halo, HoldsEveryPointWithinItsWidthAndUpdatesItOnAnyNumberOfRanks) {
+    checkHalo<2>();
+    checkHalo<3>();
+}
+
+// Migration: every rank sends all its points to rank 0, which then holds the whole cloud with its columns.
+TEST(PointExchange, SendsPointsWithEveryColumnOnAnyNumberOfRanks) {
+    const Communicator world = Communicator::world();
+    const Cloud<2> all = test::randomCloud<2>(1000);
+    Cloud<2> cloud = myShare(all, world);
+    std::vector<std::vector<std::size_t>> to(static_cast<std::size_t>(world.size()));
+    for (std::size_t i = 0; i < cloud.size(); ++i) to[0].push_back(i);
+    const std::size_t before = cloud.size();
+    const std::size_t first = receivePoints(cloud, to, world);
+    EXPECT_EQ(first, before);
+    if (world.rank() == 0) {
+        ASSERT_EQ(cloud.size() - first, all.size());
+        std::vector<bool> seen(all.size(), false);
+        for (std::size_t i = first; i < cloud.size(); ++i) {
+            const auto id = static_cast<std::size_t>(cloud.ids()[i]);
+            ASSERT_LT(id, all.size());
+            EXPECT_FALSE(seen[id]);
+            seen[id] = true;
+            EXPECT_EQ(cloud.positions()[i], all.positions()[id]);
+            EXPECT_EQ(cloud.vectorField("v")[i], all.vectorField("v")[id]);
+        }
+    } else {
+        EXPECT_EQ(cloud.size(), before);
+    }
+}
