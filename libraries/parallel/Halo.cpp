@@ -94,6 +94,33 @@ template <int D> template <typename T> void Halo<D>::updateItems(std::vector<T>&
 
 template <int D> void Halo<D>::update(std::vector<double>& values) const { updateItems(values); }
 template <int D> void Halo<D>::update(std::vector<std::int32_t>& values) const { updateItems(values); }
+template <int D> void Halo<D>::update(std::vector<std::int64_t>& values) const { updateItems(values); }
+
+template <int D> void Halo<D>::addToOwners(std::vector<double>& values) const {
+    if (values.size() < owned_ + size_) throw RuntimeError("Halo::addToOwners: an array shorter than owned + halo points");
+    const int n = comm_.size();
+    // The halo points from rank r arrived as one block, in the order of r's list for this rank.
+    std::vector<std::vector<char>> packed(n);
+    std::size_t k = owned_;
+    for (int r = 0; r < n; ++r) {
+        std::size_t count = 0;
+        while (k + count < owned_ + size_ && owners_[k + count - owned_] == r) ++count;
+        packed[r].resize(count * sizeof(double));
+        std::memcpy(packed[r].data(), &values[k], count * sizeof(double));
+        for (std::size_t i = k; i < k + count; ++i) values[i] = 0;
+        k += count;
+    }
+    const std::vector<std::vector<char>> arrived = exchangeBytes(packed, comm_);
+    for (int r = 0; r < n; ++r) {
+        if (arrived[r].size() != sendTo_[r].size() * sizeof(double))
+            throw RuntimeError("Halo::addToOwners: rank " + std::to_string(r) + " sent another number of values");
+        for (std::size_t j = 0; j < sendTo_[r].size(); ++j) {
+            double v = 0;
+            std::memcpy(&v, &arrived[r][j * sizeof(double)], sizeof v);
+            values[sendTo_[r][j]] += v;
+        }
+    }
+}
 
 template <int D> void Halo<D>::update(std::vector<Vec<D>>& values) const {
     std::vector<double> scratch;

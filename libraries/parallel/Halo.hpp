@@ -41,6 +41,11 @@ public:
     void update(std::vector<double>& values) const;
     void update(std::vector<Vec<D>>& values) const;
     void update(std::vector<std::int32_t>& values) const;
+    void update(std::vector<std::int64_t>& values) const;
+
+    /// Add the halo entries of a per-point array to their owners' entries, then set them to 0 (collective): what
+    /// this rank gave to points it does not own (a deleted point's mass handed to its neighbours) reaches them.
+    void addToOwners(std::vector<double>& values) const;
 
     /// Remove the halo points from the cloud (the caller's points after them, if any, stay).
     void remove(Cloud<D>& cloud) const;

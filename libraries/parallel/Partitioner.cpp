@@ -64,10 +64,6 @@ void checkZoltan(int code, const char* call) {
         throw RuntimeError(std::string("Zoltan: ") + call + " failed (code " + std::to_string(code) + ")");
 }
 
-struct ZoltanDeleter {
-    void operator()(Zoltan_Struct* zz) const { Zoltan_Destroy(&zz); }
-};
-
 } // namespace
 
 const char* toString(PartitionMethod method) { return methodWords[static_cast<int>(method)]; }
@@ -110,48 +106,64 @@ DecompositionSettings readDecompositionSettings(const std::filesystem::path& fil
     return s;
 }
 
-template <int D>
-std::vector<int> partitionPoints(const std::vector<Vec<D>>& x, const std::vector<std::int64_t>& ids,
-                                 const std::vector<double>& weights, const DecompositionSettings& settings,
-                                 const Communicator& comm) {
-    if (ids.size() != x.size() || (!weights.empty() && weights.size() != x.size()))
-        throw RuntimeError("partitionPoints: positions, ids and weights differ in size");
-    const int weighted = comm.max(weights.empty() ? 0 : 1);
-    const std::vector<double> unit(weighted && weights.empty() ? x.size() : 0, 1.0);
-    std::vector<int> part(x.size(), 0);
-    const std::int64_t total = comm.sum(static_cast<std::int64_t>(x.size()));
-    if (settings.subdomains == 1 || total == 0) return part;
+struct ZoltanHandle {
+    Zoltan_Struct* zz = nullptr;
+    ~ZoltanHandle() {
+        if (zz) Zoltan_Destroy(&zz);
+    }
+};
 
+template <int D>
+GeometricPartitioner<D>::GeometricPartitioner(const DecompositionSettings& settings, const Communicator& comm)
+    : settings_(settings), comm_(comm), zoltan_(std::make_unique<ZoltanHandle>()) {
     static const bool initialised = [] {
         float version = 0;
         checkZoltan(Zoltan_Initialize(0, nullptr, &version), "Zoltan_Initialize");
         return true;
     }();
     (void)initialised;
-    std::unique_ptr<Zoltan_Struct, ZoltanDeleter> zz(Zoltan_Create(MPI_Comm_f2c(comm.fortranHandle())));
-    if (!zz) throw RuntimeError("Zoltan: Zoltan_Create failed");
-
+    zoltan_->zz = Zoltan_Create(MPI_Comm_f2c(comm.fortranHandle()));
+    if (!zoltan_->zz) throw RuntimeError("Zoltan: Zoltan_Create failed");
     const char* methods[] = {"RCB", "RIB", "HSFC"};
     const std::string parts = std::to_string(settings.subdomains);
     const std::string tolerance = std::to_string(settings.imbalanceTolerance);
+    // KEEP_CUTS: partOf() asks the kept cuts where a position lies (Zoltan_LB_Point_PP_Assign).
     const std::pair<const char*, const char*> params[] = {
         {"DEBUG_LEVEL", "0"},           {"LB_METHOD", methods[static_cast<int>(settings.method)]},
         {"NUM_GID_ENTRIES", "2"},       {"NUM_LID_ENTRIES", "1"},
-        {"OBJ_WEIGHT_DIM", weighted ? "1" : "0"}, {"RETURN_LISTS", "PARTS"},
-        {"NUM_GLOBAL_PARTS", parts.c_str()}, {"IMBALANCE_TOL", tolerance.c_str()},
-        {"KEEP_CUTS", "0"}};
-    for (const auto& [name, value] : params) checkZoltan(Zoltan_Set_Param(zz.get(), name, value), name);
+        {"RETURN_LISTS", "PARTS"},      {"NUM_GLOBAL_PARTS", parts.c_str()},
+        {"IMBALANCE_TOL", tolerance.c_str()}, {"KEEP_CUTS", "1"}};
+    for (const auto& [name, value] : params) checkZoltan(Zoltan_Set_Param(zoltan_->zz, name, value), name);
+}
+
+template <int D> GeometricPartitioner<D>::~GeometricPartitioner() = default;
+template <int D> GeometricPartitioner<D>::GeometricPartitioner(GeometricPartitioner&&) noexcept = default;
+template <int D>
+GeometricPartitioner<D>& GeometricPartitioner<D>::operator=(GeometricPartitioner&&) noexcept = default;
+
+template <int D>
+std::vector<int> GeometricPartitioner<D>::partition(const std::vector<Vec<D>>& x, const std::vector<std::int64_t>& ids,
+                                                    const std::vector<double>& weights) {
+    if (ids.size() != x.size() || (!weights.empty() && weights.size() != x.size()))
+        throw RuntimeError("partitionPoints: positions, ids and weights differ in size");
+    std::vector<int> part(x.size(), 0);
+    const std::int64_t total = comm_.sum(static_cast<std::int64_t>(x.size()));
+    if (total == 0) return part; // no point anywhere: no cuts either (partOf says 0)
+    const int weighted = comm_.max(weights.empty() ? 0 : 1);
+    const std::vector<double> unit(weighted && weights.empty() ? x.size() : 0, 1.0);
+    Zoltan_Struct* zz = zoltan_->zz;
+    checkZoltan(Zoltan_Set_Param(zz, "OBJ_WEIGHT_DIM", weighted ? "1" : "0"), "OBJ_WEIGHT_DIM");
 
     Points<D> points{&x, &ids, weights.empty() ? &unit : &weights};
-    checkZoltan(Zoltan_Set_Num_Obj_Fn(zz.get(), numberOfPoints<D>, &points), "Zoltan_Set_Num_Obj_Fn");
-    checkZoltan(Zoltan_Set_Obj_List_Fn(zz.get(), listPoints<D>, &points), "Zoltan_Set_Obj_List_Fn");
-    checkZoltan(Zoltan_Set_Num_Geom_Fn(zz.get(), dimensionOf<D>, &points), "Zoltan_Set_Num_Geom_Fn");
-    checkZoltan(Zoltan_Set_Geom_Multi_Fn(zz.get(), coordinatesOf<D>, &points), "Zoltan_Set_Geom_Multi_Fn");
+    checkZoltan(Zoltan_Set_Num_Obj_Fn(zz, numberOfPoints<D>, &points), "Zoltan_Set_Num_Obj_Fn");
+    checkZoltan(Zoltan_Set_Obj_List_Fn(zz, listPoints<D>, &points), "Zoltan_Set_Obj_List_Fn");
+    checkZoltan(Zoltan_Set_Num_Geom_Fn(zz, dimensionOf<D>, &points), "Zoltan_Set_Num_Geom_Fn");
+    checkZoltan(Zoltan_Set_Geom_Multi_Fn(zz, coordinatesOf<D>, &points), "Zoltan_Set_Geom_Multi_Fn");
 
     int changes = 0, numGid = 0, numLid = 0, numImport = 0, numExport = 0;
     ZOLTAN_ID_PTR importGids = nullptr, importLids = nullptr, exportGids = nullptr, exportLids = nullptr;
     int *importProcs = nullptr, *importParts = nullptr, *exportProcs = nullptr, *exportParts = nullptr;
-    const int code = Zoltan_LB_Partition(zz.get(), &changes, &numGid, &numLid, &numImport, &importGids, &importLids,
+    const int code = Zoltan_LB_Partition(zz, &changes, &numGid, &numLid, &numImport, &importGids, &importLids,
                                          &importProcs, &importParts, &numExport, &exportGids, &exportLids,
                                          &exportProcs, &exportParts);
     // RETURN_LISTS PARTS: the export lists name every local point with its part.
@@ -163,8 +175,35 @@ std::vector<int> partitionPoints(const std::vector<Vec<D>>& x, const std::vector
     if (numExport != static_cast<int>(x.size()))
         throw RuntimeError("Zoltan: Zoltan_LB_Partition assigned " + std::to_string(numExport) + " of " +
                            std::to_string(x.size()) + " points");
+    // The query functions point at this call's arrays: none may be called after it returns.
+    cut_ = true;
     return part;
 }
+
+template <int D> int GeometricPartitioner<D>::partOf(const Vec<D>& x) const {
+    if (!cut_) return 0;
+    double coords[3] = {0, 0, 0};
+    for (int d = 0; d < D; ++d) coords[d] = x[d];
+    int proc = 0, part = 0;
+    checkZoltan(Zoltan_LB_Point_PP_Assign(zoltan_->zz, coords, &proc, &part), "Zoltan_LB_Point_PP_Assign");
+    return part;
+}
+
+template <int D>
+std::vector<int> partitionPoints(const std::vector<Vec<D>>& x, const std::vector<std::int64_t>& ids,
+                                 const std::vector<double>& weights, const DecompositionSettings& settings,
+                                 const Communicator& comm) {
+    if (settings.subdomains == 1) {
+        if (ids.size() != x.size() || (!weights.empty() && weights.size() != x.size()))
+            throw RuntimeError("partitionPoints: positions, ids and weights differ in size");
+        return std::vector<int>(x.size(), 0);
+    }
+    GeometricPartitioner<D> partitioner(settings, comm);
+    return partitioner.partition(x, ids, weights);
+}
+
+template class GeometricPartitioner<2>;
+template class GeometricPartitioner<3>;
 
 template std::vector<int> partitionPoints<2>(const std::vector<Vec<2>>&, const std::vector<std::int64_t>&,
                                              const std::vector<double>&, const DecompositionSettings&,

@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,7 +45,35 @@ DecompositionSettings readDecompositionSettings(const std::filesystem::path& fil
 const char* toString(PartitionMethod method);
 
 /// The subdomain of each of this rank's points (positions x, 64-bit global ids).
-/// weights: one per point (empty: every point 1).
+struct ZoltanHandle;
+
+/// Zoltan's partitioner with its cuts kept: after partition(), partOf(x) is the part whose region holds a
+/// position (any position, also one no point had), as the bisections or the curve drew the regions.
+template <int D> class GeometricPartitioner {
+public:
+    GeometricPartitioner(const DecompositionSettings& settings, const Communicator& comm);
+    ~GeometricPartitioner();
+    GeometricPartitioner(GeometricPartitioner&&) noexcept;
+    GeometricPartitioner& operator=(GeometricPartitioner&&) noexcept;
+
+    /// The part of each of this rank's points (collective); weights empty: every point 1.
+    std::vector<int> partition(const std::vector<Vec<D>>& x, const std::vector<std::int64_t>& ids,
+                               const std::vector<double>& weights);
+    /// The part whose region holds x (after a partition(); RuntimeError before). Not collective.
+    int partOf(const Vec<D>& x) const;
+    const DecompositionSettings& settings() const { return settings_; }
+
+private:
+    DecompositionSettings settings_;
+    Communicator comm_;
+    std::unique_ptr<ZoltanHandle> zoltan_;
+    bool cut_ = false;
+};
+
+extern template class GeometricPartitioner<2>;
+extern template class GeometricPartitioner<3>;
+
+/// weights: one per point (empty: every point 1). One partition, its cuts forgotten.
 template <int D>
 std::vector<int> partitionPoints(const std::vector<Vec<D>>& x, const std::vector<std::int64_t>& ids,
                                  const std::vector<double>& weights, const DecompositionSettings& settings,

@@ -2,6 +2,7 @@
 #include "ParallelTestSupport.hpp"
 
 #include "parallel/CloudParts.hpp"
+#include "parallel/Decomposition.hpp"
 #include "parallel/Halo.hpp"
 #include "parallel/Partitioner.hpp"
 #include "parallel/PointExchange.hpp"
@@ -14,12 +15,13 @@ using namespace conflux;
 
 namespace {
 
-// This rank's share of the common random cloud, cut by RCB into one part per rank.
+// This rank's share of the common random cloud (rank 0 starts with all of it), cut by RCB into one part per rank.
 template <int D> Cloud<D> myShare(const Cloud<D>& all, const Communicator& world) {
     DecompositionSettings s;
     s.subdomains = world.size();
-    const std::vector<int> part = partitionPoints<D>(all.positions(), all.ids(), {}, s, Communicator::world());
-    return splitCloud(all, part, world.size())[static_cast<std::size_t>(world.rank())];
+    Cloud<D> cloud = world.rank() == 0 ? all : emptyLike(all);
+    Decomposition<D>(s, world).balance(cloud);
+    return cloud;
 }
 
 template <int D> void checkHalo() {
