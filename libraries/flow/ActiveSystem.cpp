@@ -105,6 +105,56 @@ void ActiveSystem<D>::gather(const Cloud<D>& full, const FluidComplex<D>& comple
     // is not coupled to the points on the other.
     search.setWallCrossing(boundaries.thinWalls());
     search.rebuild();
+    if (halo_) {
+        std::vector<std::size_t> pointOfRow(toFull.begin(), toFull.end());
+        rows_ = numberRows(*halo_, pointOfRow, comm_);
+    }
+}
+
+template <int D> void ActiveSystem<D>::distribute(const Halo<D>* halo, const Communicator& comm) {
+    halo_ = halo;
+    comm_ = comm;
+}
+
+template <int D> void ActiveSystem<D>::setSystem(LinearSolver& solver, const CsrMatrix& matrix, bool keyed, bool variant) {
+    if (!halo_) {
+        if (variant)
+            solver.setVariantMatrix(matrix, rowKeys_);
+        else if (keyed)
+            solver.setMatrix(matrix, rowKeys_);
+        else
+            solver.setMatrix(matrix);
+        return;
+    }
+    const CsrMatrix own = rows_.ownedRows(matrix);
+    std::vector<RowKey> keys;
+    if (keyed || variant) {
+        keys.reserve(static_cast<std::size_t>(own.rows()));
+        for (std::size_t k = 0; k < rowKeys_.size(); ++k)
+            if (ownsRow(k)) keys.push_back(rowKeys_[k]);
+    }
+    if (variant)
+        solver.setVariantMatrix(own, keys);
+    else if (keyed)
+        solver.setMatrix(own, keys);
+    else
+        solver.setMatrix(own);
+}
+
+template <int D> SolveResult ActiveSystem<D>::trySolveSystem(LinearSolver& solver, std::vector<double>& x, double tolerance) {
+    if (!halo_) return solver.trySolve(rhs_, x, tolerance);
+    const std::vector<double> b = rows_.ownedEntries(rhs_);
+    std::vector<double> own = rows_.ownedEntries(x);
+    const SolveResult r = solver.trySolve(b, own, tolerance);
+    rows_.scatter(own, x);
+    // The halo rows' values: their owners' (a halo point without a row on its owner keeps its local value; no own
+    // row reaches it, DistributedRows checks).
+    std::vector<double> atPoints(halo_->owned() + halo_->size(), 0.0);
+    for (std::size_t k = 0; k < toFull.size(); ++k) atPoints[toFull[k]] = x[k];
+    halo_->update(atPoints);
+    for (std::size_t k = 0; k < toFull.size(); ++k)
+        if (!ownsRow(k) && rows_.globalRowOf(k) >= 0) x[k] = atPoints[toFull[k]];
+    return r;
 }
 
 template <int D>
@@ -129,7 +179,7 @@ std::vector<std::uint32_t> ActiveSystem<D>::computeStencils() {
         else if (cloud.kinds()[k] == PointKind::freeSurface && stencils.hasBoundaryStencils(k))
             velocityRows[k] = VelocityRow::stressFreeSurface;
     }
-    if (n > 0 && !anyDirichlet)
+    if (anyRows(n) && !anywhere(anyDirichlet))
         throw RuntimeError("the fluid has no free surface: a completely filled closed container makes the pressure "
                            "problem singular, which this version does not handle");
     return unusableWalls;
@@ -139,7 +189,7 @@ template <int D>
 SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     const std::size_t n = cloud.size();
     pressureGradient.resize(n);
-    if (n == 0) return nothingToSolve();
+    if (!anyRows(n)) return nothingToSolve();
     conditions_.resize(n);
     f_.assign(n, 0.0);
     // The acceleration of each wall point's Neumann condition: the wall's, with the normal part that of the
@@ -238,7 +288,7 @@ SolveResult ActiveSystem<D>::solveHydrostatic(double rho, const Vec<D>& g) {
     for (std::size_t k = 0; k < n; ++k)
         hydrostaticNeumannRow_[k] = conditions_[k].type == Condition::Type::neumann;
     keyPressureRows();
-    pressureSolver.setMatrix(matrix_, rowKeys_);
+    setSystem(pressureSolver, matrix_, true);
     const SolveResult r = solveWithFreshSetupOnFailure(pressureSolver, pHyd);
     pressureGradient = stencils.gradientPreferringLinearFit(pHyd);
     return r;
@@ -254,7 +304,7 @@ SolveResult ActiveSystem<D>::solveViscous(const std::vector<Vec<D>>& fullVelocit
     imposeWalls(predicted);
     SolveResult result;
     result.converged = true;
-    if (nu > 0 && n > 0) {
+    if (nu > 0 && anyRows(n)) {
         // (I - dt nu Δ) v* = f per component; wall rows hold the wall values; one matrix for all components.
         // Free-surface rows keep the equation with dv/dn = 0 embedded (METHOD §3.5): a stress-free surface to
         // lowest order. The equation with the one-sided Laplacian alone made a viscous drop in free fall unstable
@@ -280,7 +330,7 @@ SolveResult ActiveSystem<D>::solveViscous(const std::vector<Vec<D>>& fullVelocit
                     velocityMatrix_.reset(static_cast<GlobalIndex>(n));
                     assembleScalarSystem(stencils, 1.0, -dt * nu, f_, conditions_, velocityMatrix_, rhs_);
                 }
-                velocitySolver.setMatrix(velocityMatrix_);
+                setSystem(velocitySolver, velocityMatrix_, false);
             } else {
                 rhs_ = f_; // every row's right-hand side is its f (PDE) or its value (Dirichlet)
             }
@@ -345,7 +395,7 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
     // surface would be wrong for still water), so the projection then needs its own matrix; it differs
     // only in those rows, so (with reuseSetup > 1) the hydrostatic hierarchy preconditions it.
     const std::size_t n = cloud.size();
-    if (n == 0) return nothingToSolve();
+    if (!anyRows(n)) return nothingToSolve();
     // The fluid's v* is its velocity of the last step carried to where it moved (plus gravity's and p_hyd's
     // increments), while a wall row holds the wall's velocity now: what the fluid there will have after the
     // projection, not before it. The part of it that the projection's share of the acceleration makes in the step,
@@ -365,7 +415,7 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
         carried[k] -= dt * a;
     }
     const std::vector<double> div = stencils.divergence(carried);
-    const bool ownMatrix = std::find(contactLine.begin(), contactLine.end(), 1) != contactLine.end();
+    const bool ownMatrix = anywhere(std::find(contactLine.begin(), contactLine.end(), 1) != contactLine.end());
     if (ownMatrix) {
         conditions_.resize(n);
         f_.assign(n, 0.0);
@@ -380,7 +430,7 @@ SolveResult ActiveSystem<D>::solveProjection(const std::vector<Vec<D>>& predicte
         rhs_.resize(n);
         assembleScalarSystem(stencils, 0.0, -1.0, f_, conditions_, matrix_, rhs_);
         keyPressureRows();
-        pressureSolver.setVariantMatrix(matrix_, rowKeys_);
+        setSystem(pressureSolver, matrix_, true, true);
     }
     rhs_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
@@ -407,7 +457,7 @@ SolveResult ActiveSystem<D>::solveArtificialDisplacement(const std::vector<doubl
                                                           std::vector<Vec<D>>& displacement) {
     const std::size_t n = cloud.size();
     displacement.resize(n);
-    if (n == 0) return nothingToSolve();
+    if (!anyRows(n)) return nothingToSolve();
     rhs_.resize(n);
     // Rows are -Δq; no source at wall points (as in the projection; their Neumann data is 0).
     for (std::size_t k = 0; k < n; ++k)
@@ -449,20 +499,17 @@ SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, 
                                                            double tolerance) {
     if (tolerance == 0) tolerance = solver.settings().tolerance;
     const std::vector<double> start = x;
-    SolveResult r = solver.trySolve(rhs_, x, tolerance);
+    SolveResult r = trySolveSystem(solver, x, tolerance);
     if (r.converged) return r;
-    if (solver.usesReusedHierarchy()) {
+    if (solver.usesReusedHierarchy()) { // collective: the hierarchy is the same on every rank
         x = start;
         solver.requestSetup();
-        if (&matrix == &matrix_)
-            solver.setMatrix(matrix_, rowKeys_);
-        else
-            solver.setMatrix(matrix);
+        setSystem(solver, matrix, &matrix == &matrix_);
         ++freshSetups;
-        r = solver.trySolve(rhs_, x, tolerance);
+        r = trySolveSystem(solver, x, tolerance);
         if (r.converged) return r;
     }
-    if (fallback == DirectFallback::no || !solver.settings().directFallback || !matrix.isSerial() ||
+    if (halo_ || fallback == DirectFallback::no || !solver.settings().directFallback || !matrix.isSerial() ||
         static_cast<std::size_t>(matrix.rows()) > directFallbackRows)
         return r;
     try {

@@ -23,6 +23,13 @@
 // rows, Dirichlet there, through LinearSolver's row map). Pressure rows are keyed by the point's id and the
 // kind of row, so that a hierarchy of an earlier step serves this step's points. The systems are solved as
 // -Δp = -f (positive diagonals).
+//
+// Decomposed runs (distribute(halo, comm) before gather): the cloud holds this rank's own points first and the
+// halo after them (parallel/Halo.hpp); every point's stencil and row is computed as in the serial run, the systems
+// keep the own points' rows (parallel/DistributedRows.hpp: global rows rank by rank, hypre's distributed
+// matrices), and each solution's halo entries are set to their owners' after the solve, so that the gradients
+// of the own points see the whole field. Every decision that changes a system's shape (is there any row, any
+// water-line row, any free surface) is taken over all ranks. No LU fallback (it is serial).
 #pragma once
 
 #include "cloud/FluidComplex.hpp"
@@ -32,6 +39,8 @@
 #include "gfdm/Stencils.hpp"
 #include "linearSolvers/CsrMatrix.hpp"
 #include "linearSolvers/LinearSolver.hpp"
+#include "parallel/DistributedRows.hpp"
+#include "parallel/Halo.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -111,6 +120,13 @@ struct ActiveSystem {
     /// The walls' velocities at the wall points of v (their conditions, from the fluid next to them for slip).
     void imposeWalls(std::vector<Vec<D>>& v) const;
 
+    /// A decomposed run: the halo of the cloud the next gather() gets (null: the serial run). The halo must
+    /// outlive the solves.
+    void distribute(const Halo<D>* halo, const Communicator& comm);
+    bool distributed() const { return halo_ != nullptr; }
+    /// Whether k is a row of this rank's own point (always, in the serial run).
+    bool ownsRow(std::size_t k) const { return !halo_ || toFull[k] < halo_->owned(); }
+
 private:
     std::optional<Vec<D>> fluidMean(std::size_t k, const std::vector<Vec<D>>& v) const;
     void filterSurface(std::vector<Vec<D>>& v) const;
@@ -157,6 +173,20 @@ private:
 
     const Boundaries<D>* boundaries_ = nullptr;
     std::vector<Vec<D>> velocity_; ///< v^n of each active point (gather)
+
+    // Decomposed runs (distribute()).
+    const Halo<D>* halo_ = nullptr;
+    Communicator comm_ = Communicator::world();
+    DistributedRows rows_;
+    /// Whether any rank has rows (n here, or the ranks' in a decomposed run): the solves are collective.
+    bool anyRows(std::size_t n) const { return halo_ ? comm_.max(n > 0 ? 1 : 0) > 0 : n > 0; }
+    /// A condition true on some rank (this one's alone in the serial run).
+    bool anywhere(bool here) const { return halo_ ? comm_.max(here ? 1 : 0) > 0 : here; }
+    /// solver.setMatrix (variant: setVariantMatrix) of a system over the active rows, keyed or not; a decomposed
+    /// run gives the solver this rank's own rows.
+    void setSystem(LinearSolver& solver, const CsrMatrix& matrix, bool keyed, bool variant = false);
+    /// solver.trySolve(rhs_, x): over the own rows in a decomposed run, and the halo rows then set from their owners.
+    SolveResult trySolveSystem(LinearSolver& solver, std::vector<double>& x, double tolerance);
 
     CsrMatrix matrix_;            ///< the last pressure system
     CsrMatrix velocityMatrix_;    ///< the viscous predictor's (kept, so that its storage is reused)
