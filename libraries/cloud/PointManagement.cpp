@@ -273,11 +273,14 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
     std::vector<std::pair<std::uint32_t, double>> found;
 
     // a. Merge (§7.2). Pair (i, j) with d < rMin h_ij, h_ij <= max(h_i, h_j): the query of radius
-    //    rMin h from the point with the larger h (ties: the lower index) finds it, and only that one
-    //    records it.
+    //    rMin h from the point with the larger h (ties: the lower id) finds it, and only that one
+    //    records it. Ids, not indices, order the pairs and choose the point kept: a decomposed run's ranks hold
+    //    a point at other indices, and must take the same decision about it (in one cloud the ids increase with
+    //    the index, so it is the same rule).
+    const auto& ids = cloud.ids();
     struct Pair {
         double d2;
-        std::uint32_t i, j; // cloud indices, i < j
+        std::uint32_t i, j; // cloud indices, ids[i] < ids[j]
     };
     std::vector<Pair> pairs;
     std::vector<std::shared_ptr<const Shape<D>>> thinShapes;
@@ -290,13 +293,13 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
         for (const auto& [b, d2] : found) {
             const std::uint32_t j = fluid[b];
             if (j == i) continue;
-            if (!(h0[i] > h0[j] || (h0[i] == h0[j] && i < j))) continue;
+            if (!(h0[i] > h0[j] || (h0[i] == h0[j] && ids[i] < ids[j]))) continue;
             if (d2 < rMin * rMin * 0.5 * (h0[i] * h0[i] + h0[j] * h0[j]) && (thin.empty() || !thin.crosses(x0[i], x0[j])))
-                pairs.push_back({d2, std::min(i, j), std::max(i, j)});
+                pairs.push_back({d2, ids[i] < ids[j] ? i : j, ids[i] < ids[j] ? j : i});
         }
     }
-    std::sort(pairs.begin(), pairs.end(), [](const Pair& p, const Pair& q) {
-        return p.d2 != q.d2 ? p.d2 < q.d2 : (p.i != q.i ? p.i < q.i : p.j < q.j);
+    std::sort(pairs.begin(), pairs.end(), [&](const Pair& p, const Pair& q) {
+        return p.d2 != q.d2 ? p.d2 < q.d2 : (p.i != q.i ? ids[p.i] < ids[q.i] : ids[p.j] < ids[q.j]);
     });
     std::vector<bool> merged(n, false); // took part in a merge (kept or flagged)
     std::vector<std::string> scalarNames, vectorNames;

@@ -25,8 +25,8 @@
 //   are applied in turn, up to 4 passes, so a point pushed out of a corner ends 0.5 wallDistance h_i from
 //   both faces.
 // - managePoints, in this order (a point flagged in a is not looked at in b):
-//   a. merge: fluid pairs with |x_i - x_j| < rMin h_ij, greedy by increasing distance, each point in
-//      at most one merge: the lower index i is kept and moved to the midpoint, or to the free-surface
+//   a. merge: fluid pairs with |x_i - x_j| < rMin h_ij, greedy by increasing distance (ties by id), each point in
+//      at most one merge: the lower id i is kept and moved to the midpoint, or to the free-surface
 //      point's position when only one of the two is a free-surface point (the midpoint would notch the
 //      surface), its named scalar and vector fields become the means of the two (except the extensive
 //      "mass" and "volume": j's mass is handed over by the caller, METHOD §10.2), its h becomes the

@@ -127,6 +127,12 @@ template <int D> void ActiveSystem<D>::setSystem(LinearSolver& solver, const Csr
         return;
     }
     const CsrMatrix own = rows_.ownedRows(matrix);
+    // A fresh AMG hierarchy for every matrix: the hierarchy of an earlier matrix reaches a decomposed one through
+    // LinearSolver's row map, which drops the couplings between ranks (3 times the GMRES iterations of the serial
+    // run in the dam break at 2e4 points on 2 ranks) and, once the ranks' rows have moved, left a rank waiting in
+    // hypre's assumed partition for ever (the dam break on 4 ranks at t = 0.049 s). Re-using hierarchies across
+    // the ranks' changing rows is left to do.
+    solver.requestSetup();
     std::vector<RowKey> keys;
     if (keyed || variant) {
         keys.reserve(static_cast<std::size_t>(own.rows()));
@@ -163,9 +169,10 @@ std::vector<std::uint32_t> ActiveSystem<D>::computeStencils() {
     const std::size_t n = cloud.size();
     std::vector<std::uint32_t> unusableWalls;
     for (std::size_t k = 0; k < n; ++k)
-        if (cloud.kinds()[k] == PointKind::wall && (!stencils.hasLaplacian(k) || !stencils.hasBoundaryStencils(k)))
+        if (cloud.kinds()[k] == PointKind::wall && (!stencils.hasLaplacian(k) || !stencils.hasBoundaryStencils(k)) &&
+            ownsRow(k)) // a halo point's is its owner's to tell (FlowSolver passes it on)
             unusableWalls.push_back(toFull[k]);
-    if (!unusableWalls.empty()) return unusableWalls;
+    if (anywhere(!unusableWalls.empty())) return unusableWalls; // every rank gathers again (FlowSolver::buildActive)
     velocityRows.assign(n, VelocityRow::pde);
     bool anyDirichlet = false;
     for (std::size_t k = 0; k < n; ++k) {

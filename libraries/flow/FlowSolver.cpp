@@ -9,6 +9,7 @@
 #include "flow/ActiveSystem.hpp"
 #include "flow/Boundaries.hpp"
 #include "flow/FlowFieldNames.hpp"
+#include "flow/FlowSolverSubdomain.hpp"
 
 #include <Eigen/LU>
 
@@ -67,9 +68,10 @@ struct FlowSolver<D>::Snapshot {
 };
 
 template <int D>
-FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCase), time_(time) {
+FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time, const ParallelRun* parallel)
+    : case_(theCase), times_(parallel && parallel->parallel ? Case(parallel->data) : theCase), time_(time) {
     // What a killed run left half written: temporary files and time folders of a process that is gone.
-    for (const std::filesystem::path& p : removeStaleTemporaries(case_.root()))
+    for (const std::filesystem::path& p : removeStaleTemporaries(times_.root()))
         Log::warning("removed " + p.string() + ", left by an interrupted write");
     const Dictionary pointCloudDict = case_.readSystem("pointCloudDict");
     geometry_ = readPointCloudSpec<D>(pointCloudDict);
@@ -93,9 +95,14 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
     active_->gravity = settings_.g.norm();
     active_->limitFactor = settings_.correctionLimit;
     lastGood_ = std::make_unique<Snapshot>();
-    checkInsideWalls();
+    if (parallel && parallel->parallel) {
+        together(parallel->world, [&] { checkInsideWalls(); });
+        startSubdomain(*parallel);
+    } else {
+        checkInsideWalls();
+    }
     injectDue(); // what is released at the start time (a case whose fluid all enters: its first drop)
-    if (std::none_of(cloud_.kinds().begin(), cloud_.kinds().end(), isFluidKind)) {
+    if (!anywhere(std::any_of(cloud_.kinds().begin(), cloud_.kinds().end(), isFluidKind))) {
         std::ostringstream os;
         os << "the cloud has no fluid point at the start time " << Case::timeName(time_.time());
         if (injectors_.empty())
@@ -103,13 +110,13 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
         else
             os << ", and no injector of " << injectors_.file() << " releases one then (the first release is at t = "
                << injectors_.firstRelease() << ")";
-        throw InputError::syntax({(case_.timeDir(time_.startTime()) / "cloud.vtp").string(), 0}, os.str());
+        throw InputError::syntax({(times_.timeDir(time_.startTime()) / "cloud.vtp").string(), 0}, os.str());
     }
 
     // The state at the start time: the fluid, its volumes and the hydrostatic pressure.
-    const bool restarted = std::filesystem::exists(case_.timeDir(time_.startTime()) / "uniform" / "time");
+    const bool restarted = std::filesystem::exists(times_.timeDir(time_.startTime()) / "uniform" / "time");
     if (!restarted && time_.startTime() > 0)
-        Log::warning(case_.timeDir(time_.startTime()).string() + " has no uniform/time: the run starts from its cloud as a "
+        Log::warning(times_.timeDir(time_.startTime()).string() + " has no uniform/time: the run starts from its cloud as a "
                      "new run (its time-step history and expected volume start afresh)");
     updateSmoothingLengths();
     updateFluid();
@@ -124,11 +131,11 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
     if (!restarted) startState();
     if (!restarted) {
         // The released drops are booked at their exact volume (the ledger), not at their points' volumes.
-        initialVolume_ = complex_.volume();
+        initialVolume_ = complexVolume();
         const auto& V = cloud_.scalarField(volumeName);
         for (const Release& r : releases_)
             for (std::size_t i = r.first; i < r.first + r.count; ++i) initialVolume_ -= inFluid_[i] ? V[i] : 0.0;
-        if (releases_.empty()) initialVolume_ = complex_.volume();
+        if (releases_.empty()) initialVolume_ = complexVolume();
     }
     volumeChanges_.volume = complex_.volume();
     // A restart continues with the masses and densities as written: adapting them once more here (the smoothing
@@ -141,7 +148,9 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time) : case_(theCas
     releases_.clear();
     startLedger_ = ledger_;
     startVolume_ = volumeExpected();
-    report_.points = active_->toFull.size();
+    std::size_t ownRows = 0;
+    for (std::size_t k = 0; k < active_->toFull.size(); ++k) ownRows += active_->ownsRow(k);
+    report_.points = sumOverRanks(ownRows);
     startSolversAfresh(); // the first step as a restart from this time would begin it (write())
 }
 
@@ -160,17 +169,19 @@ void FlowSolver<D>::startState() {
     auto& v = cloud_.vectorField(velocityName);
     const std::size_t n = active_->toFull.size();
     double given = 0, pressureGiven = 0;
-    for (std::size_t i = 0; i < cloud_.size(); ++i) {
+    for (std::size_t i = 0; i < owned(); ++i) {
         if (isFluidKind(cloud_.kinds()[i])) given = std::max(given, v[i].norm());
         pressureGiven = std::max(pressureGiven, std::abs(p[i]));
     }
+    given = maxOverRanks(given);
+    pressureGiven = maxOverRanks(pressureGiven);
     if (pressureGiven > 0)
         Log::warning("the pressure of the start cloud (up to " + std::to_string(pressureGiven) +
                      " Pa) is replaced by the pressure its velocity and gravity give: an incompressible flow's "
                      "pressure is not a state of its own");
     std::vector<Vec<D>> gradient = active_->pressureGradient;
     std::vector<double> dynamic(n, 0.0);
-    if (given > 0 && n > 0) {
+    if (given > 0 && anywhere(n > 0)) {
         const double dt = time_.deltaT(), rho = settings_.rho;
         const std::vector<double> noDivergence(cloud_.size(), 0.0);
         std::vector<Vec<D>> predicted(n);
@@ -189,9 +200,12 @@ void FlowSolver<D>::startState() {
         std::size_t where = 0;
         for (std::size_t k = 0; k < n; ++k) {
             const double c = (projected[k] - v[active_->toFull[k]]).norm();
-            if (isFluidKind(cloud_.kinds()[active_->toFull[k]]) && c > change) change = c, where = active_->toFull[k];
+            if (active_->ownsRow(k) && isFluidKind(cloud_.kinds()[active_->toFull[k]]) && c > change)
+                change = c, where = active_->toFull[k];
             v[active_->toFull[k]] = projected[k];
         }
+        const bool here = change == maxOverRanks(change); // the position is this rank's to tell (rank 0's log)
+        change = maxOverRanks(change);
         std::vector<double> target(n);
         const auto G = active_->stencils.gradient(projected);
         for (std::size_t k = 0; k < n; ++k) target[k] = dt * (G[k] * G[k]).trace();
@@ -202,7 +216,7 @@ void FlowSolver<D>::startState() {
         for (std::size_t k = 0; k < n; ++k) gradient[k] += dynamicGradient[k];
         std::ostringstream os;
         os << "Initial velocity: up to " << given << " m/s; its projection changed it by up to " << change << " m/s";
-        if (change > 0)
+        if (change > 0 && here)
             os << " (at (" << cloud_.positions()[where].transpose() << "), a " << toString(cloud_.kinds()[where]) << " point)";
         Log::info(os.str());
     }
@@ -219,7 +233,7 @@ FlowSolver<D>::~FlowSolver() = default;
 
 template <int D>
 void FlowSolver<D>::readState(double startTime) {
-    const auto file = case_.timeDir(startTime) / "cloud.vtp";
+    const auto file = times_.timeDir(startTime) / "cloud.vtp";
     cloud_ = readCloud<D>(file);
     // A time written after the fluid was lost (or a cloud file emptied by hand) leaves nothing to step: say so
     // instead of running on no points (the per-step log indexed the fastest of none).
@@ -241,7 +255,7 @@ void FlowSolver<D>::readState(double startTime) {
         if (!cloud_.hasVectorField(name)) cloud_.vectorField(name);
     for (const char* name : {pressureName, dynamicPressureName, volumeName, divergenceName})
         if (!cloud_.hasScalarField(name)) cloud_.scalarField(name);
-    const auto uniform = case_.timeDir(startTime) / "uniform" / "time";
+    const auto uniform = times_.timeDir(startTime) / "uniform" / "time";
     if (std::filesystem::exists(uniform)) {
         const Dictionary d = readUniformTime(uniform);
         time_.restore(d.get<double>("time"), d.get<long>("timeIndex"), d.get<double>("deltaT"), d.get<double>("deltaT0"));
@@ -263,7 +277,7 @@ void FlowSolver<D>::readState(double startTime) {
 // removed, and the log says how much.
 template <int D>
 void FlowSolver<D>::checkInsideWalls() {
-    const auto file = case_.timeDir(time_.startTime()) / "cloud.vtp";
+    const auto file = times_.timeDir(time_.startTime()) / "cloud.vtp";
     std::vector<bool> inside(cloud_.size(), false);
     std::vector<std::size_t> removed(boundaries_->walls().size(), 0);
     for (std::size_t i = 0; i < cloud_.size(); ++i) {
@@ -315,6 +329,7 @@ void FlowSolver<D>::movePoints() {
     lastGood_->injected = injectors_.state();
     lastGood_->travel = open_.state();
     lastGood_->valid = true;
+    if (subdomain_) subdomain_->lastGoodOwned = owned();
     releases_.clear();
     report_.injected = report_.inflowAdded = report_.outflowed = 0;
     if (settings_.movement == Movement::frozen) return;
@@ -328,6 +343,7 @@ void FlowSolver<D>::movePoints() {
     boundaries_->moveWalls(cloud_, time_.time());
     report_.added = report_.removed = report_.stencilPasses = 0;
     report_.massLost = 0;
+    renewHalo();
 }
 
 // Where the movement changes the volume (volumeBudget): the simplices of the last step's complex (the one its
@@ -420,12 +436,15 @@ void FlowSolver<D>::updateVolumes() {
         inFluid_[i] = complex_.isFluid(i) || complex_.isActiveWall(i);
         isolated_[i] = complex_.isIsolated(i);
     }
+    ownedInFluid_ = inFluid_;
+    for (std::size_t i = owned(); i < ownedInFluid_.size(); ++i) ownedInFluid_[i] = 0;
 }
 
 template <int D>
 void FlowSolver<D>::buildActive() {
     // Leaving a wall point out can take the quadratic stencil from its neighbour on the wall, so repeat
     // until every wall point left has one (the set only shrinks, so this ends).
+    // In a decomposed run each rank leaves out its own such points, and the halo's as their owners do.
     std::vector<char> excluded;
     for (;;) {
         {
@@ -434,9 +453,14 @@ void FlowSolver<D>::buildActive() {
         }
         ScopedPhase phase(timers_, "stencils");
         const std::vector<std::uint32_t> unusable = active_->computeStencils();
-        if (unusable.empty()) return;
+        if (!anywhere(!unusable.empty())) return;
         excluded.resize(cloud_.size(), 0);
         for (std::uint32_t i : unusable) excluded[i] = 1;
+        if (subdomain_) {
+            std::vector<std::int32_t> flags(excluded.begin(), excluded.end());
+            subdomain_->halo->update(flags);
+            for (std::size_t i = owned(); i < flags.size(); ++i) excluded[i] = static_cast<char>(flags[i]);
+        }
         ++report_.stencilPasses;
     }
 }
@@ -484,6 +508,8 @@ void FlowSolver<D>::solveFlow() {
     const std::vector<double> div = active_->stencils.divergence(corrected);
     std::vector<char> updated(cloud_.size(), 0);
     double maxV = 0, maxDiv = 0;
+    const std::size_t own = owned();
+    std::size_t ownRows = 0, ownSurface = 0;
     for (std::size_t k = 0; k < active_->toFull.size(); ++k) {
         const std::size_t i = active_->toFull[k];
         updated[i] = 1;
@@ -492,25 +518,32 @@ void FlowSolver<D>::solveFlow() {
         p[i] = active_->pHyd[k] + active_->pDyn[k];
         pd[i] = active_->pDyn[k];
         divergence[i] = div[k];
+        if (i >= own) continue; // a halo point: its owner measures it
+        ++ownRows;
+        ownSurface += active_->dirichlet[k] != 0;
         if (v[i].norm() > maxV) maxV = v[i].norm(), report_.fastest = i;
         // Measured where the projection enforces div v = 0. At wall points the velocity is imposed and its
         // one-sided divergence is no measure of the flow: counting them made this figure |v|/h and more.
         if (active_->enforcesDivergence(k)) maxDiv = std::max(maxDiv, std::abs(div[k]) * cloud_.h()[i]);
     }
-    report_.isolated = 0;
+    std::size_t isolated = 0;
     for (std::size_t i = 0; i < cloud_.size(); ++i) {
         if (updated[i]) continue;
         if (isFluidKind(cloud_.kinds()[i])) { // isolated: ballistic (METHOD §6.5)
             v[i] += dt * settings_.g;
             a[i] = settings_.g;
-            ++report_.isolated;
+            isolated += i < own;
         } else { // a dry wall point: it moves with its wall
             v[i] = boundaries_->wallVelocity(cloud_.patch()[i], cloud_.positions()[i]);
             a[i] = boundaries_->wallAcceleration(cloud_.patch()[i], cloud_.positions()[i]);
         }
         p[i] = pd[i] = divergence[i] = 0;
-        if (v[i].norm() > maxV) maxV = v[i].norm(), report_.fastest = i;
+        if (i < own && v[i].norm() > maxV) maxV = v[i].norm(), report_.fastest = i;
     }
+    report_.isolated = sumOverRanks(isolated);
+    report_.fastestHere = maxV == maxOverRanks(maxV);
+    maxV = maxOverRanks(maxV);
+    maxDiv = maxOverRanks(maxDiv);
     report_.maxVelocity = maxV;
     // A step far below the run's scale means the velocities exploded: stop with the last good state.
     const double scale = time_.endTime() - time_.startTime();
@@ -523,24 +556,28 @@ void FlowSolver<D>::solveFlow() {
     report_.divergenceError = maxV > 0 ? maxDiv / maxV : 0;
     // A run whose fluid is gone cannot be right (issue 28's probe: fixed steps of 0.05 s lost the dam break's
     // water by t = 0.3 and the run wrote empty time folders to the end and exited 0): stop with an error.
-    if (report_.points > 0 && active_->toFull.empty()) {
+    const std::size_t rows = sumOverRanks(ownRows);
+    if (report_.points > 0 && rows == 0) {
         if (report_.isolated == 0)
             fail("no fluid is left: its last points were merged or deleted (the volume error is 100 %; a time step "
                  "too large for the flow loses it so: see deltaT and maxCo in system/controlDict)");
         Log::warning("at t = " + std::to_string(time_.time()) + " no point takes part in the flow any more: the " +
                      std::to_string(report_.isolated) + " fluid points left are spray and move ballistically");
     }
-    report_.points = active_->toFull.size();
-    report_.freeSurface = 0;
-    for (std::size_t k = 0; k < active_->toFull.size(); ++k) report_.freeSurface += active_->dirichlet[k] != 0;
-    for (std::size_t i = 0; i < cloud_.size(); ++i) {
+    report_.points = rows;
+    report_.freeSurface = sumOverRanks(ownSurface);
+    std::string notANumber;
+    for (std::size_t i = 0; i < own && notANumber.empty(); ++i) {
         if (!std::isfinite(p[i]) || !v[i].allFinite() || !cloud_.positions()[i].allFinite()) {
             std::ostringstream os;
             os << "not a number at point " << i << " (id " << cloud_.ids()[i] << ")";
-            fail(os.str());
+            notANumber = os.str();
         }
     }
-    timers_.addPointSteps(report_.points);
+    if (anywhere(!notANumber.empty())) fail(notANumber.empty() ? "not a number on another rank" : notANumber);
+    timers_.addPointSteps(ownRows); // this rank's cost per point-step
+    // The velocities and accelerations of the halo are their owners' when the next step moves them: the halo is
+    // renewed after the move (renewHalo), from the owners' points.
 }
 
 template <int D>
@@ -548,7 +585,7 @@ double FlowSolver<D>::stableDeltaT() const {
     const auto& v = cloud_.vectorField(velocityName);
     const double g = settings_.g.norm();
     double dt = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < cloud_.size(); ++i) {
+    for (std::size_t i = 0; i < owned(); ++i) {
         if (!isFluidKind(cloud_.kinds()[i])) continue;
         const double h = cloud_.h()[i];
         const double speed = v[i].norm();
@@ -557,7 +594,7 @@ double FlowSolver<D>::stableDeltaT() const {
     }
     // A moving wall may not move further than maxCo h per step either.
     dt = std::min(dt, boundaries_->wallTimeScale(cloud_));
-    return time_.maxCo() * dt;
+    return time_.maxCo() * minOverRanks(dt);
 }
 
 // <time>/cloud.vtp, <time>/uniform/time (what a restart needs besides the cloud) and cloud.pvd.
@@ -567,7 +604,7 @@ void FlowSolver<D>::writeState(const Cloud<D>& cloud, double time, std::int64_t 
                                const std::map<std::string, double>& travel) const {
     // A new time folder appears whole (cloud and uniform/time) or not at all, so a restart from latestTime never
     // meets a cloud without its time-step history.
-    writeDirectoryAtomically(case_.timeDir(time), [&](const std::filesystem::path& dir) {
+    writeDirectoryAtomically(times_.timeDir(time), [&](const std::filesystem::path& dir) {
         std::filesystem::create_directories(dir / "uniform");
         writeCloud(cloud, dir / "cloud.vtp", time);
         writeAtomically(dir / "uniform" / "time", [&](std::ostream& os) {
@@ -600,13 +637,14 @@ void FlowSolver<D>::writeState(const Cloud<D>& cloud, double time, std::int64_t 
             }
         });
     });
-    writePvd(case_.root());
+    writePvd(times_.root());
 }
 
 template <int D>
 void FlowSolver<D>::write() {
     ScopedPhase phase(timers_, "I/O");
-    writeState(cloud_, time_.time(), time_.timeIndex(), time_.deltaT(), time_.deltaT0(), ledger_, injectors_.state(), open_.state());
+    writeState(subdomain_ ? ownedPart(cloud_, owned()) : cloud_, time_.time(), time_.timeIndex(), time_.deltaT(),
+               time_.deltaT0(), ledger_, injectors_.state(), open_.state());
     startSolversAfresh();
 }
 
@@ -627,25 +665,30 @@ void FlowSolver<D>::fail(const std::string& what) {
     // made it (a generated 0/cloud.vtp): writing the solver's version of it over that would change the input
     // of the next run (its normals, fields, a uniform/time that turns it into a restart).
     if (lastGood_ && lastGood_->valid && lastGood_->timeIndex == startIndex_) {
-        message += "; in the run's first step: " + case_.timeDir(lastGood_->time).string() +
+        message += "; in the run's first step: " + times_.timeDir(lastGood_->time).string() +
                    " is left as it was, to start again from";
         throw RuntimeError(message);
     }
     if (lastGood_ && lastGood_->valid) {
-        writeState(lastGood_->cloud, lastGood_->time, lastGood_->timeIndex, lastGood_->deltaT, lastGood_->deltaT0,
-                   lastGood_->ledger, lastGood_->injected, lastGood_->travel);
-        message += "; the last good state was written to " + case_.timeDir(lastGood_->time).string();
+        writeState(subdomain_ ? ownedPart(lastGood_->cloud, subdomain_->lastGoodOwned) : lastGood_->cloud,
+                   lastGood_->time, lastGood_->timeIndex, lastGood_->deltaT, lastGood_->deltaT0, lastGood_->ledger,
+                   lastGood_->injected, lastGood_->travel);
+        message += "; the last good state was written to " + times_.timeDir(lastGood_->time).string();
     }
     throw RuntimeError(message);
 }
 
 template <int D>
 FlowFields<D> FlowSolver<D>::fields() const {
-    FlowFields<D> f{cloud_,         inFluid_,  time_.time(),
+    FlowFields<D> f{cloud_,         subdomain_ ? ownedInFluid_ : inFluid_,  time_.time(),
                     time_.deltaT(), time_.timeIndex(), settings_.rho,
                     &isolated_,     settings_.masses.enabled ? &cloud_.scalarField(massName) : nullptr,
                     settings_.g,    measureVolumeChanges_ ? &volumeChanges_ : nullptr,
                     boundaries_.get()};
+    if (subdomain_) {
+        f.comm = &subdomain_->world;
+        f.owned = owned();
+    }
     f.volumeIn = ledger_.volumeIn - startLedger_.volumeIn;
     f.volumeOut = ledger_.volumeOut - startLedger_.volumeOut;
     f.massIn = ledger_.massIn - startLedger_.massIn;
@@ -658,7 +701,10 @@ std::string FlowSolver<D>::logLine() const {
     char line[560];
     const std::size_t f = std::min(report_.fastest, cloud_.size() - 1);
     std::ostringstream where;
-    where << "(" << cloud_.positions()[f].transpose() << ") " << toString(cloud_.kinds()[f]);
+    if (report_.fastestHere && !cloud_.empty())
+        where << "(" << cloud_.positions()[f].transpose() << ") " << toString(cloud_.kinds()[f]);
+    else
+        where << "another rank";
     std::snprintf(line, sizeof line,
                   "Time = %-10.6g deltaT = %.3e  points %zu (surface %zu, isolated %zu, +%zu -%zu)  "
                   "p %d it %.1e (hydrostatic %d it)  U %d it  |v|max %.3g at %s  div %.2e  linear stencils %zu  "

@@ -46,6 +46,17 @@
 //
 // Failures: a NaN or a linear solve that does not converge throws RuntimeError after the last good
 // state (the start of the failed step) has been written, so the case can be inspected and restarted.
+//
+// Decomposed runs (meshfreeFoam -parallel; FlowSolverParallel.cpp): each rank reads and writes its processor
+// folder and owns the points in its region of space (parallel/Decomposition.hpp: Zoltan's regions of
+// system/decomposeCloudDict). Its cloud holds its own points first and, after them, the other ranks' points
+// within a halo wide enough for everything one step computes at an own point (haloReach h_max), and every phase
+// runs the serial code on all of them: what it does to a halo point is what the halo point's owner does to it,
+// and is discarded when the halo is renewed (after the move and after point management, when the points that
+// left a region go to its owner and new points to the owner of where they are). The linear systems take the
+// own points' rows (ActiveSystem::distribute), sums and extremes go through the communicator. Not yet available
+// in parallel (an InputError at their entry): injectors, inflow and outflow patches, thin walls, the function
+// objects probes, interfaceHeight and volumeBudget.
 #pragma once
 
 #include "cloud/Cloud.hpp"
@@ -59,6 +70,7 @@
 #include "flow/Injectors.hpp"
 #include "flow/OpenBoundaries.hpp"
 #include "geometry/SpacingField.hpp"
+#include "parallel/ParallelRun.hpp"
 #include "gfdm/NeighbourSearch.hpp"
 #include "gfdm/Stencils.hpp"
 #include "volumes/VolumeDefinition.hpp"
@@ -93,6 +105,7 @@ struct StepReport {
     SolveResult hydrostatic, velocity, pressure;
     double maxVelocity = 0;       ///< m/s
     std::size_t fastest = 0;      ///< the cloud index of the fastest point
+    bool fastestHere = true;      ///< whether this rank owns it (a decomposed run)
     double divergenceError = 0;   ///< max |div v| h / max |v| after the projection, where it enforces div v = 0
     std::size_t massUnmatched = 0; ///< points that needed mass but had no neighbour with mass
     double massLost = 0;          ///< kg of deleted points that had no neighbour to take their mass
@@ -125,7 +138,8 @@ private:
 template <int D>
 class FlowSolver {
 public:
-    FlowSolver(const Case& theCase, TimeControl& time);
+    /// parallel: a decomposed run (-parallel: this rank's processor folder); null: the serial run.
+    FlowSolver(const Case& theCase, TimeControl& time, const ParallelRun* parallel = nullptr);
     ~FlowSolver();
 
     // The phases of one time step, in the order of Algorithm 2.
@@ -172,9 +186,14 @@ public:
     const ActiveSystem<D>& activeSystem() const;
     /// The walls: conditions, bodies, their placement now.
     const Boundaries<D>& boundaries() const { return *boundaries_; }
+    /// The points of cloud() this rank owns: the first owned() (all of them in the serial run).
+    std::size_t owned() const;
+    /// The ranks of the run (one in the serial run).
+    const Communicator& communicator() const;
 
 private:
     struct Snapshot;
+    struct Subdomain; ///< a decomposed run's region, halo and communicator (FlowSolverParallel.cpp)
     void readState(double startTime);
     void checkInsideWalls();
     void interpolateToNewPoints(std::size_t firstAdded, const std::vector<bool>& remove);
@@ -213,7 +232,29 @@ private:
     void measureClosedGaps();          ///< volumeChanges_'s closedGaps (after the complex of the moved points)
     void measureAsked();      ///< volumeChanges_'s asked volumes and deficit (measured runs only)
 
+    // Decomposed runs (FlowSolverParallel.cpp; each a no-op in the serial run).
+    void startSubdomain(const ParallelRun& parallel); ///< the region, the features it refuses, the first halo
+    void renewHalo();                    ///< after the move: points to their owners, a new halo
+    /// After point management (instead of removing the flagged points): the flagged points, the halo and the new
+    /// points (from firstAdded on) of other regions dropped, merged points to their owners, ids for the new points
+    /// kept (after counterBefore, the id counter before the management), a new halo.
+    void renewHaloAfterManagement(std::size_t firstAdded, const std::vector<bool>& remove, std::int64_t counterBefore);
+    bool anywhere(bool here) const;      ///< true on any rank
+    double sumOverRanks(double x) const;
+    double maxOverRanks(double x) const;
+    double minOverRanks(double x) const;
+    std::size_t sumOverRanks(std::size_t n) const;
+    /// The volume of the complex's simplices this rank counts (each simplex once over the ranks: its corner of
+    /// the smallest id is an own point), summed over the ranks.
+    double complexVolume() const;
+    /// This rank's own points of `cloud` (the first `owned`), or the cloud itself in the serial run.
+    Cloud<D> ownedPart(const Cloud<D>& cloud, std::size_t owned) const;
+    /// inFluid_ with the halo's entries 0 (what the function objects sum over).
+    std::vector<char> ownedInFluid_;
+
     const Case& case_;
+    Case times_; ///< where the time folders are: the case, or this rank's processor folder
+    std::unique_ptr<Subdomain> subdomain_;
     TimeControl& time_;
     FlowSettings<D> settings_;
     PointCloudSpec<D> geometry_; ///< walls and spacing field from system/pointCloudDict

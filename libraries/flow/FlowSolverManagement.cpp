@@ -3,6 +3,7 @@
 // enters through inflows and leaves through outflows (OpenBoundaries, the ledger), the fields of the new points
 // interpolated from the fluid around them, the masses of the removed ones handed over; then the injectors' drops.
 #include "flow/FlowSolver.hpp"
+#include "flow/FlowSolverSubdomain.hpp"
 
 #include "cloud/InitialFields.hpp"
 #include "flow/ActiveSystem.hpp"
@@ -28,6 +29,7 @@ void FlowSolver<D>::managePoints() {
     for (std::size_t i = 0; i < newIndex.size(); ++i) newIndex[i] = static_cast<std::int64_t>(i);
     const bool moving = settings_.movement != Movement::frozen;
     bool changed = false;
+    const std::int64_t counterBefore = cloud_.nextId(); // a decomposed run's new ids follow every rank's counter
     std::size_t firstAdded = cloud_.size();
     std::vector<bool> remove(cloud_.size(), false);
     std::size_t firstLayer = 0;          // the inflows' new points [firstLayer, firstLayer + enteredAt.size())
@@ -58,7 +60,9 @@ void FlowSolver<D>::managePoints() {
     std::size_t removed = 0;
     for (bool r : remove) removed += r;
     report_.removed += removed;
-    if (cloud_.size() != firstAdded || removed != 0) {
+    // A decomposed run changes its points together: one rank's change renews every rank's halo.
+    const bool changes = cloud_.size() != firstAdded || removed != 0;
+    if (subdomain_ ? anywhere(changes) : changes) {
         ScopedPhase phase(timers_, "management");
         changed = true;
         interpolateToNewPoints(firstAdded, remove);
@@ -71,10 +75,14 @@ void FlowSolver<D>::managePoints() {
                 time_.time(), boundaries_->wallVelocity(patch, cloud_.positions()[w]), cloud_.normals()[w], Vec<D>::Zero());
         }
         if (settings_.masses.enabled) handOverMasses(firstAdded, remove);
-        newIndex.resize(firstAdded);
-        std::int64_t next = 0;
-        for (std::size_t i = 0; i < newIndex.size(); ++i) newIndex[i] = remove[i] ? -1 : next++;
-        cloud_.remove(remove);
+        if (subdomain_) {
+            renewHaloAfterManagement(firstAdded, remove, counterBefore);
+        } else {
+            newIndex.resize(firstAdded);
+            std::int64_t next = 0;
+            for (std::size_t i = 0; i < newIndex.size(); ++i) newIndex[i] = remove[i] ? -1 : next++;
+            cloud_.remove(remove);
+        }
     }
     if (!injectors_.empty()) {
         ScopedPhase phase(timers_, "injection");
@@ -83,7 +91,11 @@ void FlowSolver<D>::managePoints() {
     if (!changed) return;
     ScopedPhase phase(timers_, "triangulation");
     complex_.setWallCrossing(boundaries_->thinWalls());
-    complex_.update(cloud_, newIndex, settings_.alphaFS, settings_.closingAlphaFS);
+    // A renewed halo holds other points at other indices: the complex of the new local cloud, afresh.
+    if (subdomain_)
+        complex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
+    else
+        complex_.update(cloud_, newIndex, settings_.alphaFS, settings_.closingAlphaFS);
     classifyFreeSurface(cloud_, complex_);
 }
 

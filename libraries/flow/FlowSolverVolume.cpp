@@ -101,6 +101,7 @@ bool FlowSolver<D>::displaceForVolume() {
         const std::size_t i = active_->toFull[k];
         if (isFluidKind(cloud_.kinds()[i])) largest = std::max(largest, dx[k].norm() / cloud_.h()[i]);
     }
+    largest = maxOverRanks(largest); // a decomposed run skips (or takes) the correction on every rank alike
     if (largest > settings_.correction.maxDisplacement) {
         ++report_.correctionsSkipped;
         return false;

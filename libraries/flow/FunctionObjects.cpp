@@ -190,8 +190,9 @@ template <int D> const Selector<FunctionObject<D>, const FunctionObjectSetup&>& 
 
 template <int D>
 FunctionObject<D>::FunctionObject(const FunctionObjectSetup& setup)
-    : name_(setup.name), file_(setup.theCase->root() / "postProcessing" / setup.name / Case::timeName(setup.startTime) /
-                               (setup.name + ".dat")) {}
+    : name_(setup.name), writes_(!setup.comm || setup.comm->rank() == 0),
+      file_(setup.theCase->root() / "postProcessing" / setup.name / Case::timeName(setup.startTime) /
+            (setup.name + ".dat")) {}
 
 template <int D> FunctionObject<D>::~FunctionObject() = default;
 
@@ -203,6 +204,7 @@ void FunctionObject<D>::setHeader(std::vector<std::string> columns, std::vector<
 
 template <int D> void FunctionObject<D>::writeRow(double time, const std::vector<double>& values) {
     CONFLUX_ASSERT(values.size() == columns_.size());
+    if (!writes_) return; // a decomposed run's rank 0 writes
     if (!out_.is_open()) {
         std::error_code ec;
         std::filesystem::create_directories(file_.parent_path(), ec);
@@ -258,6 +260,11 @@ template <int D> void Conservation<D>::execute(const FlowFields<D>& f) {
     if (f.mass)
         for (std::size_t i = 0; i < f.cloud.size(); ++i)
             if (f.inFluid[i]) mass += (*f.mass)[i];
+    if (f.comm) { // inFluid is 0 at the halo: each rank sums its own points
+        n = static_cast<std::size_t>(f.comm->sum(static_cast<std::int64_t>(n)));
+        sum = f.comm->sum(sum);
+        mass = f.comm->sum(mass);
+    }
     points_ = n;
     volume_ = sum;
     expected_ = volumeExpected_ + f.volumeIn - f.volumeOut;
@@ -298,6 +305,10 @@ template <int D> void Energy<D>::execute(const FlowFields<D>& f) {
         const double m = f.mass ? (*f.mass)[i] : f.rho * volume[i];
         kinetic_ += 0.5 * m * v[i].squaredNorm();
         potential_ -= m * f.g.dot(x[i]);
+    }
+    if (f.comm) {
+        kinetic_ = f.comm->sum(kinetic_);
+        potential_ = f.comm->sum(potential_);
     }
     this->writeRow(f.time, {kinetic_, potential_});
 }
@@ -371,7 +382,17 @@ template <int D> void RegionMass<D>::execute(const FlowFields<D>& f) {
     const std::vector<const RigidState<D>*> placements = regions_.placements(
         [&](const std::string& body) { return f.boundaries ? f.boundaries->placement(body) : nullptr; },
         f.boundaries ? f.boundaries->bodyNames() : std::vector<std::string>{});
-    tally_ = regions_.measure(f.cloud, *f.mass, nullptr, &placements);
+    if (f.comm) { // this rank's own points, summed over the ranks
+        std::vector<char> own(f.cloud.size(), 0);
+        std::fill(own.begin(), own.begin() + static_cast<std::ptrdiff_t>(std::min(f.owned, own.size())), 1);
+        tally_ = regions_.measure(f.cloud, *f.mass, &own, &placements);
+        tally_.total = f.comm->sum(tally_.total);
+        tally_.points = static_cast<std::size_t>(f.comm->sum(static_cast<std::int64_t>(tally_.points)));
+        for (double& m : tally_.mass) m = f.comm->sum(m);
+        for (std::size_t& c : tally_.count) c = static_cast<std::size_t>(f.comm->sum(static_cast<std::int64_t>(c)));
+    } else {
+        tally_ = regions_.measure(f.cloud, *f.mass, nullptr, &placements);
+    }
     if (!ledger_) {
         ledger_.emplace(tally_.total);
         booked_ = f.massIn;
@@ -421,6 +442,10 @@ template <int D> void Extent<D>::execute(const FlowFields<D>& f) {
         best = largest_ ? std::max(best, x[axis_]) : std::min(best, x[axis_]);
     }
     const auto& x = f.cloud.positions();
+    if (f.comm) {
+        count = static_cast<std::size_t>(f.comm->sum(static_cast<std::int64_t>(count)));
+        best = largest_ ? f.comm->max(best) : f.comm->min(best);
+    }
     if (count == 0) {
         // The region's bound on the side the front comes from; for an unbounded region, the cloud's.
         const AxisBox<D> bounds = region_->bounds();
@@ -429,6 +454,7 @@ template <int D> void Extent<D>::execute(const FlowFields<D>& f) {
             best = largest_ ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
             for (const Vec<D>& p : x)
                 best = largest_ ? std::min(best, p[axis_]) : std::max(best, p[axis_]);
+            if (f.comm) best = largest_ ? f.comm->min(best) : f.comm->max(best);
             if (!std::isfinite(best)) best = 0; // an empty cloud
         }
     }
@@ -566,10 +592,12 @@ template <int D> void Probes<D>::execute(const FlowFields<D>& f) {
 
 template <int D>
 FunctionObjects<D>::FunctionObjects(const Case& theCase, const Dictionary* functions, double startTime,
-                                    double initialVolume) {
+                                    double initialVolume, const Communicator* comm) {
     const auto& table = functionObjectSelector<D>();
     const CheckContext context{.dimension = D};
-    auto setup = [&](const std::string& name) { return FunctionObjectSetup{name, &theCase, startTime, initialVolume}; };
+    auto setup = [&](const std::string& name) {
+        return FunctionObjectSetup{name, &theCase, startTime, initialVolume, comm};
+    };
 
     if (functions) {
         for (const std::string& name : functions->keys()) {
@@ -577,6 +605,14 @@ FunctionObjects<D>::FunctionObjects(const Case& theCase, const Dictionary* funct
                 throw InputError(functions->whereOf(name), name, "a function object sub-dictionary { type ...; ... }",
                                  written(*functions, name));
             const Dictionary& d = functions->subDict(name);
+            if (comm && d.has("type")) {
+                const std::string type = d.get<std::string>("type");
+                if (type == "probes" || type == "interfaceHeight" || type == "volumeBudget")
+                    throw InputError(d.whereOf("type"), "type",
+                                     "a function object of a decomposed run (conservation, energy, extent, ledger, "
+                                     "regionMass): " + type + " is not available with -parallel yet",
+                                     type);
+            }
             objects_.push_back(table.create(d, context, setup(name))); // an unknown type lists the valid ones
             const auto* balance = dynamic_cast<const Conservation<D>*>(objects_.back().get());
             if (name == "conservation" && !balance)

@@ -86,6 +86,7 @@
 #pragma once
 
 #include "cloud/Cloud.hpp"
+#include "linearSolvers/Communicator.hpp"
 #include "core/Case.hpp"
 #include "core/Selector.hpp"
 #include "gfdm/StencilSettings.hpp"
@@ -151,6 +152,10 @@ template <int D> struct FlowFields {
     /// What entered (injectors) and left since the start of this run: the exact volumes [m³] and the masses given
     /// to or taken with the points [kg]
     double volumeIn = 0, volumeOut = 0, massIn = 0, massOut = 0;
+    /// A decomposed run (FlowSolver.hpp): the ranks, whose sums and extremes the objects take; the cloud's first
+    /// `owned` points are this rank's (inFluid is 0 at the others). Null: the serial run.
+    const Communicator* comm = nullptr;
+    std::size_t owned = 0;
 };
 
 /// The optional `frame NAME;` of a function object's dictionary.
@@ -166,6 +171,8 @@ struct FunctionObjectSetup {
     const Case* theCase;  ///< the case (postProcessing/ and system/gfdmSchemes)
     double startTime;     ///< names the output folder
     double initialVolume; ///< the fluid volume at the start of the run [m³]
+    /// A decomposed run: the ranks (rank 0 writes the files; some objects are not available); null: serial
+    const Communicator* comm = nullptr;
 };
 
 template <int D> class FunctionObject {
@@ -189,6 +196,7 @@ protected:
 
 private:
     std::string name_;
+    bool writes_ = true; ///< rank 0 of a decomposed run, or the serial run
     std::filesystem::path file_;
     std::vector<std::string> columns_, comments_;
     std::ofstream out_;
@@ -323,7 +331,10 @@ template <int D> class FunctionObjects {
 public:
     /// functions may be null (no `functions` in controlDict). initialVolume: the fluid volume at the
     /// first time of the run, or the stored expected volume on a restart [m³].
-    FunctionObjects(const Case& theCase, const Dictionary* functions, double startTime, double initialVolume);
+    /// comm: a decomposed run's ranks (rank 0 writes; probes, interfaceHeight and volumeBudget are an InputError
+    /// there, not available yet); null: the serial run.
+    FunctionObjects(const Case& theCase, const Dictionary* functions, double startTime, double initialVolume,
+                    const Communicator* comm = nullptr);
     ~FunctionObjects();
 
     /// Execute all, in order (conservation first unless listed).

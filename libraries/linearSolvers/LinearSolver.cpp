@@ -888,7 +888,9 @@ void LinearSolver::load(const CsrMatrix& A, std::optional<std::span<const RowKey
             rebuild = tooManyNewRows(A);
             // The same keys on another partition (other ranks' rows changed) still go through the map: the
             // V-cycle needs vectors of the hierarchy's partition.
-            throughRowMap = !h.rowMap.identical() || !h.hierarchyPartitionIs(A);
+            // Decided for all ranks (mapOntoHierarchy is collective): one rank's changed rows put every rank's
+            // through the map (a rank whose rows are the hierarchy's maps them onto themselves).
+            throughRowMap = comm_.max(int(!h.rowMap.identical() || !h.hierarchyPartitionIs(A))) > 0;
             // BoomerAMG as the solver cycles on A itself, which needs the hierarchy's rows.
             if (!h.functions) rebuild = rebuild || comm_.max(int(throughRowMap)) > 0;
         } else if (!rebuild) {

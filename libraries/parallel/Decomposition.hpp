@@ -43,6 +43,7 @@ public:
     /// The largest rank's weight over the mean weight (1: balanced).
     double imbalance(const Cloud<D>& cloud) const;
     const Communicator& communicator() const { return comm_; }
+    const DecompositionSettings& settings() const { return partitioner_.settings(); }
 
 private:
     Migration send(Cloud<D>& cloud, const std::vector<int>& destination);

@@ -25,6 +25,7 @@
 
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace conflux {
@@ -63,14 +64,14 @@ template <typename F> auto together(const Communicator& world, F&& f) -> decltyp
         }
         stopTogether(world, failure);
     } else {
-        decltype(f()) result{};
+        std::optional<decltype(f())> result; // what f returns need not be default-constructible
         try {
-            result = f();
+            result.emplace(f());
         } catch (...) {
             failure = std::current_exception();
         }
         stopTogether(world, failure);
-        return result;
+        return std::move(*result);
     }
 }
 

@@ -86,6 +86,10 @@ const Keys& decomposeCloudDictKeys() {
                                     "time step little; 0 balances the fluid alone)")
             .defaultValue("1")
             .min(0);
+        k.scalar("maxImbalance", "meshfreeFoam -parallel partitions the points anew (and moves them to their new ranks) "
+                                 "when the largest rank's weight over the mean exceeds this, after a step's move")
+            .defaultValue("1.2")
+            .min(1, false);
         return k;
     }();
     return keys;
@@ -103,6 +107,7 @@ DecompositionSettings readDecompositionSettings(const std::filesystem::path& fil
         if (method == methodWords[m]) s.method = static_cast<PartitionMethod>(m);
     s.imbalanceTolerance = d.get<double>("imbalanceTolerance");
     s.wallPointWeight = d.get<double>("wallPointWeight");
+    s.maxImbalance = d.get<double>("maxImbalance");
     return s;
 }
 

@@ -29,6 +29,8 @@ set_tests_properties(tutorial.wavemaker PROPERTIES COST 600)
 set_tests_properties(tutorial.movingTank3D PROPERTIES COST 200)
 set_tests_properties(tutorial.rotatingTank PROPERTIES COST 200)
 set_tests_properties(tutorial.damBreak PROPERTIES COST 90)
-# decomposeCloud, reconstructCloud and the -parallel utilities, on 1, 2 and 4 ranks (4 oversubscribed).
+# decomposeCloud, reconstructCloud, meshfreeFoam -parallel and the -parallel utilities, on 1, 2 and 4 ranks (4
+# oversubscribed): about 2.5 minutes.
 add_test(NAME parallel.decomposeReconstructAndParallelUtilities
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/parallel.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin ${MPIEXEC_EXECUTABLE})
+set_tests_properties(parallel.decomposeReconstructAndParallelUtilities PROPERTIES COST 300 TIMEOUT 900)

@@ -1,18 +1,22 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
-# decomposeCloud, reconstructCloud and the -parallel utilities as a user runs them: the round trip of a 2D run
-# (every written time, its uniform/time) and of a 3D cloud bit for bit, by every method and with an empty
-# subdomain; volumeCheck and massReport with -parallel on 2 and 4 ranks (4 oversubscribed) against their serial
-# tables of the same case; and bad input (exit 1, a "--> FATAL ERROR:" line naming what was expected), never
+# decomposeCloud, reconstructCloud, meshfreeFoam -parallel and the -parallel utilities as a user runs them: the
+# round trip of a 2D run (every written time, its uniform/time) and of a 3D cloud bit for bit, by every method and
+# with an empty subdomain; volumeCheck and massReport with -parallel on 2 and 4 ranks (4 oversubscribed) against
+# their serial tables of the same case; the dam break in 2D (2 and 4 ranks) and 3D (2) against the serial run, a
+# decomposed restart, what a decomposed run refuses; and bad input (exit 1, a "--> FATAL ERROR:" line naming what was expected), never
 # a hang (every mpirun under a timeout).
 # Usage: parallel.sh SOURCE_DIR BIN_DIR MPIEXEC
 set -u
 src="$1"; bin="$2"; mpiexec="$3"
 . "$(dirname "$0")/TestFunctions"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Ranks that wait yield the core (more ranks than cores, and ctest -j2 running another test beside this one: an
+# MPI rank spinning in a wait starved the others, and a 14 s run took more than 120 s).
+export OMPI_MCA_mpi_yield_when_idle=1
 mpi() { # mpi N NAME APP ARGS...: APP on N ranks, output in $work/NAME.out, exit code in $rc (124: it hung)
     local n="$1" name="$2" application="$3"; shift 3
-    timeout 120 "$mpiexec" -np "$n" --oversubscribe "$bin/$application" "$@" > "$work/$name.out" 2>&1
+    timeout 300 "$mpiexec" -np "$n" --oversubscribe "$bin/$application" "$@" > "$work/$name.out" 2>&1
     rc=$?
 }
 decompose() { # decompose CASE N METHOD [EXTRA KEYS]
@@ -136,6 +140,81 @@ cp "$work/$case3/postProcessing/volumeCheck/volumes.dat" "$work/volumes3.serial"
 decompose $case3 4 rcb
 mpi 4 volumes3 volumeCheck -case "$work/$case3" -parallel
 check "3D volumeCheck -parallel on 4 ranks: the serial table" sameTables "$work/volumes3.serial" "$work/$case3/postProcessing/volumeCheck/volumes.dat"
+
+# meshfreeFoam -parallel: the dam break (masses, correction, point management) with every solver tolerance at
+# 1e-13, on 1 rank and decomposed on 2 (to t = 0.15 s) and 4 (oversubscribed, to 0.05 s). Measured against the
+# serial run: the points and Σ m̂ of every step equal; the volume equal to its 9 printed digits to t = 0.108
+# (2 ranks) and 0.148 (4), then 5.6e-5 and 1.0e-5 off at most, where a decision of the complex or the management
+# falls the other way on round-off (FlowSolverParallel.cpp); the front within the same. Bounds: equal to t = 0.1,
+# 2e-4 after.
+dam=dam
+cp -r "$src/tutorials/damBreak" "$work/$dam"
+sed -i '/^    budget /,/^    }/d; s/^endTime .*/endTime 0.15;/; s/^writeInterval .*/writeInterval 0.05;/' "$work/$dam/system/controlDict"
+sed -i 's/^\( *tolerance *\)1e-6;/\1 1e-13;/; s/^\( *gamma *0.03;\)/    tolerance 1e-13;\n\1/' "$work/$dam/system/gfdmSolution"
+printf 'velocity { solver bicgstab; tolerance 1e-13; }\n' >> "$work/$dam/system/gfdmSolution"
+"$bin/pointCloudGenerate" -case "$work/$dam" -noReport > "$work/generateDam.out" 2>&1
+for n in 2 4; do cp -r "$work/$dam" "$work/$dam$n"; done
+"$bin/meshfreeFoam" -case "$work/$dam" > "$work/damSerial.out" 2>&1
+check "the serial dam break runs" test $? -eq 0
+monitor() { # monitor CASE [END]: time, points, volume and mass of every step to END
+    grep -v '^#' "$work/$1/postProcessing/conservation/0/conservation.dat" | awk -v end="${2:-1e9}" '$1 <= end + 1e-12 { print $1, $2, $3, $6 }'
+}
+sed -i 's/^endTime .*/endTime 0.05;/' "$work/${dam}4/system/controlDict"
+for n in 2 4; do
+    end=$([ $n = 2 ] && echo 0.15 || echo 0.05)
+    decompose $dam$n $n rcb
+    mpi $n dam$n meshfreeFoam -case "$work/$dam$n" -parallel
+    check "meshfreeFoam -parallel on $n ranks runs to the end (got $rc)" test "$rc" -eq 0
+    check "... logs from rank 0 only" test "$(grep -c "^End at t = $end" "$work/dam$n.out")" -eq 1
+    check "... writes every processor folder" test -s "$work/$dam$n/processor$((n - 1))/$end/cloud.vtp" -a -s "$work/$dam$n/processor0/$end/uniform/time"
+    check "... the same steps, points and masses as the serial run" \
+        cmp -s <(monitor $dam $end | awk '{ print $1, $2, $4 }') <(monitor $dam$n | awk '{ print $1, $2, $4 }')
+    check "... the serial run's volume, to its printed digits until t = 0.1 and within 2e-4 after" \
+        awk 'NR == FNR { v[FNR] = $3; t[FNR] = $1; next }
+             { d = $3 - v[FNR]; if (d < 0) d = -d; if (($1 <= 0.1 && d != 0) || d > 2e-4 * v[FNR]) bad++ }
+             END { exit bad > 0 || FNR < 20 }' <(monitor $dam $end) <(monitor $dam$n)
+    check "... the serial run's front, within 1e-4 m" \
+        awk 'NR == FNR && !/^#/ { x[$1] = $2; next } !/^#/ { d = $2 - x[$1]; if (d < 0) d = -d; if (d > 1e-4) bad++ }
+             END { exit bad > 0 }' "$work/$dam/postProcessing/front/0/front.dat" "$work/$dam$n/postProcessing/front/0/front.dat"
+    "$bin/reconstructCloud" -case "$work/$dam$n" -latestTime > /dev/null 2>&1
+    check "... reconstructCloud: the serial run's number of points at $end" \
+        test "$(grep -ao 'NumberOfPoints="[0-9]*"' "$work/$dam$n/$end/cloud.vtp")" = "$(grep -ao 'NumberOfPoints="[0-9]*"' "$work/$dam/$end/cloud.vtp")"
+done
+# The 3D dam break, coarse, on 2 ranks: the right one holds dry walls only at the start (the water reaches it).
+# Measured: the volume within 2.4e-9 of the serial run's at every step (default tolerances), the same points.
+column3=column3
+cp -r "$src/tutorials/damBreak3D" "$work/$column3"
+sed -i 's/h               0.016;/h               0.024;/' "$work/$column3/system/pointCloudDict"
+sed -i '/^    budget /,/^    }/d; s/^endTime .*/endTime 0.1;/; s/^writeInterval .*/writeInterval 0.05;/' "$work/$column3/system/controlDict"
+"$bin/pointCloudGenerate" -case "$work/$column3" -noReport > /dev/null 2>&1
+cp -r "$work/$column3" "$work/${column3}p"
+"$bin/meshfreeFoam" -case "$work/$column3" > "$work/column3.out" 2>&1
+decompose ${column3}p 2 rcb
+check "3D: a subdomain of dry walls only" grep -q "processor1: [0-9]* points, 0 of them fluid" "$work/decompose.out"
+mpi 2 column3p meshfreeFoam -case "$work/${column3}p" -parallel
+check "3D: meshfreeFoam -parallel on 2 ranks runs to the end (got $rc)" test "$rc" -eq 0
+check "3D: the serial run's points, and its volume within 1e-8, at every step" \
+    awk 'NR == FNR { v[FNR] = $3; n[FNR] = $2; next }
+         { d = $3 - v[FNR]; if (d < 0) d = -d; if (d > 1e-8 * v[FNR] || $2 != n[FNR]) bad++ } END { exit bad > 0 || FNR < 10 }' \
+    <(monitor $column3) <(monitor ${column3}p)
+# Restart: the 2-rank run continued from its latest time to 0.25 s.
+sed -i 's/^endTime .*/endTime 0.25;/; s/^startFrom .*/startFrom latestTime;/' "$work/${dam}2/system/controlDict"
+mpi 2 restart meshfreeFoam -case "$work/${dam}2" -parallel
+check "a decomposed run restarts from its latest time (got $rc)" test "$rc" -eq 0
+check "... from the processor folders' 0.15" grep -q "Restart from .*processor0/0.15/cloud.vtp" "$work/restart.out"
+check "... to the new end" grep -q "^End at t = 0.25" "$work/restart.out"
+check "... Σ m̂ unchanged to the printed digits" \
+    test "$(monitor ${dam}2 | awk 'NR == 1 { print $4 }')" = "$(monitor ${dam}2 | tail -1 | awk '{ print $4 }')"
+# What the decomposed step does not do yet, and a decomposition for another number of ranks.
+printf 'functions { p { type probes; locations ((0.1 0.05)); fields (pressure); } }\n' >> "$work/${dam}2/system/controlDict"
+mpi 2 probes meshfreeFoam -case "$work/${dam}2" -parallel
+check "probes in a decomposed run exit 1 (got $rc)" test "$rc" -eq 1
+check "... saying what is available" grep -q "probes is not available with -parallel yet" "$work/probes.out"
+sed -i '$d' "$work/${dam}2/system/controlDict"
+printf 'numberOfSubdomains 3;\nmethod rcb;\n' > "$work/${dam}2/system/decomposeCloudDict"
+mpi 2 ranks3 meshfreeFoam -case "$work/${dam}2" -parallel
+check "a decomposeCloudDict for 3 ranks on 2 exits 1 (got $rc)" test "$rc" -eq 1
+check "... naming the key" grep -q "decomposeCloudDict:1: keyword 'numberOfSubdomains'" "$work/ranks3.out"
 
 # Bad input.
 app=decomposeCloud

@@ -3,6 +3,7 @@
 //
 //     pointCloudGenerate -case damBreak      # the initial cloud 0/cloud.vtp
 //     meshfreeFoam -case damBreak            # to endTime; restart: startFrom latestTime in controlDict
+//     decomposeCloud -case damBreak && mpirun -np 2 meshfreeFoam -case damBreak -parallel && reconstructCloud -case damBreak
 //
 // One time step is the paper's Algorithm 2: move the points, triangulate the fluid and find its free
 // surface, manage the points, compute volumes, adapt the representative masses, solve the flow on the
@@ -17,19 +18,23 @@
 #include "flow/FlowSolver.hpp"
 #include "geometry/Bodies.hpp"
 #include "linearSolvers/MpiSession.hpp"
+#include "parallel/ParallelRun.hpp"
 
 using namespace conflux;
 
 namespace {
 
 template <int D>
-int run(const Case& theCase, TimeControl& time) {
-    FlowSolver<D> solver(theCase, time);
-    FunctionObjects<D> functions(theCase, time.functions(), time.startTime(), solver.initialVolume());
+int run(const Case& theCase, TimeControl& time, const ParallelRun& parallel) {
+    FlowSolver<D> solver(theCase, time, &parallel);
+    FunctionObjects<D> functions(theCase, time.functions(), time.startTime(), solver.initialVolume(),
+                                 parallel.parallel ? &parallel.world : nullptr);
     solver.measureVolumeChanges(functions.needVolumeChanges());
-    Progress progress(time.startTime(), time.endTime(), Progress::terminal());
+    // Under mpirun stdout is a pseudo-terminal even when the log goes to a file: the per-step log instead.
+    Progress progress(time.startTime(), time.endTime(), Progress::terminal() && !parallel.parallel);
     Log::info("Starting time loop at t = " + Case::timeName(time.time()) + " with " +
-              std::to_string(solver.cloud().size()) + " points");
+              std::to_string(solver.communicator().sum(static_cast<std::int64_t>(solver.owned()))) + " points" +
+              (parallel.parallel ? " on " + std::to_string(parallel.world.size()) + " ranks" : std::string()));
 
     while (time.running()) {
         time.advance(time.nextDeltaT(solver.stableDeltaT()));
@@ -62,10 +67,18 @@ int main(int argc, char** argv) {
         .printable(controlDictKeys()).printable(functionObjectSelector<2>()).printable(volumeSelector<2>())
         .printable(wallConditionSelector<2>()).printable(geometryKeys<2>()).printable(bodyKeys<2>())
         .printable(motionSelector<3>()).printable(injectorSelector<3>());
-    return runMain(args, argc, argv, [](const Arguments& a) {
+    addParallelOption(args);
+    return runMain(args, argc, argv, [&](const Arguments& a) {
         const Case theCase(a.casePath());
-        TimeControl time(theCase, theCase.readSystem("controlDict"));
-        const auto start = theCase.timeDir(time.startTime()) / "cloud.vtp";
-        return readCloudDimension(start) == 2 ? run<2>(theCase, time) : run<3>(theCase, time);
+        const ParallelRun parallel = parallelRun(theCase, a.has("parallel"), mpi.world());
+        // A decomposed run's time folders are its processor folders (startFrom latestTime: theirs).
+        const Case times(parallel.data);
+        TimeControl time = together(parallel.world, [&] { return TimeControl(times, theCase.readSystem("controlDict")); });
+        if (parallel.world.min(time.startTime()) != parallel.world.max(time.startTime()))
+            throw RuntimeError("the processor folders' latest times differ (a run killed while writing?): remove the "
+                               "newest time of the processor folders that have it, or startFrom startTime");
+        const auto start = times.timeDir(time.startTime()) / "cloud.vtp";
+        const int dimension = together(parallel.world, [&] { return readCloudDimension(start); });
+        return dimension == 2 ? run<2>(theCase, time, parallel) : run<3>(theCase, time, parallel);
     });
 }

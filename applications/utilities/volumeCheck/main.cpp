@@ -29,6 +29,7 @@
 #include "flow/FlowSettings.hpp"
 #include "linearSolvers/MpiSession.hpp"
 #include "parallel/Halo.hpp"
+#include "parallel/OwnedSimplices.hpp"
 #include "parallel/ParallelRun.hpp"
 #include "volumes/VolumeDefinition.hpp"
 
@@ -50,19 +51,6 @@ const char* const defaultGate = "delaunayDual";
 // the free-surface and the closing alpha, at least 1) holds all of it; measured: the totals of every definition
 // on 2 and 4 ranks equal the serial ones to round-off (tests/applications/parallel.sh).
 double haloReach(double alphaFS, double closingAlphaFS) { return 4 * std::max({alphaFS, closingAlphaFS, 1.0}); }
-
-// Σ size over the simplices this rank counts: those whose corner of the smallest global id is its own (each
-// simplex is counted by one rank).
-template <int D> double ownedSimplexVolume(const Cloud<D>& cloud, const FluidComplex<D>& complex, std::size_t owned) {
-    double v = 0;
-    for (const Simplex<D>& t : complex.simplices()) {
-        std::uint32_t first = t.vertices[0];
-        for (std::uint32_t k : t.vertices)
-            if (cloud.ids()[k] < cloud.ids()[first]) first = k;
-        if (first < owned) v += t.size;
-    }
-    return v;
-}
 
 // The volumes of this rank's points need its neighbours' points: the halo (none on one rank).
 template <int D> std::optional<Halo<D>> appendHalo(Cloud<D>& cloud, const FlowSettings<D>& settings, const ParallelRun& run) {
