@@ -127,12 +127,6 @@ template <int D> void ActiveSystem<D>::setSystem(LinearSolver& solver, const Csr
         return;
     }
     const CsrMatrix own = rows_.ownedRows(matrix);
-    // A fresh AMG hierarchy for every matrix: the hierarchy of an earlier matrix reaches a decomposed one through
-    // LinearSolver's row map, which drops the couplings between ranks (3 times the GMRES iterations of the serial
-    // run in the dam break at 2e4 points on 2 ranks) and, once the ranks' rows have moved, left a rank waiting in
-    // hypre's assumed partition for ever (the dam break on 4 ranks at t = 0.049 s). Re-using hierarchies across
-    // the ranks' changing rows is left to do.
-    solver.requestSetup();
     std::vector<RowKey> keys;
     if (keyed || variant) {
         keys.reserve(static_cast<std::size_t>(own.rows()));

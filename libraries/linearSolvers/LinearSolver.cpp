@@ -750,7 +750,11 @@ void LinearSolver::Hypre::mapOntoHierarchy(const CsrMatrix& A, std::span<const L
     // A's nonzeros bound the mapped ones (plus one per decoupled row). An IJ assembly of a fresh matrix every
     // time cost 2-3 % of the 3D dam break at 9e4 points, much of it in page faults.
     const std::size_t bound = values.size() + rows;
-    if (!mappedMatrix || bound > mappedCapacity) {
+    // Created on every rank together (hypre_MatvecCommPkgCreate is collective): one rank's outgrown capacity
+    // renews every rank's matrix. Decided by one rank alone, a decomposed dam break on 4 ranks waited for ever.
+    int renew = !mappedMatrix || bound > mappedCapacity ? 1 : 0;
+    checkMpi(MPI_Allreduce(MPI_IN_PLACE, &renew, 1, MPI_INT, MPI_MAX, comm), "MPI_Allreduce");
+    if (renew) {
         if (mappedMatrix) checkHypre(hypre_ParCSRMatrixDestroy(mappedMatrix), "hypre_ParCSRMatrixDestroy");
         mappedCapacity = bound + bound / 8;
         HYPRE_BigInt starts[2] = {static_cast<HYPRE_BigInt>(hierarchyFirstRow),
