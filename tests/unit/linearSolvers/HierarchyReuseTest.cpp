@@ -455,6 +455,38 @@ TEST(HierarchyReuse, MappedReuseGivesTheKnownSolutionOnAnyNumberOfRanks) {
     EXPECT_EQ(world.min(solver.mappedMatrices()), moved ? 2 : 3);
 }
 
+// A rank whose rows grow while the others' shrink outgrows its mapped matrix alone; hypre_MatvecCommPkgCreate is
+// collective, so every rank renews it (renewed by that rank only, a decomposed dam break on 4 ranks waited for
+// ever in hypre's assumed partition). Rows move from the last rank to the first, a fifth of them each time
+// (maxNewRowShare 0.5: the moved rows are new where they arrive, and must not make the solver rebuild).
+TEST(HierarchyReuse, ARankOutgrowingItsMappedMatrixRenewsItWithTheOthersOnAnyNumberOfRanks) {
+    const Communicator world = Communicator::world();
+    const PointSet set(15);
+    LinearSolver solver(pressureDict("solver gmres; reuseSetup 100; maxIterationGrowth 0; maxNewRowShare 0.5;"));
+    const Problem whole = problem(set.points);
+    const GlobalIndex N = whole.A.globalRows();
+    const int n = world.size();
+    for (int shift = 0; shift < 4; ++shift) {
+        // Rank 0 ends at N/n + shift N/(5n) (all of it on one rank), the last rank starts there.
+        const GlobalIndex cut = std::min<GlobalIndex>(N, N / n + shift * N / (5 * n));
+        GlobalIndex first = world.rank() == 0 ? 0 : cut + (N - cut) * (world.rank() - 1) / std::max(1, n - 1);
+        GlobalIndex end = world.rank() == 0 ? cut : cut + (N - cut) * world.rank() / std::max(1, n - 1);
+        if (n == 1) first = 0, end = N;
+        const RankRows mine = rankRows(whole, first, end);
+        solver.setMatrix(mine.A, mine.keys);
+        std::vector<double> x(mine.b.size(), 0.0);
+        const SolveResult r = solver.trySolve(mine.b, x);
+        double error = 0;
+        for (std::size_t i = 0; i < x.size(); ++i)
+            error = std::max(error, std::abs(x[i] - whole.u[static_cast<std::size_t>(first) + i]));
+        EXPECT_TRUE(r.converged) << "shift " << shift;
+        EXPECT_LT(world.max(error), 1e-5) << "shift " << shift;
+    }
+    // One hierarchy; on several ranks every later matrix went through the map.
+    EXPECT_EQ(solver.setupsDone(), 1);
+    EXPECT_EQ(world.min(solver.mappedMatrices()), n > 1 ? 3 : 0);
+}
+
 // The growth rule on distributed rows (linearSolversParallel runs it on 2 ranks): the iterations are global,
 // and the rebuild decision must be the same on every rank (a rank that set up alone would hang in hypre).
 TEST(HierarchyReuse, IterationGrowthRebuildsTogetherOnAnyNumberOfRanks) {
