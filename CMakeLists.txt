@@ -77,6 +77,22 @@ endfunction()
 
 enable_testing()
 include(GoogleTest)
+# A test binary's *OnAnyNumberOfRanks* tests again under mpiexec, as <target>.np<N> for each N given (more ranks than
+# cores are oversubscribed: for correctness, not speed). Open MPI refuses to run as root unless told (the variables
+# change nothing for other users); CONFLUX_TEST_RANKS lets the tests check that they do run on N ranks.
+function(conflux_test_on_ranks target)
+  if(NOT MPIEXEC_EXECUTABLE)
+    message(FATAL_ERROR "conflux: mpiexec not found (MPIEXEC_EXECUTABLE), which the tests ${target}.np* need")
+  endif()
+  foreach(ranks ${ARGN})
+    add_test(NAME ${target}.np${ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe ${MPIEXEC_PREFLAGS}
+                     $<TARGET_FILE:${target}> --gtest_filter=*OnAnyNumberOfRanks* ${MPIEXEC_POSTFLAGS})
+    set_tests_properties(${target}.np${ranks} PROPERTIES
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;CONFLUX_TEST_RANKS=${ranks}" TIMEOUT 120)
+  endforeach()
+endfunction()
+
 function(conflux_unit_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})

@@ -117,31 +117,26 @@ template <int D> void ActiveSystem<D>::distribute(const Halo<D>* halo, const Com
 }
 
 template <int D> void ActiveSystem<D>::setSystem(LinearSolver& solver, const CsrMatrix& matrix, bool keyed, bool variant) {
-    if (!halo_) {
-        if (variant)
-            solver.setVariantMatrix(matrix, rowKeys_);
-        else if (keyed)
-            solver.setMatrix(matrix, rowKeys_);
-        else
-            solver.setMatrix(matrix);
-        return;
+    // A decomposed run gives the solver this rank's own rows and their keys.
+    CsrMatrix own;
+    std::vector<RowKey> ownKeys;
+    if (halo_) {
+        own = rows_.ownedRows(matrix);
+        // A step's first matrix gets a fresh hierarchy: an earlier step's rows lay on another partition (the halo
+        // is renewed every step), and the row map between them keeps only each rank's own couplings.
+        if (!variant) solver.requestSetup();
+        if (keyed || variant)
+            for (std::size_t k = 0; k < rowKeys_.size(); ++k)
+                if (ownsRow(k)) ownKeys.push_back(rowKeys_[k]);
     }
-    const CsrMatrix own = rows_.ownedRows(matrix);
-    // A step's first matrix gets a fresh hierarchy: an earlier step's rows lay on another partition (the halo is
-    // renewed every step), and the row map between them keeps only each rank's own couplings.
-    if (!variant) solver.requestSetup();
-    std::vector<RowKey> keys;
-    if (keyed || variant) {
-        keys.reserve(static_cast<std::size_t>(own.rows()));
-        for (std::size_t k = 0; k < rowKeys_.size(); ++k)
-            if (ownsRow(k)) keys.push_back(rowKeys_[k]);
-    }
+    const CsrMatrix& A = halo_ ? own : matrix;
+    const std::vector<RowKey>& keys = halo_ ? ownKeys : rowKeys_;
     if (variant)
-        solver.setVariantMatrix(own, keys);
+        solver.setVariantMatrix(A, keys);
     else if (keyed)
-        solver.setMatrix(own, keys);
+        solver.setMatrix(A, keys);
     else
-        solver.setMatrix(own);
+        solver.setMatrix(A);
 }
 
 template <int D> SolveResult ActiveSystem<D>::trySolveSystem(LinearSolver& solver, std::vector<double>& x, double tolerance) {

@@ -7,10 +7,4 @@ target_compile_definitions(flowTests PRIVATE CONFLUX_TEST_DATA="${CMAKE_CURRENT_
 set_target_properties(flowTests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(flowTests WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/tests DISCOVERY_TIMEOUT 60)
 # The decomposed solves again on 2 and 4 ranks (4 oversubscribed), as linearSolvers' and parallel's.
-foreach(ranks 2 4)
-  add_test(NAME flowTests.np${ranks}
-           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe ${MPIEXEC_PREFLAGS}
-                   $<TARGET_FILE:flowTests> --gtest_filter=*OnAnyNumberOfRanks* ${MPIEXEC_POSTFLAGS})
-  set_tests_properties(flowTests.np${ranks} PROPERTIES
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;CONFLUX_TEST_RANKS=${ranks}" TIMEOUT 120)
-endforeach()
+conflux_test_on_ranks(flowTests 2 4)
