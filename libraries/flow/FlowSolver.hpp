@@ -165,6 +165,9 @@ public:
     const FluidComplex<D>& complex() const { return complex_; }
     const StepReport& report() const { return report_; }
     const PhaseTimers& timers() const { return timers_; }
+    /// The cost per point-step by phase (timers().table()); in a decomposed run rank 0's, then each phase's
+    /// time on the fastest and the slowest rank and the ranks' own point-steps (collective).
+    std::string costTable() const;
     const FlowSettings<D>& settings() const { return settings_; }
     /// The fluid volume the run started with: the expected volume at its start time (the stored one after a
     /// restart), with what the injectors released then.
@@ -237,8 +240,10 @@ private:
     void renewHalo();                    ///< after the move: points to their owners, a new halo
     /// After point management (instead of removing the flagged points): the flagged points, the halo and the new
     /// points (from firstAdded on) of other regions dropped, merged points to their owners, ids for the new points
-    /// kept (after counterBefore, the id counter before the management), a new halo.
-    void renewHaloAfterManagement(std::size_t firstAdded, const std::vector<bool>& remove, std::int64_t counterBefore);
+    /// kept (after counterBefore, the id counter before the management), a new halo. Returns where each point of
+    /// the complex (its first complex().size() points) is now (-1: gone), for FluidComplex::update.
+    std::vector<std::int64_t> renewHaloAfterManagement(std::size_t firstAdded, const std::vector<bool>& remove,
+                                                       std::int64_t counterBefore);
     bool anywhere(bool here) const;      ///< true on any rank
     double sumOverRanks(double x) const;
     double maxOverRanks(double x) const;

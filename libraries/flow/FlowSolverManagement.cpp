@@ -76,7 +76,7 @@ void FlowSolver<D>::managePoints() {
         }
         if (settings_.masses.enabled) handOverMasses(firstAdded, remove);
         if (subdomain_) {
-            renewHaloAfterManagement(firstAdded, remove, counterBefore);
+            newIndex = renewHaloAfterManagement(firstAdded, remove, counterBefore);
         } else {
             newIndex.resize(firstAdded);
             std::int64_t next = 0;
@@ -91,11 +91,7 @@ void FlowSolver<D>::managePoints() {
     if (!changed) return;
     ScopedPhase phase(timers_, "triangulation");
     complex_.setWallCrossing(boundaries_->thinWalls());
-    // A renewed halo holds other points at other indices: the complex of the new local cloud, afresh.
-    if (subdomain_)
-        complex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
-    else
-        complex_.update(cloud_, newIndex, settings_.alphaFS, settings_.closingAlphaFS);
+    complex_.update(cloud_, newIndex, settings_.alphaFS, settings_.closingAlphaFS);
     classifyFreeSurface(cloud_, complex_);
 }
 

@@ -10,8 +10,10 @@
 #include "flow/Boundaries.hpp"
 #include "parallel/CloudParts.hpp"
 #include "parallel/OwnedSimplices.hpp"
+#include "parallel/PointExchange.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 namespace conflux {
 
@@ -24,7 +26,9 @@ namespace {
 // alone needs 2 h (the ParallelActiveSystem test). Measured on the dam break (tutorials/damBreak with every solver
 // tolerance at 1e-13, to t = 0.2 s, 2 ranks against 1): with 6, 8 and 12 the volume is the serial one to its 9
 // printed digits until t = 0.15 at least (with 6 until 0.186), and the runs part where a point management decision
-// falls the other way on round-off (the splash amplifies it); with 4 a merge differed at 0.164.
+// falls the other way on round-off (the splash amplifies it); with 4 a merge differed at 0.164. Re-measured with the
+// halo of occupied cells (tests/applications/parallel.sh): 4 loses the coarse 3D dam break's serial volume (1e-8),
+// 3 the 2D dam break's points and masses as well.
 constexpr double haloReach = 6;
 
 } // namespace
@@ -51,6 +55,50 @@ template <int D> std::size_t FlowSolver<D>::sumOverRanks(std::size_t n) const {
 template <int D> double FlowSolver<D>::complexVolume() const {
     if (!subdomain_) return complex_.volume();
     return subdomain_->world.sum(ownedSimplexVolume(cloud_, complex_, owned()));
+}
+
+template <int D> std::string FlowSolver<D>::costTable() const {
+    std::string table = timers_.table();
+    if (!subdomain_) return table;
+    const Communicator& world = subdomain_->world;
+    // The phases every rank has seen, in rank 0's order, then the others' (a rank may have met one no other did).
+    std::string mine;
+    for (const std::string& name : timers_.phases()) mine += name + '\n';
+    const std::vector<std::vector<char>> names =
+        exchangeBytes(std::vector<std::vector<char>>(world.size(), std::vector<char>(mine.begin(), mine.end())), world);
+    std::vector<std::string> phases;
+    for (const std::vector<char>& list : names) {
+        std::string name;
+        for (char c : list) {
+            if (c != '\n') {
+                name += c;
+                continue;
+            }
+            if (std::find(phases.begin(), phases.end(), name) == phases.end()) phases.push_back(name);
+            name.clear();
+        }
+    }
+    phases.push_back("total");
+    std::size_t width = 5;
+    for (const std::string& name : phases) width = std::max(width, name.size());
+    const int w = static_cast<int>(width);
+    char line[512];
+    std::snprintf(line, sizeof line, "Over the %d ranks (the slowest sets the pace; the others wait in its collectives):\n  %-*s %12s %12s\n",
+                  world.size(), w, "phase", "fastest [s]", "slowest [s]");
+    table += line;
+    for (const std::string& name : phases) {
+        const double s = name == "total" ? timers_.total() : timers_.seconds(name);
+        const double lo = world.min(s), hi = world.max(s);
+        std::snprintf(line, sizeof line, "  %-*s %12.4f %12.4f\n", w, name.c_str(), lo, hi);
+        table += line;
+    }
+    const std::int64_t steps = timers_.pointSteps();
+    const std::int64_t least = world.min(steps), most = world.max(steps), all = world.sum(steps);
+    std::snprintf(line, sizeof line, "  own point-steps per rank %lld to %lld (the most %.3f of the mean)\n",
+                  static_cast<long long>(least), static_cast<long long>(most),
+                  all > 0 ? static_cast<double>(most) * world.size() / static_cast<double>(all) : 1.0);
+    table += line;
+    return table;
 }
 
 template <int D> Cloud<D> FlowSolver<D>::ownedPart(const Cloud<D>& cloud, std::size_t own) const {
@@ -96,6 +144,11 @@ template <int D> void FlowSolver<D>::startSubdomain(const ParallelRun& parallel)
     for (double h : cloud_.h()) hMax = std::max(hMax, h);
     subdomain_->halo.emplace(Halo<D>::append(cloud_, haloReach * maxOverRanks(hMax), world));
     active_->distribute(&*subdomain_->halo, world);
+    const std::size_t halo = sumOverRanks(subdomain_->halo->size()), own = sumOverRanks(owned());
+    char text[160];
+    std::snprintf(text, sizeof text, "Halo of %g h_max: %zu points on all ranks, %.1f %% of the own points", haloReach, halo,
+                  own > 0 ? 100.0 * static_cast<double>(halo) / static_cast<double>(own) : 0.0);
+    Log::info(std::string(text) + " (each rank's phases run on its own points and its halo)");
 }
 
 template <int D> void FlowSolver<D>::renewHalo() {
@@ -118,9 +171,13 @@ template <int D> void FlowSolver<D>::renewHalo() {
 }
 
 template <int D>
-void FlowSolver<D>::renewHaloAfterManagement(std::size_t firstAdded, const std::vector<bool>& remove,
-                                              std::int64_t counterBefore) {
+std::vector<std::int64_t> FlowSolver<D>::renewHaloAfterManagement(std::size_t firstAdded, const std::vector<bool>& remove,
+                                                                  std::int64_t counterBefore) {
     Subdomain& s = *subdomain_;
+    // The complex's points by id (ids are unique over the ranks and a point keeps its id), to find them after.
+    std::vector<std::pair<std::int64_t, std::size_t>> before(complex_.size());
+    for (std::size_t i = 0; i < before.size(); ++i) before[i] = {cloud_.ids()[i], i};
+    std::sort(before.begin(), before.end());
     const std::size_t own = s.halo->owned();
     const int me = s.world.rank();
     // Kept: own points that were not flagged, then the new points in this rank's region.
@@ -147,6 +204,14 @@ void FlowSolver<D>::renewHaloAfterManagement(std::size_t firstAdded, const std::
     active_->distribute(&*s.halo, s.world);
     report_.removed = sumOverRanks(ownRemoved);
     report_.added = sumOverRanks(keptNew);
+    // The halo is mostly the one before (the points moved with the move, not since): the complex is updated,
+    // not built anew, as in the serial run.
+    std::vector<std::int64_t> newIndex(before.size(), -1);
+    for (std::size_t j = 0; j < cloud_.size(); ++j) {
+        const auto at = std::lower_bound(before.begin(), before.end(), std::pair<std::int64_t, std::size_t>{cloud_.ids()[j], 0});
+        if (at != before.end() && at->first == cloud_.ids()[j]) newIndex[at->second] = static_cast<std::int64_t>(j);
+    }
+    return newIndex;
 }
 
 #define CONFLUX_FLOW_SOLVER_PARALLEL(D)                                                                          \
@@ -158,10 +223,11 @@ void FlowSolver<D>::renewHaloAfterManagement(std::size_t firstAdded, const std::
     template double FlowSolver<D>::minOverRanks(double) const;                                                    \
     template std::size_t FlowSolver<D>::sumOverRanks(std::size_t) const;                                          \
     template double FlowSolver<D>::complexVolume() const;                                                         \
+    template std::string FlowSolver<D>::costTable() const;                                                         \
     template Cloud<D> FlowSolver<D>::ownedPart(const Cloud<D>&, std::size_t) const;                               \
     template void FlowSolver<D>::startSubdomain(const ParallelRun&);                                              \
     template void FlowSolver<D>::renewHalo();                                                                     \
-    template void FlowSolver<D>::renewHaloAfterManagement(std::size_t, const std::vector<bool>&, std::int64_t);
+    template std::vector<std::int64_t> FlowSolver<D>::renewHaloAfterManagement(std::size_t, const std::vector<bool>&, std::int64_t);
 CONFLUX_FLOW_SOLVER_PARALLEL(2)
 CONFLUX_FLOW_SOLVER_PARALLEL(3)
 #undef CONFLUX_FLOW_SOLVER_PARALLEL

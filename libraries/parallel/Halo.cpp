@@ -5,6 +5,8 @@
 #include "core/Error.hpp"
 #include "parallel/PointExchange.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -21,6 +23,60 @@ template <int D> double squaredDistance(const Vec<D>& x, const double* lo, const
     }
     return s;
 }
+
+// The cells of side width / 2 (on a lattice from the lowest corner of every rank's points) that hold a point of
+// this rank, grown by two cells each way, as sorted keys: a point within `width` of one of this rank's points
+// lies in one of them, and a point in one of them lies within about 1.5 width of one. Empty `usable` when the
+// lattice would need more than 2^20 cells along a side (a width far below the extent: the boxes alone decide).
+template <int D> struct OccupiedCells {
+    bool usable = false;
+    double side = 0;
+    Vec<D> origin = Vec<D>::Zero();
+    std::vector<std::int64_t> keys;
+
+    static constexpr std::int64_t bitsPerAxis = 20;
+    std::int64_t keyOf(const Vec<D>& x) const { // cell coordinates from 2 up (room for the growth), packed
+        std::int64_t key = 0;
+        for (int d = 0; d < D; ++d) key = (key << bitsPerAxis) | (static_cast<std::int64_t>(std::floor((x[d] - origin[d]) / side)) + 2);
+        return key;
+    }
+
+    OccupiedCells(const std::vector<Vec<D>>& x, double width, const Communicator& comm) {
+        if (!(width > 0)) return;
+        side = 0.5 * width;
+        Vec<D> lo = Vec<D>::Constant(std::numeric_limits<double>::max()), hi = -lo;
+        for (const Vec<D>& p : x) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+        double cells = 0;
+        for (int d = 0; d < D; ++d) {
+            origin[d] = comm.min(lo[d]);
+            cells = std::max(cells, (comm.max(hi[d]) - origin[d]) / side + 5);
+        }
+        usable = cells < static_cast<double>(std::int64_t{1} << bitsPerAxis);
+        if (!usable) return;
+        // The cells with a point (one key each, a few thousand points to a cell), then each grown by two cells.
+        std::vector<std::int64_t> seen;
+        for (const Vec<D>& p : x) seen.push_back(keyOf(p));
+        std::sort(seen.begin(), seen.end());
+        seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+        constexpr std::int64_t mask = (std::int64_t{1} << bitsPerAxis) - 1;
+        for (std::int64_t key : seen) {
+            Eigen::Matrix<std::int64_t, D, 1> cell;
+            for (int d = D - 1; d >= 0; --d, key >>= bitsPerAxis) cell[d] = key & mask;
+            Eigen::Matrix<std::int64_t, D, 1> shift = Eigen::Matrix<std::int64_t, D, 1>::Constant(-2);
+            for (;;) { // every shift in [-2, 2]^D
+                std::int64_t grown = 0;
+                for (int d = 0; d < D; ++d) grown = (grown << bitsPerAxis) | (cell[d] + shift[d]);
+                keys.push_back(grown);
+                int d = 0;
+                while (d < D && shift[d] == 2) shift[d++] = -2;
+                if (d == D) break;
+                ++shift[d];
+            }
+        }
+        std::sort(keys.begin(), keys.end());
+        keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    }
+};
 
 } // namespace
 
@@ -47,12 +103,31 @@ template <int D> Halo<D> Halo<D>::append(Cloud<D>& cloud, double width, const Co
     }
     const std::vector<std::vector<double>> boxes = gatherAll(box, comm);
 
+    // Each rank's occupied cells, to every other rank: a box is loose around a subdomain whose walls reach far
+    // (an RIB cut across a tank: the box of the upper part takes the whole height), the cells are not.
+    const OccupiedCells<D> mine(cloud.positions(), width, comm);
+    std::vector<std::vector<char>> cellsOut(n);
+    if (mine.usable)
+        for (int r = 0; r < n; ++r) {
+            if (r == comm.rank()) continue;
+            cellsOut[r].resize(mine.keys.size() * sizeof(std::int64_t));
+            std::memcpy(cellsOut[r].data(), mine.keys.data(), cellsOut[r].size());
+        }
+    const std::vector<std::vector<char>> cellsIn = exchangeBytes(cellsOut, comm);
+
     halo.sendTo_.assign(n, {});
     const double w2 = width * width;
+    std::vector<std::int64_t> theirs;
     for (int r = 0; r < n; ++r) {
         if (r == comm.rank() || boxes[r][2 * D] == 0) continue;
-        for (std::size_t i = 0; i < halo.owned_; ++i)
-            if (squaredDistance<D>(cloud.positions()[i], &boxes[r][0], &boxes[r][D]) <= w2) halo.sendTo_[r].push_back(i);
+        theirs.resize(cellsIn[r].size() / sizeof(std::int64_t));
+        if (!theirs.empty()) std::memcpy(theirs.data(), cellsIn[r].data(), cellsIn[r].size());
+        for (std::size_t i = 0; i < halo.owned_; ++i) {
+            const Vec<D>& x = cloud.positions()[i];
+            if (squaredDistance<D>(x, &boxes[r][0], &boxes[r][D]) > w2) continue;
+            if (mine.usable && !std::binary_search(theirs.begin(), theirs.end(), mine.keyOf(x))) continue;
+            halo.sendTo_[r].push_back(i);
+        }
     }
     // How many each rank sends here: the owners of the halo points, in arrival order (by rank).
     std::vector<std::vector<char>> counts(n);

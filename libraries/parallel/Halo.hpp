@@ -10,9 +10,9 @@
 //     for (std::size_t i = 0; i < halo.owned(); ++i) total += V[i];    // sums over owned points only
 //     const double volume = world.sum(total);
 //
-// Notes: the halo holds every point of another rank within `width` of this rank's points' bounding box
-// (a superset of the points within `width` of one of them; the box of an RCB subdomain is tight), with
-// every column. A phase whose result at a point depends on the points within R of it gives each owned point
+// Notes: the halo holds every point of another rank within `width` of one of this rank's points, with every
+// column, and a few more: those in the cells of side width / 2 within two cells of a cell with a point of this
+// rank (up to about 1.5 width away), inside `width` of this rank's bounding box. A phase whose result at a point depends on the points within R of it gives each owned point
 // its serial result when width >= R. update() is collective; append() too. The cloud's first owned() points
 // must not be reordered while the halo is in use; points added by the caller go after the halo.
 #pragma once

@@ -54,7 +54,7 @@ int run(const Case& theCase, TimeControl& time, const ParallelRun& parallel) {
     progress.finish();
     Log::info(solver.pressureSolverSummary());
     Log::info("End at t = " + Case::timeName(time.time()) + " after " + std::to_string(time.timeIndex()) +
-              " steps. Cost per point-step:\n" + solver.timers().table());
+              " steps. Cost per point-step:\n" + solver.costTable());
     return 0;
 }
 

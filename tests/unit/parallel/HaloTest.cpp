@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <set>
 
 using namespace conflux;
@@ -47,6 +49,12 @@ template <int D> void checkHalo() {
         EXPECT_TRUE(here.count(all.ids()[j])) << "id " << all.ids()[j] << " missing on rank " << world.rank();
     }
     EXPECT_GE(cloud.size(), needed);
+    // And no point far from every owned one: the halo's cells (width / 2, grown by two) reach 1.5 width per axis.
+    for (std::size_t j = owned; j < cloud.size(); ++j) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < owned; ++i) nearest = std::min(nearest, (cloud.positions()[j] - cloud.positions()[i]).norm());
+        EXPECT_LE(nearest, 1.5 * std::sqrt(double(D)) * width) << "halo id " << cloud.ids()[j] << " on rank " << world.rank();
+    }
     for (std::size_t i = owned; i < cloud.size(); ++i) {
         const auto id = static_cast<std::size_t>(cloud.ids()[i]);
         EXPECT_EQ(cloud.positions()[i], all.positions()[id]);
@@ -83,6 +91,42 @@ template <int D> void checkHalo() {
 TEST(Halo, HoldsEveryPointWithinItsWidthAndUpdatesItOnAnyNumberOfRanks) {
     checkHalo<2>();
     checkHalo<3>();
+}
+
+// A subdomain whose box is loose (walls along two sides of a tank, as an RIB cut leaves them): the halo takes the
+// other rank's points near its points, not every point in its box. Rank 0: the floor y = 0 and the wall x = 0 of a
+// 4 m tank; rank 1: a block of water in the middle, a point 0.2 m above the floor and one 0.9 m above it.
+TEST(Halo, TakesThePointsNearTheRanksPointsNotEveryPointInItsBoxOnAnyNumberOfRanks) {
+    const Communicator world = Communicator::world();
+    Cloud<2> cloud;
+    cloud.wallPatches() = {"walls"};
+    auto add = [&](double x, double y, PointKind kind) {
+        const std::size_t k = cloud.add(Vec<2>(x, y), kind, Vec<2>::Zero(), 0.05);
+        cloud.ids()[k] = 100000 * world.rank() + static_cast<std::int64_t>(k);
+    };
+    if (world.rank() == 0)
+        for (int i = 0; i <= 80; ++i) add(0.05 * i, 0, PointKind::wall), add(0, 0.05 * i, PointKind::wall);
+    const bool water = world.rank() == (world.size() > 1 ? 1 : 0);
+    if (water) {
+        for (int i = 0; i <= 20; ++i)
+            for (int j = 0; j <= 20; ++j) add(1.5 + 0.05 * i, 1.5 + 0.05 * j, PointKind::interior);
+        add(1, 0.2, PointKind::interior);
+        add(2, 0.9, PointKind::interior);
+    }
+    const std::size_t owned = cloud.size();
+    const Halo<2> halo = Halo<2>::append(cloud, 0.3, world);
+    std::set<std::int64_t> here(cloud.ids().begin() + static_cast<std::ptrdiff_t>(owned), cloud.ids().end());
+    if (world.size() == 1) {
+        EXPECT_EQ(halo.size(), 0u);
+    } else if (world.rank() == 0) {
+        EXPECT_EQ(here.size(), 1u) << "the floor's box holds all 443 points of the water";
+        EXPECT_TRUE(here.count(100000 + 441)) << "the point 0.2 m above the floor";
+    } else if (world.rank() == 1) {
+        // The floor within 0.3 of the point above it (x from 0.8 to 1.2: 9 points), and a few more of its cells.
+        for (std::int64_t id : here) EXPECT_LT(id, 100000);
+        EXPECT_GE(here.size(), 9u);
+        EXPECT_LE(here.size(), 25u);
+    }
 }
 
 // Migration: every rank sends all its points to rank 0, which then holds the whole cloud with its columns.
