@@ -122,9 +122,6 @@ template <int D> void ActiveSystem<D>::setSystem(LinearSolver& solver, const Csr
     std::vector<RowKey> ownKeys;
     if (halo_) {
         own = rows_.ownedRows(matrix);
-        // A step's first matrix gets a fresh hierarchy: an earlier step's rows lay on another partition (the halo
-        // is renewed every step), and the row map between them keeps only each rank's own couplings.
-        if (!variant) solver.requestSetup();
         if (keyed || variant)
             for (std::size_t k = 0; k < rowKeys_.size(); ++k)
                 if (ownsRow(k)) ownKeys.push_back(rowKeys_[k]);
@@ -533,12 +530,8 @@ template <int D>
 void ActiveSystem<D>::keyPressureRows() {
     constexpr int kinds = 4; // Condition::Type: pde, dirichlet, neumann, robin
     rowKeys_.resize(conditions_.size());
-    // A decomposed run keys a row by its point alone: the projection's rows are then the hydrostatic system's of the
-    // same step, on the same partition, and its hierarchy serves the projection's matrix directly (the row map,
-    // which water-line rows of another kind would need, keeps only each rank's own couplings: 3x the iterations).
     for (std::size_t k = 0; k < conditions_.size(); ++k)
-        rowKeys_[k] = static_cast<RowKey>(cloud.ids()[k]) * kinds +
-                      (halo_ ? RowKey{0} : static_cast<RowKey>(conditions_[k].type));
+        rowKeys_[k] = static_cast<RowKey>(cloud.ids()[k]) * kinds + static_cast<RowKey>(conditions_[k].type);
 }
 
 template <int D>

@@ -237,7 +237,8 @@ private:
 
     // Decomposed runs (FlowSolverParallel.cpp; each a no-op in the serial run).
     void startSubdomain(const ParallelRun& parallel); ///< the region, the features it refuses, the first halo
-    void renewHalo();                    ///< after the move: points to their owners, a new halo
+    void renewHalo();                    ///< after the move: points to their owners (when due), a new halo
+    void appendHalo();                   ///< the halo of the current own points
     /// After point management (instead of removing the flagged points): the flagged points, the halo and the new
     /// points (from firstAdded on) of other regions dropped, merged points to their owners, ids for the new points
     /// kept (after counterBefore, the id counter before the management), a new halo. Returns where each point of

@@ -8,6 +8,7 @@
 #include "core/Log.hpp"
 #include "flow/ActiveSystem.hpp"
 #include "flow/Boundaries.hpp"
+#include "linearSolvers/LinearSolver.hpp"
 #include "parallel/CloudParts.hpp"
 #include "parallel/OwnedSimplices.hpp"
 #include "parallel/PointExchange.hpp"
@@ -155,6 +156,22 @@ template <int D> void FlowSolver<D>::renewHalo() {
     if (!subdomain_) return;
     Subdomain& s = *subdomain_;
     s.halo->remove(cloud_);
+    // Points go to the owners of their regions when the pressure solver builds a fresh hierarchy anyway (its next
+    // matrix), and at least every maxStepsOnTheirRank steps (with a fresh one then): in between a rank's pressure
+    // rows are the same points, less those deleted and with those added, and the re-used hierarchy maps them as in
+    // the serial run. A row that changed rank is new where it arrives (the hierarchy has it on the rank it left):
+    // migrating every step, the 2D peer case's re-used solves took 11-13 iterations against 9 fresh (on a band of
+    // 1.25 % of the rows moved across a cut, 17 against 7: HierarchyReuse.RowsThatChangeRank...). The halo is
+    // built around where the points are, so a point a step or two past its region's cut is no different.
+    constexpr std::size_t maxStepsOnTheirRank = 4;
+    LinearSolver& pressure = active_->pressureSolver;
+    s.migrates = pressure.setupDue() || ++s.stepsWithoutMigration >= maxStepsOnTheirRank;
+    if (!s.migrates) {
+        appendHalo();
+        return;
+    }
+    if (!pressure.setupDue()) pressure.requestSetup();
+    s.stepsWithoutMigration = 0;
     s.decomposition.migrate(cloud_);
     // The fluid moves, the regions stay: when one rank carries too much, new regions.
     const double imbalance = s.decomposition.imbalance(cloud_);
@@ -164,6 +181,11 @@ template <int D> void FlowSolver<D>::renewHalo() {
         Log::info("Rebalanced at t = " + Case::timeName(time_.time()) + ": imbalance " + std::to_string(imbalance) +
                   " > maxImbalance, now " + std::to_string(s.decomposition.imbalance(cloud_)));
     }
+    appendHalo();
+}
+
+template <int D> void FlowSolver<D>::appendHalo() {
+    Subdomain& s = *subdomain_;
     double hMax = 0;
     for (double h : cloud_.h()) hMax = std::max(hMax, h);
     s.halo.emplace(Halo<D>::append(cloud_, haloReach * maxOverRanks(hMax), s.world));
@@ -197,11 +219,8 @@ std::vector<std::int64_t> FlowSolver<D>::renewHaloAfterManagement(std::size_t fi
     cloud_.remove(drop);
     const std::size_t survivors = cloud_.size() - keptNew;
     assignNewIds(cloud_, survivors, counterBefore, s.world);
-    s.decomposition.migrate(cloud_); // merged points moved (to a midpoint), maybe out of the region
-    double hMax = 0;
-    for (double h : cloud_.h()) hMax = std::max(hMax, h);
-    s.halo.emplace(Halo<D>::append(cloud_, haloReach * maxOverRanks(hMax), s.world));
-    active_->distribute(&*s.halo, s.world);
+    if (s.migrates) s.decomposition.migrate(cloud_); // merged points moved (to a midpoint), maybe out of the region
+    appendHalo();
     report_.removed = sumOverRanks(ownRemoved);
     report_.added = sumOverRanks(keptNew);
     // The halo is mostly the one before (the points moved with the move, not since): the complex is updated,
@@ -227,6 +246,7 @@ std::vector<std::int64_t> FlowSolver<D>::renewHaloAfterManagement(std::size_t fi
     template Cloud<D> FlowSolver<D>::ownedPart(const Cloud<D>&, std::size_t) const;                               \
     template void FlowSolver<D>::startSubdomain(const ParallelRun&);                                              \
     template void FlowSolver<D>::renewHalo();                                                                     \
+    template void FlowSolver<D>::appendHalo();                                                                    \
     template std::vector<std::int64_t> FlowSolver<D>::renewHaloAfterManagement(std::size_t, const std::vector<bool>&, std::int64_t);
 CONFLUX_FLOW_SOLVER_PARALLEL(2)
 CONFLUX_FLOW_SOLVER_PARALLEL(3)

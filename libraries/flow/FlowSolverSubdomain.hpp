@@ -18,6 +18,8 @@ template <int D> struct FlowSolver<D>::Subdomain {
     std::optional<Halo<D>> halo;
     std::size_t lastGoodOwned = 0; ///< own points of the last good state (the first of lastGood_'s cloud)
     std::size_t rebalances = 0;    ///< new partitions during the run (maxImbalance)
+    bool migrates = true;          ///< this step's points go to their regions' owners (renewHalo)
+    std::size_t stepsWithoutMigration = 0;
 };
 
 } // namespace conflux

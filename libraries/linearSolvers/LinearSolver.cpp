@@ -186,6 +186,13 @@ struct NewRows {
     std::vector<LocalIndex> offsets{0}; // per new row: its off-diagonal entries in this rank's columns
     std::vector<LocalIndex> columns;
     std::vector<double> values;
+    // ... and in other ranks' columns (indices into the current matrix's off-diagonal columns), whose corrections
+    // arrive through the current matrix's communication package when exchange is set (on every rank alike).
+    std::vector<LocalIndex> otherOffsets{0};
+    std::vector<LocalIndex> otherColumns;
+    std::vector<double> otherValues;
+    bool exchange = false;
+    mutable std::vector<double> sent, received; // scratch of the exchange
 };
 
 // The AMG preconditioner: one V-cycle of the hierarchy, its finest level smoothed with the current
@@ -214,11 +221,26 @@ struct AmgPreconditioner {
     HYPRE_ParVector hierarchyResidual = nullptr, hierarchyCorrection = nullptr;
 };
 
-HYPRE_Int applyAmg(HYPRE_Solver data, HYPRE_ParCSRMatrix, HYPRE_ParVector b, HYPRE_ParVector x) {
+// The current correction z at the other ranks' rows this rank's rows couple to (the current matrix's off-diagonal
+// columns), through its communication package: a matrix-vector product's exchange (collective).
+void receiveOtherRanksValues(HYPRE_ParCSRMatrix current, const double* z, const NewRows& n) {
+    auto* A = reinterpret_cast<hypre_ParCSRMatrix*>(current);
+    if (!hypre_ParCSRMatrixCommPkg(A)) checkHypre(hypre_MatvecCommPkgCreate(A), "hypre_MatvecCommPkgCreate");
+    hypre_ParCSRCommPkg* pkg = hypre_ParCSRMatrixCommPkg(A);
+    const HYPRE_Int sends = hypre_ParCSRCommPkgNumSends(pkg);
+    const HYPRE_Int count = hypre_ParCSRCommPkgSendMapStart(pkg, sends);
+    n.sent.resize(static_cast<std::size_t>(count));
+    for (HYPRE_Int k = 0; k < count; ++k) n.sent[static_cast<std::size_t>(k)] = z[hypre_ParCSRCommPkgSendMapElmt(pkg, k)];
+    n.received.resize(static_cast<std::size_t>(hypre_CSRMatrixNumCols(hypre_ParCSRMatrixOffd(A))));
+    hypre_ParCSRCommHandle* handle = hypre_ParCSRCommHandleCreate(1, pkg, n.sent.data(), n.received.data());
+    hypre_ParCSRCommHandleDestroy(handle);
+}
+
+HYPRE_Int applyAmg(HYPRE_Solver data, HYPRE_ParCSRMatrix current, HYPRE_ParVector b, HYPRE_ParVector x) {
     const auto* p = reinterpret_cast<const AmgPreconditioner*>(data);
     if (!p->referenceRowOf) return HYPRE_BoomerAMGSolve(p->amg, p->matrix, b, x);
-    // Rows of this rank only: every rank maps its own rows, so no communication beyond the V-cycle's (a new
-    // row's couplings to other ranks' rows are left out of its equation: it is a preconditioner).
+    // Every rank maps its own rows; a new row's equation takes its neighbours' corrections on other ranks too
+    // (exchange: a row that came from another rank, whose neighbours across the cut are that rank's).
     const double* r = localData(b);
     double* z = localData(x);
     double* moved = localData(p->hierarchyResidual);
@@ -234,10 +256,14 @@ HYPRE_Int applyAmg(HYPRE_Solver data, HYPRE_ParCSRMatrix, HYPRE_ParVector b, HYP
         z[i] = j != RowMap::none ? correction[j] : 0.0;
     }
     const NewRows& n = *p->newRows;
+    if (n.exchange) receiveOtherRanksValues(current, z, n);
     const auto solveRow = [&](std::size_t k) {
         double sum = r[n.rows[k]];
         for (auto e = static_cast<std::size_t>(n.offsets[k]); e < static_cast<std::size_t>(n.offsets[k + 1]); ++e)
             sum -= n.values[e] * z[n.columns[e]];
+        if (n.exchange)
+            for (auto e = static_cast<std::size_t>(n.otherOffsets[k]); e < static_cast<std::size_t>(n.otherOffsets[k + 1]); ++e)
+                sum -= n.otherValues[e] * n.received[static_cast<std::size_t>(n.otherColumns[e])];
         z[n.rows[k]] = sum * n.inverseDiagonal[k];
     };
     for (std::size_t k = 0; k < n.rows.size(); ++k)
@@ -347,6 +373,14 @@ struct LinearSolver::Hypre {
 
     void assemble(const CsrMatrix& A);
     void mapOntoHierarchy(const CsrMatrix& A, std::span<const LocalIndex> referenceRowOf);
+    void mapOtherRanksColumns(const CsrMatrix& A, std::span<const LocalIndex> referenceRowOf);
+    void setOffDiagonalBlock(std::size_t rows);
+    // The current matrix's columns on other ranks (sorted) and their hierarchy rows (-1: new to it), from their
+    // owners; the mapped matrix's couplings to other ranks' hierarchy rows, by row (offdRowOf) before setOffd.
+    std::vector<GlobalIndex> otherColumns, otherColumnsInHierarchy;
+    std::vector<LocalIndex> offdRowStart;
+    std::vector<GlobalIndex> offdColumn;
+    std::vector<double> offdValue;
     void mapSlots(const CsrMatrix& A);
     void updateValues(const CsrMatrix& A);
     void createAmg(const LinearSolverSettings& s);
@@ -529,21 +563,36 @@ void LinearSolver::Hypre::precondition(const CsrMatrix& A, bool throughRowMap) {
     const GlobalIndex first = A.firstRow(), end = A.firstRow() + A.rows();
     newRows.rows.clear(), newRows.inverseDiagonal.clear(), newRows.columns.clear(), newRows.values.clear();
     newRows.offsets.assign(1, 0);
+    newRows.otherOffsets.assign(1, 0), newRows.otherColumns.clear(), newRows.otherValues.clear();
+    const hypre_ParCSRMatrix* current = reinterpret_cast<const hypre_ParCSRMatrix*>(matrix->parcsr());
+    const HYPRE_BigInt* otherColumn = hypre_ParCSRMatrixColMapOffd(current);
+    const HYPRE_Int otherColumnCount = hypre_CSRMatrixNumCols(hypre_ParCSRMatrixOffd(current));
     for (std::size_t i = 0; i < n; ++i) {
         if (referenceRowOf[i] != RowMap::none) continue;
         double diagonal = 0;
         for (auto k = static_cast<std::size_t>(offsets[i]); k < static_cast<std::size_t>(offsets[i + 1]); ++k) {
             if (cols[k] == first + GlobalIndex(i)) {
                 diagonal = values[k];
-            } else if (cols[k] >= first && cols[k] < end && values[k] != 0) {
+            } else if (values[k] == 0) {
+                continue;
+            } else if (cols[k] >= first && cols[k] < end) {
                 newRows.columns.push_back(static_cast<LocalIndex>(cols[k] - first));
                 newRows.values.push_back(values[k]);
+            } else {
+                const HYPRE_BigInt* at = std::lower_bound(otherColumn, otherColumn + otherColumnCount, static_cast<HYPRE_BigInt>(cols[k]));
+                if (at == otherColumn + otherColumnCount || *at != cols[k]) continue;
+                newRows.otherColumns.push_back(static_cast<LocalIndex>(at - otherColumn));
+                newRows.otherValues.push_back(values[k]);
             }
         }
         newRows.rows.push_back(static_cast<LocalIndex>(i));
         newRows.inverseDiagonal.push_back(diagonal != 0 ? 1 / diagonal : 0.0);
         newRows.offsets.push_back(static_cast<LocalIndex>(newRows.columns.size()));
+        newRows.otherOffsets.push_back(static_cast<LocalIndex>(newRows.otherColumns.size()));
     }
+    int exchange = newRows.otherColumns.empty() ? 0 : 1;
+    checkMpi(MPI_Allreduce(MPI_IN_PLACE, &exchange, 1, MPI_INT, MPI_MAX, comm), "MPI_Allreduce");
+    newRows.exchange = exchange != 0;
     mapOntoHierarchy(A, referenceRowOf);
     preconditioner.matrix = reinterpret_cast<HYPRE_ParCSRMatrix>(mappedMatrix);
     preconditioner.referenceRowOf = referenceRowOf.data();
@@ -555,9 +604,11 @@ void LinearSolver::Hypre::precondition(const CsrMatrix& A, bool throughRowMap) {
 }
 
 // The current matrix in the hierarchy's rows, for its finest level: row j is the current row with j's key,
-// its couplings to rows the hierarchy has, renumbered; a hierarchy row without a current one is decoupled
-// (its residual is 0). Left out are the couplings to new rows (the preconditioner solves those rows after
-// the V-cycle) and to other ranks' rows (each rank maps its own; a preconditioner may drop them). Adding
+// its couplings to rows the hierarchy has, renumbered (those to other ranks' rows through their owners' maps,
+// mapOtherRanksColumns); a hierarchy row without a current one is decoupled (its residual is 0). Left out are
+// the couplings to new rows (the preconditioner solves those rows after the V-cycle; a row that changed rank is
+// new on its new rank). Leaving out the couplings to other ranks' rows too (each rank's block alone) took the
+// decomposed dam break's hydrostatic solves from 10 GMRES iterations to 31. Adding
 // the dropped couplings to the diagonal instead (keeping a Laplacian's row sums) was worse in the dam break:
 // 15.0/10.1/12.4 iterations against 12.2/9.6/9.9. Its new rows are mostly free-surface points (p = 0 rows),
 // whose correction is 0, which dropping honours and lumping turns into a Neumann condition.
@@ -577,8 +628,9 @@ void LinearSolver::Hypre::mapOntoHierarchy(const CsrMatrix& A, std::span<const L
     // A's nonzeros bound the mapped ones (plus one per decoupled row). An IJ assembly of a fresh matrix every
     // time cost 2-3 % of the 3D dam break at 9e4 points, much of it in page faults.
     const std::size_t bound = values.size() + rows;
-    // Created on every rank together (hypre_MatvecCommPkgCreate is collective): one rank's outgrown capacity
-    // renews every rank's matrix. Decided by one rank alone, a decomposed dam break on 4 ranks waited for ever.
+    // Renewed on every rank together (its communication package, setOffDiagonalBlock, is made collectively): one
+    // rank's outgrown capacity renews every rank's matrix. Decided by one rank alone (when the package was made
+    // here), a decomposed dam break on 4 ranks waited for ever.
     int renew = !mappedMatrix || bound > mappedCapacity ? 1 : 0;
     checkMpi(MPI_Allreduce(MPI_IN_PLACE, &renew, 1, MPI_INT, MPI_MAX, comm), "MPI_Allreduce");
     if (renew) {
@@ -590,8 +642,9 @@ void LinearSolver::Hypre::mapOntoHierarchy(const CsrMatrix& A, std::span<const L
                                                 static_cast<HYPRE_BigInt>(hierarchyGlobalRows), starts, starts, 0,
                                                 static_cast<HYPRE_Int>(mappedCapacity), 0);
         checkHypre(hypre_ParCSRMatrixInitialize(mappedMatrix), "hypre_ParCSRMatrixInitialize");
-        checkHypre(hypre_MatvecCommPkgCreate(mappedMatrix), "hypre_MatvecCommPkgCreate");
     }
+    mapOtherRanksColumns(A, referenceRowOf);
+    offdRowStart.assign(1, 0), offdColumn.clear(), offdValue.clear();
     hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(mappedMatrix);
     HYPRE_Int* rowStart = hypre_CSRMatrixI(diag);
     HYPRE_Int* column = hypre_CSRMatrixJ(diag);
@@ -603,9 +656,17 @@ void LinearSolver::Hypre::mapOntoHierarchy(const CsrMatrix& A, std::span<const L
         column[e] = static_cast<HYPRE_Int>(j), value[e] = 1.0;
         const LocalIndex i = currentRowOf[j];
         ++e;
-        if (i == RowMap::none) continue;
+        if (i == RowMap::none) {
+            offdRowStart.push_back(static_cast<LocalIndex>(offdColumn.size()));
+            continue;
+        }
         for (auto k = static_cast<std::size_t>(offsets[i]); k < static_cast<std::size_t>(offsets[i + 1]); ++k) {
-            if (cols[k] < first || cols[k] >= end) continue;
+            if (cols[k] < first || cols[k] >= end) {
+                const auto at = std::lower_bound(otherColumns.begin(), otherColumns.end(), cols[k]);
+                const GlobalIndex m = otherColumnsInHierarchy[static_cast<std::size_t>(at - otherColumns.begin())];
+                if (m >= 0) offdColumn.push_back(m), offdValue.push_back(values[k]);
+                continue;
+            }
             if (cols[k] == first + GlobalIndex(i)) {
                 value[rowStart[j]] = values[k];
                 continue;
@@ -613,10 +674,89 @@ void LinearSolver::Hypre::mapOntoHierarchy(const CsrMatrix& A, std::span<const L
             const LocalIndex m = referenceRowOf[static_cast<std::size_t>(cols[k] - first)];
             if (m != RowMap::none) column[e] = m, value[e] = values[k], ++e;
         }
+        offdRowStart.push_back(static_cast<LocalIndex>(offdColumn.size()));
     }
     rowStart[rows] = e;
     hypre_CSRMatrixNumNonzeros(diag) = e;
-    hypre_ParCSRMatrixNumNonzeros(mappedMatrix) = e;
+    setOffDiagonalBlock(rows);
+    hypre_ParCSRMatrixNumNonzeros(mappedMatrix) = e + static_cast<HYPRE_Int>(offdColumn.size());
+}
+
+// For each column of A on another rank, the global hierarchy row of the same key: asked of the rank that owns it
+// (it knows its rows' map), -1 for a row new to the hierarchy. Collective (every rank maps its matrix together).
+void LinearSolver::Hypre::mapOtherRanksColumns(const CsrMatrix& A, std::span<const LocalIndex> referenceRowOf) {
+    otherColumns.clear(), otherColumnsInHierarchy.clear();
+    int ranks = 1;
+    checkMpi(MPI_Comm_size(comm, &ranks), "MPI_Comm_size");
+    if (ranks == 1) return;
+    const GlobalIndex first = A.firstRow(), end = A.firstRow() + A.rows();
+    for (const GlobalIndex c : A.columns())
+        if (c < first || c >= end) otherColumns.push_back(c);
+    std::sort(otherColumns.begin(), otherColumns.end());
+    otherColumns.erase(std::unique(otherColumns.begin(), otherColumns.end()), otherColumns.end());
+    std::vector<std::int64_t> starts(static_cast<std::size_t>(ranks) + 1);
+    const std::int64_t mine = first;
+    checkMpi(MPI_Allgather(&mine, 1, MPI_INT64_T, starts.data(), 1, MPI_INT64_T, comm), "MPI_Allgather");
+    starts[static_cast<std::size_t>(ranks)] = A.globalRows();
+    // The columns are sorted, so grouped by owner in rank order (a rank without rows owns none).
+    std::vector<int> sendCounts(static_cast<std::size_t>(ranks), 0), receiveCounts(sendCounts.size());
+    std::vector<std::int64_t> asks(otherColumns.size());
+    std::size_t q = 0;
+    for (std::size_t k = 0; k < otherColumns.size(); ++k) {
+        while (otherColumns[k] >= starts[q + 1]) ++q;
+        ++sendCounts[q];
+        asks[k] = otherColumns[k] - starts[q];
+    }
+    checkMpi(MPI_Alltoall(sendCounts.data(), 1, MPI_INT, receiveCounts.data(), 1, MPI_INT, comm), "MPI_Alltoall");
+    std::vector<int> sendAt(sendCounts.size(), 0), receiveAt(sendCounts.size(), 0);
+    for (std::size_t r = 1; r < sendCounts.size(); ++r) {
+        sendAt[r] = sendAt[r - 1] + sendCounts[r - 1];
+        receiveAt[r] = receiveAt[r - 1] + receiveCounts[r - 1];
+    }
+    std::vector<std::int64_t> asked(static_cast<std::size_t>(receiveAt.back() + receiveCounts.back()));
+    checkMpi(MPI_Alltoallv(asks.data(), sendCounts.data(), sendAt.data(), MPI_INT64_T, asked.data(),
+                           receiveCounts.data(), receiveAt.data(), MPI_INT64_T, comm),
+             "MPI_Alltoallv");
+    for (std::int64_t& a : asked) {
+        const LocalIndex j = a >= 0 && a < A.rows() ? referenceRowOf[static_cast<std::size_t>(a)] : RowMap::none;
+        a = j == RowMap::none ? -1 : hierarchyFirstRow + j;
+    }
+    otherColumnsInHierarchy.resize(otherColumns.size());
+    checkMpi(MPI_Alltoallv(asked.data(), receiveCounts.data(), receiveAt.data(), MPI_INT64_T,
+                           otherColumnsInHierarchy.data(), sendCounts.data(), sendAt.data(), MPI_INT64_T, comm),
+             "MPI_Alltoallv");
+}
+
+// The mapped matrix's block of couplings to other ranks' hierarchy rows (offdRowStart, offdColumn, offdValue) in
+// hypre's form: columns numbered by the sorted global rows they couple to, and a new communication package for
+// the smoother's exchanges (collective).
+void LinearSolver::Hypre::setOffDiagonalBlock(std::size_t rows) {
+    std::vector<GlobalIndex> columnMap = offdColumn;
+    std::sort(columnMap.begin(), columnMap.end());
+    columnMap.erase(std::unique(columnMap.begin(), columnMap.end()), columnMap.end());
+    hypre_CSRMatrix* old = hypre_ParCSRMatrixOffd(mappedMatrix);
+    if (old) hypre_CSRMatrixDestroy(old);
+    hypre_CSRMatrix* offd = hypre_CSRMatrixCreate(static_cast<HYPRE_Int>(rows), static_cast<HYPRE_Int>(columnMap.size()),
+                                                  static_cast<HYPRE_Int>(offdColumn.size()));
+    // Where the diagonal block lives (hypre's default location; a ParCSR matrix's blocks must agree).
+    checkHypre(hypre_CSRMatrixInitialize_v2(offd, 0, hypre_CSRMatrixMemoryLocation(hypre_ParCSRMatrixDiag(mappedMatrix))),
+               "hypre_CSRMatrixInitialize");
+    HYPRE_Int* rowStart = hypre_CSRMatrixI(offd);
+    HYPRE_Int* column = hypre_CSRMatrixJ(offd);
+    double* value = hypre_CSRMatrixData(offd);
+    for (std::size_t j = 0; j <= rows; ++j) rowStart[j] = offdRowStart[j];
+    for (std::size_t e = 0; e < offdColumn.size(); ++e) {
+        column[e] = static_cast<HYPRE_Int>(std::lower_bound(columnMap.begin(), columnMap.end(), offdColumn[e]) - columnMap.begin());
+        value[e] = offdValue[e];
+    }
+    hypre_ParCSRMatrixOffd(mappedMatrix) = offd;
+    hypre_TFree(hypre_ParCSRMatrixColMapOffd(mappedMatrix), HYPRE_MEMORY_HOST);
+    HYPRE_BigInt* map = hypre_CTAlloc(HYPRE_BigInt, columnMap.size(), HYPRE_MEMORY_HOST);
+    for (std::size_t c = 0; c < columnMap.size(); ++c) map[c] = static_cast<HYPRE_BigInt>(columnMap[c]);
+    hypre_ParCSRMatrixColMapOffd(mappedMatrix) = map;
+    if (hypre_ParCSRMatrixCommPkg(mappedMatrix)) hypre_MatvecCommPkgDestroy(hypre_ParCSRMatrixCommPkg(mappedMatrix));
+    hypre_ParCSRMatrixCommPkg(mappedMatrix) = nullptr;
+    checkHypre(hypre_MatvecCommPkgCreate(mappedMatrix), "hypre_MatvecCommPkgCreate");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -657,6 +797,11 @@ void LinearSolver::setVariantMatrix(const CsrMatrix& A, std::span<const RowKey> 
 
 // Whether a fresh hierarchy is due whatever the rows: none yet, asked for, or reuseSetup's turn. A matrix of
 // the same step as the last one is the hierarchy's turn only when nothing may be re-used (reuseSetup 1).
+bool LinearSolver::setupDue() const {
+    if (!settings_.usesAmg()) return false;
+    return comm_.max(int(hierarchyDue(Schedule::counted) || watch_.grown)) > 0;
+}
+
 bool LinearSolver::hierarchyDue(Schedule schedule) const {
     if (!hypre_->amg || setupRequested_) return true;
     return schedule == Schedule::counted ? matricesSinceSetup_ >= settings_.reuseSetup : settings_.reuseSetup == 1;

@@ -167,6 +167,9 @@ public:
     /// Make the next setMatrix or setVariantMatrix build a fresh AMG hierarchy whatever reuseSetup and
     /// the row keys say (e.g. after a solve preconditioned by a re-used one failed to converge).
     void requestSetup() { setupRequested_ = true; }
+    /// Whether the next setMatrix builds a fresh AMG hierarchy whatever its rows (none yet, requested, reuseSetup
+    /// matrices since the last, or aged; the rows may still make it rebuild). The same on every rank.
+    bool setupDue() const;
     /// Whether the current matrix is preconditioned by a hierarchy built from an earlier matrix (so a
     /// failed solve may succeed with a fresh one).
     bool usesReusedHierarchy() const { return reusedHierarchy_; }

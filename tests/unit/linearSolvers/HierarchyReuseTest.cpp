@@ -455,6 +455,54 @@ TEST(HierarchyReuse, MappedReuseGivesTheKnownSolutionOnAnyNumberOfRanks) {
     EXPECT_EQ(world.min(solver.mappedMatrices()), moved ? 2 : 3);
 }
 
+// Points crossing a cut between subdomains: their rows change rank and are new where they arrive. The mapped matrix
+// keeps the couplings between ranks (through their owners' row maps) and a new row's equation takes the other
+// ranks' corrections. The rows follow the grid, so each rank holds a band of it, and a band of 1.25 % of the rows
+// moves across each cut: on 2 ranks 17 GMRES iterations against 7 with a fresh hierarchy (without the couplings
+// across ranks 28). A moved row is still new to the hierarchy (its row there is on the rank it left).
+TEST(HierarchyReuse, RowsThatChangeRankKeepTheirCouplingsAcrossRanksOnAnyNumberOfRanks) {
+    const Communicator world = Communicator::world();
+    const auto inGridOrder = [](std::vector<GlobalIndex> points) {
+        std::sort(points.begin(), points.end());
+        return points;
+    };
+    const PointSet set(16);
+    const Problem before = problem(inGridOrder(set.points));
+    const Problem after = problem(inGridOrder(set.changed(3, 3).points));
+    const int ranks = world.size(), r = world.rank();
+    const auto band = [&](const Problem& p, GlobalIndex shift) {
+        const GlobalIndex N = p.A.globalRows();
+        const GlobalIndex first = r == 0 ? 0 : N * r / ranks + shift;
+        const GlobalIndex end = r == ranks - 1 ? N : N * (r + 1) / ranks + shift;
+        return rankRows(p, first, end);
+    };
+    const std::string settings = "solver gmres; reuseSetup 10; maxIterationGrowth 0; maxNewRowShare 0.1;";
+    LinearSolver solver(pressureDict(settings));
+    const RankRows first = band(before, 0);
+    solver.setMatrix(first.A, first.keys);
+    std::vector<double> x(first.b.size(), 0.0);
+    EXPECT_TRUE(solver.trySolve(first.b, x).converged);
+
+    const GlobalIndex shift = after.A.globalRows() / 80;
+    const RankRows moved = band(after, shift);
+    solver.setMatrix(moved.A, moved.keys);
+    x.assign(moved.b.size(), 0.0);
+    const SolveResult reused = solver.trySolve(moved.b, x);
+    EXPECT_TRUE(reused.converged);
+    EXPECT_EQ(solver.setupsDone(), 1);
+    double error = 0;
+    const GlobalIndex start = r == 0 ? 0 : after.A.globalRows() * r / ranks + shift;
+    for (std::size_t i = 0; i < x.size(); ++i) error = std::max(error, std::abs(x[i] - after.u[static_cast<std::size_t>(start) + i]));
+    EXPECT_LT(world.max(error), 1e-5);
+
+    LinearSolver fresh(pressureDict(settings));
+    fresh.setMatrix(moved.A, moved.keys);
+    std::vector<double> y(moved.b.size(), 0.0);
+    const SolveResult anew = fresh.trySolve(moved.b, y);
+    EXPECT_TRUE(anew.converged);
+    EXPECT_LE(reused.iterations, 2.5 * anew.iterations + 1) << "re-used " << reused.iterations << ", fresh " << anew.iterations;
+}
+
 // A rank whose rows grow while the others' shrink outgrows its mapped matrix alone; hypre_MatvecCommPkgCreate is
 // collective, so every rank renews it (renewed by that rank only, a decomposed dam break on 4 ranks waited for
 // ever in hypre's assumed partition). Rows move from the last rank to the first, a fifth of them each time
