@@ -688,6 +688,7 @@ FlowFields<D> FlowSolver<D>::fields() const {
     if (subdomain_) {
         f.comm = &subdomain_->world;
         f.owned = owned();
+        f.inFluidWithHalo = &inFluid_;
     }
     f.volumeIn = ledger_.volumeIn - startLedger_.volumeIn;
     f.volumeOut = ledger_.volumeOut - startLedger_.volumeOut;

@@ -52,11 +52,11 @@
 // system/decomposeCloudDict). Its cloud holds its own points first and, after them, the other ranks' points
 // within a halo wide enough for everything one step computes at an own point (haloReach h_max), and every phase
 // runs the serial code on all of them: what it does to a halo point is what the halo point's owner does to it,
-// and is discarded when the halo is renewed (after the move and after point management, when the points that
-// left a region go to its owner and new points to the owner of where they are). The linear systems take the
-// own points' rows (ActiveSystem::distribute), sums and extremes go through the communicator. Not yet available
-// in parallel (an InputError at their entry): injectors, inflow and outflow patches, thin walls, the function
-// objects probes, interfaceHeight and volumeBudget.
+// and is discarded when the halo is renewed (after the move and after point management; new points go to the
+// owner of where they are, and the points that left a region go to its owner when the pressure solver builds a
+// fresh hierarchy anyway, at least every 4 steps). The linear systems take the own points' rows
+// (ActiveSystem::distribute), sums and extremes go through the communicator. Not yet available in parallel (an
+// InputError at their entry): injectors, inflow and outflow patches, thin walls, the function object volumeBudget.
 #pragma once
 
 #include "cloud/Cloud.hpp"

@@ -18,7 +18,7 @@ void FlowSolver<D>::initialiseMasses() {
     auto& m = cloud_.scalarField(massName);
     const auto& V = cloud_.scalarField(volumeName);
     for (std::size_t i = 0; i < cloud_.size(); ++i) m[i] = inFluid_[i] ? settings_.rho * V[i] : 0.0;
-    Log::info("Representative masses initialised: m = rho V, total " + std::to_string(settings_.rho * complex_.volume()) + " kg");
+    Log::info("Representative masses initialised: m = rho V, total " + std::to_string(settings_.rho * complexVolume()) + " kg");
 }
 
 template <int D>

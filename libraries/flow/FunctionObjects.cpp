@@ -522,11 +522,14 @@ template <int D> void Probes<D>::resolveFields(const Cloud<D>& cloud) {
 template <int D> void Probes<D>::execute(const FlowFields<D>& f) {
     if (!this->hasHeader()) resolveFields(f.cloud);
 
+    // A decomposed run: the stencils take the halo's fluid points too; each location is reported by the rank with
+    // the fluid point nearest to it among its own (the lowest such rank on a tie), the others give 0 to the sum.
+    const std::vector<char>& inFluid = f.inFluidWithHalo ? *f.inFluidWithHalo : f.inFluid;
     fluidPositions_.clear();
     fluidIndex_.clear();
     double hSum = 0;
     for (std::size_t i = 0; i < f.cloud.size(); ++i)
-        if (f.inFluid[i]) {
+        if (inFluid[i]) {
             fluidPositions_.push_back(f.cloud.positions()[i]);
             fluidIndex_.push_back(i);
             hSum += f.cloud.h()[i];
@@ -564,6 +567,16 @@ template <int D> void Probes<D>::execute(const FlowFields<D>& f) {
         }
         found[k] = interpolation.stencil(where[k], h, columns[k], coefficients[k]) != StencilStatus::isolated;
     }
+    std::vector<bool> reports(locations_.size(), true);
+    if (f.comm) {
+        for (std::size_t k = 0; k < locations_.size(); ++k) {
+            double nearest = std::numeric_limits<double>::infinity();
+            for (std::size_t i = 0; i < std::min(f.owned, f.cloud.size()); ++i)
+                if (f.inFluid[i]) nearest = std::min(nearest, (f.cloud.positions()[i] - where[k]).squaredNorm());
+            const double least = f.comm->min(nearest);
+            reports[k] = f.comm->min(nearest == least ? f.comm->rank() : f.comm->size()) == f.comm->rank();
+        }
+    }
 
     values_.clear();
     for (std::size_t field = 0; field < fields_.size(); ++field) {
@@ -573,7 +586,7 @@ template <int D> void Probes<D>::execute(const FlowFields<D>& f) {
                 double sum = 0;
                 for (std::size_t m = 0; m < columns[k].size(); ++m)
                     sum += coefficients[k][m] * phi[fluidIndex_[columns[k][m]]];
-                values_.push_back(found[k] ? sum : nan);
+                values_.push_back(!reports[k] ? 0.0 : found[k] ? sum : nan);
                 continue;
             }
             const std::vector<Vec<D>>& phi = f.cloud.vectorField(fields_[field]);
@@ -581,9 +594,11 @@ template <int D> void Probes<D>::execute(const FlowFields<D>& f) {
             for (std::size_t m = 0; m < columns[k].size(); ++m)
                 sum += coefficients[k][m] * phi[fluidIndex_[columns[k][m]]];
             for (int c = 0; c < D; ++c)
-                values_.push_back(found[k] ? sum[c] : nan);
+                values_.push_back(!reports[k] ? 0.0 : found[k] ? sum[c] : nan);
         }
     }
+    if (f.comm)
+        for (double& v : values_) v = f.comm->sum(v);
     this->writeRow(f.time, values_);
 }
 
@@ -607,10 +622,10 @@ FunctionObjects<D>::FunctionObjects(const Case& theCase, const Dictionary* funct
             const Dictionary& d = functions->subDict(name);
             if (comm && d.has("type")) {
                 const std::string type = d.get<std::string>("type");
-                if (type == "probes" || type == "interfaceHeight" || type == "volumeBudget")
+                if (type == "volumeBudget")
                     throw InputError(d.whereOf("type"), "type",
                                      "a function object of a decomposed run (conservation, energy, extent, ledger, "
-                                     "regionMass): " + type + " is not available with -parallel yet",
+                                     "regionMass, probes, interfaceHeight): " + type + " is not available with -parallel yet",
                                      type);
             }
             objects_.push_back(table.create(d, context, setup(name))); // an unknown type lists the valid ones

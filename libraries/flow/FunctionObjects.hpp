@@ -156,6 +156,9 @@ template <int D> struct FlowFields {
     /// `owned` points are this rank's (inFluid is 0 at the others). Null: the serial run.
     const Communicator* comm = nullptr;
     std::size_t owned = 0;
+    /// A decomposed run: inFluid at the halo points too (as this rank sees them; the owners' own near this rank's
+    /// points), for stencils that reach across a cut (probes). Null: the serial run (inFluid).
+    const std::vector<char>* inFluidWithHalo = nullptr;
 };
 
 /// The optional `frame NAME;` of a function object's dictionary.
@@ -331,7 +334,7 @@ template <int D> class FunctionObjects {
 public:
     /// functions may be null (no `functions` in controlDict). initialVolume: the fluid volume at the
     /// first time of the run, or the stored expected volume on a restart [m³].
-    /// comm: a decomposed run's ranks (rank 0 writes; probes, interfaceHeight and volumeBudget are an InputError
+    /// comm: a decomposed run's ranks (rank 0 writes; volumeBudget is an InputError
     /// there, not available yet); null: the serial run.
     FunctionObjects(const Case& theCase, const Dictionary* functions, double startTime, double initialVolume,
                     const Communicator* comm = nullptr);

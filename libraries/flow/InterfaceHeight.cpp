@@ -113,6 +113,8 @@ template <int D> void InterfaceHeight<D>::execute(const FlowFields<D>& f) {
         spacing.push_back(h[i]);
     }
 
+    // A decomposed run: each rank its own surface points (inFluid is 0 at the halo); the top surface over all ranks,
+    // then the sums over all ranks (the serial result, summed in another order).
     std::vector<double> values;
     for (std::size_t k = 0; k < locations_.size(); ++k) {
         const Vec<D>& p = locations_[k];
@@ -130,6 +132,7 @@ template <int D> void InterfaceHeight<D>::execute(const FlowFields<D>& f) {
             reach.push_back(spacing[j]);
             highest = std::max(highest, s.back());
         }
+        if (f.comm) highest = f.comm->max(highest);
         double sum = 0, weights = 0;
         std::size_t count = 0;
         for (std::size_t m = 0; m < s.size(); ++m) {
@@ -137,6 +140,11 @@ template <int D> void InterfaceHeight<D>::execute(const FlowFields<D>& f) {
             sum += w[m] * s[m];
             weights += w[m];
             ++count;
+        }
+        if (f.comm) {
+            sum = f.comm->sum(sum);
+            weights = f.comm->sum(weights);
+            count = static_cast<std::size_t>(f.comm->sum(static_cast<std::int64_t>(count)));
         }
         heights_[k] = count ? sum / weights : std::numeric_limits<double>::quiet_NaN();
         counts_[k] = count;

@@ -150,6 +150,9 @@ check "3D volumeCheck -parallel on 4 ranks: the serial table" sameTables "$work/
 dam=dam
 cp -r "$src/tutorials/damBreak" "$work/$dam"
 sed -i '/^    budget /,/^    }/d; s/^endTime .*/endTime 0.15;/; s/^writeInterval .*/writeInterval 0.05;/' "$work/$dam/system/controlDict"
+# probes and interfaceHeight: stencils and surface points on both sides of a cut (the locations along the floor
+# and the column, some outside the water: nan in both runs).
+sed -i '/^functions/,/^{/ s/^{/{\n    probe { type probes; locations ((0.02 0.02) (0.03 0.08) (0.05 0.005) (0.1 0.004) (0.15 0.003) (0.2 0.1)); fields (pressure velocity); }\n    surface { type interfaceHeight; locations ((0.01 0) (0.03 0) (0.05 0) (0.08 0) (0.12 0)); }/' "$work/$dam/system/controlDict"
 sed -i 's/^\( *tolerance *\)1e-6;/\1 1e-13;/; s/^\( *gamma *0.03;\)/    tolerance 1e-13;\n\1/' "$work/$dam/system/gfdmSolution"
 printf 'velocity { solver bicgstab; tolerance 1e-13; }\n' >> "$work/$dam/system/gfdmSolution"
 "$bin/pointCloudGenerate" -case "$work/$dam" -noReport > "$work/generateDam.out" 2>&1
@@ -173,6 +176,13 @@ for n in 2 4; do
         awk 'NR == FNR { v[FNR] = $3; t[FNR] = $1; next }
              { d = $3 - v[FNR]; if (d < 0) d = -d; if (($1 <= 0.1 && d != 0) || d > 2e-4 * v[FNR]) bad++ }
              END { exit bad > 0 || FNR < 20 }' <(monitor $dam $end) <(monitor $dam$n)
+    for fo in probe/0/probe.dat surface/0/surface.dat; do
+        check "... $fo: the serial run's values until t = 0.1 (1e-7 of the largest)" \
+            awk 'NR == FNR && !/^#/ { for (c = 2; c <= NF; c++) { v[$1, c] = $c; a = $c < 0 ? -$c : $c; if ($c != "nan" && a > big) big = a } next }
+                 !/^#/ && $1 <= 0.1 { n++; for (c = 2; c <= NF; c++) { if (($c == "nan") != (v[$1, c] == "nan")) bad++
+                                                                     else if ($c != "nan") { d = $c - v[$1, c]; if (d < 0) d = -d; if (d > 1e-7 * big) bad++ } } }
+                 END { exit bad > 0 || n < 20 }' "$work/$dam/postProcessing/$fo" "$work/$dam$n/postProcessing/$fo"
+    done
     check "... the serial run's front, within 1e-4 m" \
         awk 'NR == FNR && !/^#/ { x[$1] = $2; next } !/^#/ { d = $2 - x[$1]; if (d < 0) d = -d; if (d > 1e-4) bad++ }
              END { exit bad > 0 }' "$work/$dam/postProcessing/front/0/front.dat" "$work/$dam$n/postProcessing/front/0/front.dat"
@@ -206,10 +216,10 @@ check "... to the new end" grep -q "^End at t = 0.25" "$work/restart.out"
 check "... Σ m̂ unchanged to the printed digits" \
     test "$(monitor ${dam}2 | awk 'NR == 1 { print $4 }')" = "$(monitor ${dam}2 | tail -1 | awk '{ print $4 }')"
 # What the decomposed step does not do yet, and a decomposition for another number of ranks.
-printf 'functions { p { type probes; locations ((0.1 0.05)); fields (pressure); } }\n' >> "$work/${dam}2/system/controlDict"
-mpi 2 probes meshfreeFoam -case "$work/${dam}2" -parallel
-check "probes in a decomposed run exit 1 (got $rc)" test "$rc" -eq 1
-check "... saying what is available" grep -q "probes is not available with -parallel yet" "$work/probes.out"
+printf 'functions { b { type volumeBudget; } }\n' >> "$work/${dam}2/system/controlDict"
+mpi 2 budget meshfreeFoam -case "$work/${dam}2" -parallel
+check "volumeBudget in a decomposed run exits 1 (got $rc)" test "$rc" -eq 1
+check "... saying what is available" grep -q "volumeBudget is not available with -parallel yet" "$work/budget.out"
 sed -i '$d' "$work/${dam}2/system/controlDict"
 printf 'numberOfSubdomains 3;\nmethod rcb;\n' > "$work/${dam}2/system/decomposeCloudDict"
 mpi 2 ranks3 meshfreeFoam -case "$work/${dam}2" -parallel
