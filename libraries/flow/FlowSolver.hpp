@@ -56,7 +56,7 @@
 // owner of where they are, and the points that left a region go to its owner when the pressure solver builds a
 // fresh hierarchy anyway, at least every 4 steps). The linear systems take the own points' rows
 // (ActiveSystem::distribute), sums and extremes go through the communicator. Not yet available in parallel (an
-// InputError at their entry): injectors, inflow and outflow patches, thin walls, the function object volumeBudget.
+// InputError at their entry): injectors, inflow and outflow patches, thin walls.
 #pragma once
 
 #include "cloud/Cloud.hpp"
@@ -253,6 +253,11 @@ private:
     /// The volume of the complex's simplices this rank counts (each simplex once over the ranks: its corner of
     /// the smallest id is an own point), summed over the ranks.
     double complexVolume() const;
+    /// The same for another complex of the current cloud (the displaced one).
+    double volumeOf(const FluidComplex<D>& complex) const;
+    /// Whether simplex t of a complex on `cloud` is this rank's to count (its smallest-id corner below `own`;
+    /// always in the serial run).
+    bool counts(const Cloud<D>& cloud, const Simplex<D>& t, std::size_t own) const;
     /// This rank's own points of `cloud` (the first `owned`), or the cloud itself in the serial run.
     Cloud<D> ownedPart(const Cloud<D>& cloud, std::size_t owned) const;
     /// inFluid_ with the halo's entries 0 (what the function objects sum over).
@@ -281,7 +286,9 @@ private:
     std::optional<Dictionary> restartTravel_;   ///< uniform/time's `inflowTravel`, until the open boundaries are made
     OpenBoundaries<D> open_;                    ///< inflow and outflow patches
     bool measureVolumeChanges_ = false;
-    std::vector<std::array<std::uint32_t, D + 1>> lastSimplices_; ///< the last complex's, sorted corners (measured runs)
+    std::vector<std::array<std::int64_t, D + 1>> lastSimplices_; ///< the last complex's, sorted corner ids (measured runs)
+    std::vector<PointKind> kindsBefore_; ///< the kinds before this step's classification (measured runs)
+    std::vector<std::int64_t> lastOwnIds_; ///< a decomposed run: the ids of the last step's own points, sorted
     bool lastDisplaced_ = false; ///< the last step's volume was measured on displacedComplex_ (measured runs)
     VolumeChanges volumeChanges_;    ///< this step's, when measured (volume: after the last completed step)
     FluidComplex<D> displacedComplex_; ///< the complex after the correction's displacement, when measured

@@ -53,9 +53,19 @@ template <int D> std::size_t FlowSolver<D>::sumOverRanks(std::size_t n) const {
     return subdomain_ ? static_cast<std::size_t>(subdomain_->world.sum(static_cast<std::int64_t>(n))) : n;
 }
 
-template <int D> double FlowSolver<D>::complexVolume() const {
-    if (!subdomain_) return complex_.volume();
-    return subdomain_->world.sum(ownedSimplexVolume(cloud_, complex_, owned()));
+template <int D> double FlowSolver<D>::complexVolume() const { return volumeOf(complex_); }
+
+template <int D> double FlowSolver<D>::volumeOf(const FluidComplex<D>& complex) const {
+    if (!subdomain_) return complex.volume();
+    return subdomain_->world.sum(ownedSimplexVolume(cloud_, complex, owned()));
+}
+
+template <int D> bool FlowSolver<D>::counts(const Cloud<D>& cloud, const Simplex<D>& t, std::size_t own) const {
+    if (!subdomain_) return true;
+    std::uint32_t first = t.vertices[0];
+    for (std::uint32_t k : t.vertices)
+        if (cloud.ids()[k] < cloud.ids()[first]) first = k;
+    return first < own;
 }
 
 template <int D> std::string FlowSolver<D>::costTable() const {
@@ -242,6 +252,8 @@ std::vector<std::int64_t> FlowSolver<D>::renewHaloAfterManagement(std::size_t fi
     template double FlowSolver<D>::minOverRanks(double) const;                                                    \
     template std::size_t FlowSolver<D>::sumOverRanks(std::size_t) const;                                          \
     template double FlowSolver<D>::complexVolume() const;                                                         \
+    template double FlowSolver<D>::volumeOf(const FluidComplex<D>&) const;                                        \
+    template bool FlowSolver<D>::counts(const Cloud<D>&, const Simplex<D>&, std::size_t) const;                  \
     template std::string FlowSolver<D>::costTable() const;                                                         \
     template Cloud<D> FlowSolver<D>::ownedPart(const Cloud<D>&, std::size_t) const;                               \
     template void FlowSolver<D>::startSubdomain(const ParallelRun&);                                              \

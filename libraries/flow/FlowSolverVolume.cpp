@@ -37,14 +37,15 @@ void FlowSolver<D>::correctVolume() {
     const bool moved = displaceForVolume();
     if (!measureVolumeChanges_) return;
     measureAsked();
-    volumeChanges_.volume = complex_.volume();
+    volumeChanges_.volume = complexVolume();
     lastDisplaced_ = moved;
     if (moved) {
         ScopedPhase phase(timers_, "triangulation");
         displacedComplex_.hideWallPoints(complex_.hiddenWallPoints()); // after management: the complex's own
         displacedComplex_.build(cloud_, settings_.alphaFS, settings_.closingAlphaFS);
-        volumeChanges_.correction = displacedComplex_.volume() - complex_.volume();
-        volumeChanges_.volume = displacedComplex_.volume();
+        const double displaced = volumeOf(displacedComplex_);
+        volumeChanges_.correction = displaced - volumeChanges_.volume;
+        volumeChanges_.volume = displaced;
     }
 }
 
@@ -56,21 +57,30 @@ template <int D>
 void FlowSolver<D>::measureAsked() {
     volumeChanges_.asked = volumeChanges_.askedAtSurface = volumeChanges_.askedAtWalls = volumeChanges_.deficit = 0;
     if (!settings_.masses.enabled) return;
+    // Over the own points (a decomposed run: then over the ranks).
     const auto& V = cloud_.scalarField(volumeName);
     const auto& m = cloud_.scalarField(massName);
-    for (std::size_t i = 0; i < cloud_.size(); ++i)
-        if (inFluid_[i] && !isolated_[i]) volumeChanges_.deficit += m[i] / settings_.rho - V[i];
+    const std::size_t own = owned();
+    double deficit = 0;
+    for (std::size_t i = 0; i < own; ++i)
+        if (inFluid_[i] && !isolated_[i]) deficit += m[i] / settings_.rho - V[i];
+    volumeChanges_.deficit = sumOverRanks(deficit);
     if (!settings_.correction.enabled) return;
     const std::vector<double> e = volumeChangeAsked();
+    double asked = 0, atSurface = 0, atWalls = 0;
     for (std::size_t k = 0; k < e.size(); ++k) {
         const std::size_t i = active_->toFull[k];
-        const double asked = e[k] * V[i];
-        volumeChanges_.asked += asked;
+        if (i >= own) continue;
+        const double ask = e[k] * V[i];
+        asked += ask;
         if (active_->dirichlet[k] || active_->contactLine[k])
-            volumeChanges_.askedAtSurface += asked;
+            atSurface += ask;
         else if (cloud_.kinds()[i] == PointKind::wall)
-            volumeChanges_.askedAtWalls += asked;
+            atWalls += ask;
     }
+    volumeChanges_.asked = sumOverRanks(asked);
+    volumeChanges_.askedAtSurface = sumOverRanks(atSurface);
+    volumeChanges_.askedAtWalls = sumOverRanks(atWalls);
 }
 
 template <int D>

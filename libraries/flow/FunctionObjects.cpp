@@ -620,14 +620,6 @@ FunctionObjects<D>::FunctionObjects(const Case& theCase, const Dictionary* funct
                 throw InputError(functions->whereOf(name), name, "a function object sub-dictionary { type ...; ... }",
                                  written(*functions, name));
             const Dictionary& d = functions->subDict(name);
-            if (comm && d.has("type")) {
-                const std::string type = d.get<std::string>("type");
-                if (type == "volumeBudget")
-                    throw InputError(d.whereOf("type"), "type",
-                                     "a function object of a decomposed run (conservation, energy, extent, ledger, "
-                                     "regionMass, probes, interfaceHeight): " + type + " is not available with -parallel yet",
-                                     type);
-            }
             objects_.push_back(table.create(d, context, setup(name))); // an unknown type lists the valid ones
             const auto* balance = dynamic_cast<const Conservation<D>*>(objects_.back().get());
             if (name == "conservation" && !balance)

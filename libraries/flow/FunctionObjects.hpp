@@ -334,8 +334,8 @@ template <int D> class FunctionObjects {
 public:
     /// functions may be null (no `functions` in controlDict). initialVolume: the fluid volume at the
     /// first time of the run, or the stored expected volume on a restart [m³].
-    /// comm: a decomposed run's ranks (rank 0 writes; volumeBudget is an InputError
-    /// there, not available yet); null: the serial run.
+    /// comm: a decomposed run's ranks (rank 0 writes; every object sums or reduces over them); null: the serial
+    /// run.
     FunctionObjects(const Case& theCase, const Dictionary* functions, double startTime, double initialVolume,
                     const Communicator* comm = nullptr);
     ~FunctionObjects();

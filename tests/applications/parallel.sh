@@ -149,9 +149,10 @@ check "3D volumeCheck -parallel on 4 ranks: the serial table" sameTables "$work/
 # 2e-4 after.
 dam=dam
 cp -r "$src/tutorials/damBreak" "$work/$dam"
-sed -i '/^    budget /,/^    }/d; s/^endTime .*/endTime 0.15;/; s/^writeInterval .*/writeInterval 0.05;/' "$work/$dam/system/controlDict"
+sed -i 's/^endTime .*/endTime 0.15;/; s/^writeInterval .*/writeInterval 0.05;/' "$work/$dam/system/controlDict"
 # probes and interfaceHeight: stencils and surface points on both sides of a cut (the locations along the floor
-# and the column, some outside the water: nan in both runs).
+# and the column, some outside the water: nan in both runs); the tutorial's volumeBudget: sums over each rank's
+# simplices and points.
 sed -i '/^functions/,/^{/ s/^{/{\n    probe { type probes; locations ((0.02 0.02) (0.03 0.08) (0.05 0.005) (0.1 0.004) (0.15 0.003) (0.2 0.1)); fields (pressure velocity); }\n    surface { type interfaceHeight; locations ((0.01 0) (0.03 0) (0.05 0) (0.08 0) (0.12 0)); }/' "$work/$dam/system/controlDict"
 sed -i 's/^\( *tolerance *\)1e-6;/\1 1e-13;/; s/^\( *gamma *0.03;\)/    tolerance 1e-13;\n\1/' "$work/$dam/system/gfdmSolution"
 printf 'velocity { solver bicgstab; tolerance 1e-13; }\n' >> "$work/$dam/system/gfdmSolution"
@@ -176,7 +177,7 @@ for n in 2 4; do
         awk 'NR == FNR { v[FNR] = $3; t[FNR] = $1; next }
              { d = $3 - v[FNR]; if (d < 0) d = -d; if (($1 <= 0.1 && d != 0) || d > 2e-4 * v[FNR]) bad++ }
              END { exit bad > 0 || FNR < 20 }' <(monitor $dam $end) <(monitor $dam$n)
-    for fo in probe/0/probe.dat surface/0/surface.dat; do
+    for fo in probe/0/probe.dat surface/0/surface.dat budget/0/budget.dat; do
         check "... $fo: the serial run's values until t = 0.1 (1e-7 of the largest)" \
             awk 'NR == FNR && !/^#/ { for (c = 2; c <= NF; c++) { v[$1, c] = $c; a = $c < 0 ? -$c : $c; if ($c != "nan" && a > big) big = a } next }
                  !/^#/ && $1 <= 0.1 { n++; for (c = 2; c <= NF; c++) { if (($c == "nan") != (v[$1, c] == "nan")) bad++
@@ -195,7 +196,7 @@ done
 column3=column3
 cp -r "$src/tutorials/damBreak3D" "$work/$column3"
 sed -i 's/h               0.016;/h               0.024;/' "$work/$column3/system/pointCloudDict"
-sed -i '/^    budget /,/^    }/d; s/^endTime .*/endTime 0.1;/; s/^writeInterval .*/writeInterval 0.05;/' "$work/$column3/system/controlDict"
+sed -i 's/^endTime .*/endTime 0.1;/; s/^writeInterval .*/writeInterval 0.05;/' "$work/$column3/system/controlDict"
 "$bin/pointCloudGenerate" -case "$work/$column3" -noReport > /dev/null 2>&1
 cp -r "$work/$column3" "$work/${column3}p"
 "$bin/meshfreeFoam" -case "$work/$column3" > "$work/column3.out" 2>&1
@@ -207,6 +208,10 @@ check "3D: the serial run's points, and its volume within 1e-8, at every step" \
     awk 'NR == FNR { v[FNR] = $3; n[FNR] = $2; next }
          { d = $3 - v[FNR]; if (d < 0) d = -d; if (d > 1e-8 * v[FNR] || $2 != n[FNR]) bad++ } END { exit bad > 0 || FNR < 10 }' \
     <(monitor $column3) <(monitor ${column3}p)
+check "3D: the serial run's volumeBudget, within 1e-6 of the volume at every step" \
+    awk 'NR == FNR && !/^#/ { for (c = 2; c <= NF; c++) v[$1, c] = $c; if ($2 > big) big = $2; next }
+         !/^#/ { n++; for (c = 2; c <= NF; c++) { d = $c - v[$1, c]; if (d < 0) d = -d; if (d > 1e-6 * big) bad++ } }
+         END { exit bad > 0 || n < 10 }' "$work/$column3/postProcessing/budget/0/budget.dat" "$work/${column3}p/postProcessing/budget/0/budget.dat"
 # Restart: the 2-rank run continued from its latest time to 0.25 s.
 sed -i 's/^endTime .*/endTime 0.25;/; s/^startFrom .*/startFrom latestTime;/' "$work/${dam}2/system/controlDict"
 mpi 2 restart meshfreeFoam -case "$work/${dam}2" -parallel
@@ -215,12 +220,7 @@ check "... from the processor folders' 0.15" grep -q "Restart from .*processor0/
 check "... to the new end" grep -q "^End at t = 0.25" "$work/restart.out"
 check "... Σ m̂ unchanged to the printed digits" \
     test "$(monitor ${dam}2 | awk 'NR == 1 { print $4 }')" = "$(monitor ${dam}2 | tail -1 | awk '{ print $4 }')"
-# What the decomposed step does not do yet, and a decomposition for another number of ranks.
-printf 'functions { b { type volumeBudget; } }\n' >> "$work/${dam}2/system/controlDict"
-mpi 2 budget meshfreeFoam -case "$work/${dam}2" -parallel
-check "volumeBudget in a decomposed run exits 1 (got $rc)" test "$rc" -eq 1
-check "... saying what is available" grep -q "volumeBudget is not available with -parallel yet" "$work/budget.out"
-sed -i '$d' "$work/${dam}2/system/controlDict"
+# A decomposition for another number of ranks.
 printf 'numberOfSubdomains 3;\nmethod rcb;\n' > "$work/${dam}2/system/decomposeCloudDict"
 mpi 2 ranks3 meshfreeFoam -case "$work/${dam}2" -parallel
 check "a decomposeCloudDict for 3 ranks on 2 exits 1 (got $rc)" test "$rc" -eq 1
