@@ -101,7 +101,11 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time, const Parallel
     } else {
         checkInsideWalls();
     }
-    injectDue(); // what is released at the start time (a case whose fluid all enters: its first drop)
+    // What is released at the start time (a case whose fluid all enters: its first drop); a decomposed run keeps
+    // each rank's part of it, as after point management.
+    const std::int64_t counterBefore = cloud_.nextId();
+    const std::size_t firstReleased = cloud_.size();
+    if (injectDue() && subdomain_) renewHaloAfterManagement(firstReleased, {}, counterBefore);
     if (!anywhere(std::any_of(cloud_.kinds().begin(), cloud_.kinds().end(), isFluidKind))) {
         std::ostringstream os;
         os << "the cloud has no fluid point at the start time " << Case::timeName(time_.time());
@@ -133,8 +137,10 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time, const Parallel
         // The released drops are booked at their exact volume (the ledger), not at their points' volumes.
         initialVolume_ = complexVolume();
         const auto& V = cloud_.scalarField(volumeName);
+        double released = 0;
         for (const Release& r : releases_)
-            for (std::size_t i = r.first; i < r.first + r.count; ++i) initialVolume_ -= inFluid_[i] ? V[i] : 0.0;
+            for (std::size_t i : releasedHere(r)) released += inFluid_[i] ? V[i] : 0.0;
+        initialVolume_ -= sumOverRanks(released);
         if (releases_.empty()) initialVolume_ = complexVolume();
     }
     volumeChanges_.volume = complexVolume();

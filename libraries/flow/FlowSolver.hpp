@@ -218,6 +218,9 @@ private:
     bool injectDue();
     /// The masses of this step's releases: rho V_drop shared in proportion to their points' volumes.
     void giveReleasesTheirMasses();
+    /// The points of release r in this rank's cloud now: [first, first + count) in the serial run, the own points
+    /// with its ids in a decomposed one.
+    std::vector<std::size_t> releasedHere(const Release& r) const;
     /// h of every fluid point from the spacing field at the current time (refinement zones may vary).
     void updateSmoothingLengths();
     void initialiseMasses();

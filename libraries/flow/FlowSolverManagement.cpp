@@ -60,9 +60,12 @@ void FlowSolver<D>::managePoints() {
     std::size_t removed = 0;
     for (bool r : remove) removed += r;
     report_.removed += removed;
-    // A decomposed run changes its points together: one rank's change renews every rank's halo.
+    // A decomposed run changes its points together: one rank's change renews every rank's halo. Its injectors
+    // release before the renewal (every rank the whole drop, after the management's new points; the renewal keeps
+    // each rank's part), the serial run's after the flagged points are gone: the same points either way.
     const bool changes = cloud_.size() != firstAdded || removed != 0;
-    if (subdomain_ ? anywhere(changes) : changes) {
+    const bool releasing = subdomain_ && !injectors_.empty() && injectors_.due(time_.time());
+    if (subdomain_ ? anywhere(changes) || releasing : changes) {
         ScopedPhase phase(timers_, "management");
         changed = true;
         interpolateToNewPoints(firstAdded, remove);
@@ -76,6 +79,10 @@ void FlowSolver<D>::managePoints() {
         }
         if (settings_.masses.enabled) handOverMasses(firstAdded, remove);
         if (subdomain_) {
+            if (releasing) {
+                ScopedPhase phase(timers_, "injection");
+                injectDue();
+            }
             newIndex = renewHaloAfterManagement(firstAdded, remove, counterBefore);
         } else {
             newIndex.resize(firstAdded);
@@ -84,7 +91,7 @@ void FlowSolver<D>::managePoints() {
             cloud_.remove(remove);
         }
     }
-    if (!injectors_.empty()) {
+    if (!injectors_.empty() && !subdomain_) {
         ScopedPhase phase(timers_, "injection");
         changed = injectDue() || changed;
     }
@@ -125,7 +132,8 @@ void FlowSolver<D>::bookOutflow(const std::vector<std::size_t>& gone) {
 template <int D>
 bool FlowSolver<D>::injectDue() {
     if (injectors_.empty()) return false;
-    const InjectionContext<D> context{geometry_, boundaries_->walls(), settings_.g};
+    InjectionContext<D> context{geometry_, boundaries_->walls(), settings_.g};
+    if (subdomain_) context.comm = &subdomain_->world, context.owned = owned();
     std::vector<Release> released = injectors_.inject(cloud_, time_.time(), context);
     for (const Release& r : released) {
         ledger_.enter(r.volume, 0.0);

@@ -2,6 +2,7 @@
 // FlowSolver's representative masses (steps 7-10 of Algorithm 2, METHOD §10): m̂ = ρV at the start, the masses of
 // released drops, of deleted and added points, the smoothing, and the representative density.
 #include "flow/FlowSolver.hpp"
+#include "flow/FlowSolverSubdomain.hpp"
 
 #include "core/Log.hpp"
 #include "flow/Boundaries.hpp"
@@ -120,20 +121,25 @@ void FlowSolver<D>::giveReleasesTheirMasses() {
     auto& m = cloud_.scalarField(massName);
     const auto& V = cloud_.scalarField(volumeName);
     for (const Release& r : releases_) {
+        const std::vector<std::size_t> points = releasedHere(r); // a decomposed run: this rank's part of it
         double sum = 0;
         std::size_t counted = 0;
-        for (std::size_t i = r.first; i < r.first + r.count; ++i)
+        for (std::size_t i : points)
             if (inFluid_[i] && V[i] > 0) sum += V[i], ++counted;
+        sum = sumOverRanks(sum);
+        counted = sumOverRanks(counted);
         const double mass = settings_.rho * r.volume;
         double given = 0;
-        for (std::size_t i = r.first; i < r.first + r.count; ++i) {
+        for (std::size_t i : points) {
             m[i] = inFluid_[i] && V[i] > 0 ? mass * V[i] / sum : 0.0;
             given += m[i];
         }
         if (counted == 0)
             fail("injector " + r.injector + "'s release " + std::to_string(r.index) + " has no point in the fluid");
-        ledger_.enterMass(given); // rho V_drop to round-off; booked as given, so that the ledger closes exactly
+        ledger_.enterMass(sumOverRanks(given)); // rho V_drop to round-off; booked as given, so that the ledger closes exactly
     }
+    // The halo's copies of the drops' points carry their owners' masses into the exchange.
+    if (subdomain_ && anywhere(!releases_.empty())) subdomain_->halo->update(m);
 }
 
 template void FlowSolver<2>::initialiseMasses();

@@ -68,6 +68,17 @@ template <int D> bool FlowSolver<D>::counts(const Cloud<D>& cloud, const Simplex
     return first < own;
 }
 
+template <int D> std::vector<std::size_t> FlowSolver<D>::releasedHere(const Release& r) const {
+    std::vector<std::size_t> points;
+    if (!subdomain_) {
+        for (std::size_t i = r.first; i < r.first + r.count; ++i) points.push_back(i);
+        return points;
+    }
+    for (std::size_t i = 0; i < owned(); ++i)
+        if (std::binary_search(r.ids.begin(), r.ids.end(), cloud_.ids()[i])) points.push_back(i);
+    return points;
+}
+
 template <int D> std::string FlowSolver<D>::costTable() const {
     std::string table = timers_.table();
     if (!subdomain_) return table;
@@ -122,11 +133,6 @@ template <int D> Cloud<D> FlowSolver<D>::ownedPart(const Cloud<D>& cloud, std::s
 template <int D> void FlowSolver<D>::startSubdomain(const ParallelRun& parallel) {
     const Communicator& world = parallel.world;
     // What the decomposed step does not do yet: refused with the place that asks for it, on every rank alike.
-    if (!injectors_.empty())
-        throw InputError(SourceLocation{injectors_.file(), 0}, "injectors",
-                         "no injectors in a decomposed run (meshfreeFoam -parallel does not release drops yet: run "
-                         "the case on one process)",
-                         "constant/injectionProperties");
     if (!open_.empty())
         throw InputError(SourceLocation{case_.system("gfdmSolution").string(), 0}, "walls",
                          "no inflow or outflow patches in a decomposed run (not available with -parallel yet: run the "
@@ -182,14 +188,22 @@ template <int D> void FlowSolver<D>::renewHalo() {
     }
     if (!pressure.setupDue()) pressure.requestSetup();
     s.stepsWithoutMigration = 0;
-    s.decomposition.migrate(cloud_);
+    // What each own point cost the last step: a point of the fluid (or a wetted wall point) 1, a dry wall point
+    // wallPointWeight (its neighbour search, the complex's candidates; decomposeCloud knew only the kinds).
+    std::vector<double> cost = s.decomposition.weights(cloud_);
+    for (std::size_t i = 0; i < cloud_.size() && i < inFluid_.size(); ++i)
+        if (inFluid_[i]) cost[i] = 1;
     // The fluid moves, the regions stay: when one rank carries too much, new regions.
-    const double imbalance = s.decomposition.imbalance(cloud_);
+    const double imbalance = s.decomposition.imbalance(cost);
     if (imbalance > s.decomposition.settings().maxImbalance) {
-        s.decomposition.balance(cloud_);
+        s.decomposition.balance(cloud_, cost);
         ++s.rebalances;
-        Log::info("Rebalanced at t = " + Case::timeName(time_.time()) + ": imbalance " + std::to_string(imbalance) +
-                  " > maxImbalance, now " + std::to_string(s.decomposition.imbalance(cloud_)));
+        char text[200];
+        std::snprintf(text, sizeof text, "Rebalanced at t = %s: imbalance %.3f > maxImbalance (the costliest rank's own "
+                      "points, a dry wall point wallPointWeight, over the mean)", Case::timeName(time_.time()).c_str(), imbalance);
+        Log::info(text);
+    } else {
+        s.decomposition.migrate(cloud_);
     }
     appendHalo();
 }
@@ -217,8 +231,8 @@ std::vector<std::int64_t> FlowSolver<D>::renewHaloAfterManagement(std::size_t fi
     std::size_t ownRemoved = 0, keptNew = 0;
     for (std::size_t i = 0; i < cloud_.size(); ++i) {
         if (i < own) {
-            drop[i] = remove[i];
-            ownRemoved += remove[i];
+            drop[i] = i < remove.size() && remove[i];
+            ownRemoved += drop[i];
         } else if (i < firstAdded) {
             drop[i] = true; // the halo: its owners' business
         } else {
@@ -226,9 +240,20 @@ std::vector<std::int64_t> FlowSolver<D>::renewHaloAfterManagement(std::size_t fi
             keptNew += !drop[i];
         }
     }
+    // The releases' points this rank keeps, by id once they have one (the migration below reorders the points).
+    std::vector<std::pair<std::size_t, std::size_t>> kept; // (release, index among the kept new points)
+    std::size_t k = 0;
+    for (std::size_t i = firstAdded; i < drop.size(); ++i) {
+        if (drop[i]) continue;
+        for (std::size_t r = 0; r < releases_.size(); ++r)
+            if (i >= releases_[r].first && i < releases_[r].first + releases_[r].count) kept.emplace_back(r, k);
+        ++k;
+    }
     cloud_.remove(drop);
     const std::size_t survivors = cloud_.size() - keptNew;
     assignNewIds(cloud_, survivors, counterBefore, s.world);
+    for (const auto& [r, j] : kept) releases_[r].ids.push_back(cloud_.ids()[survivors + j]);
+    for (Release& r : releases_) std::sort(r.ids.begin(), r.ids.end());
     if (s.migrates) s.decomposition.migrate(cloud_); // merged points moved (to a midpoint), maybe out of the region
     appendHalo();
     report_.removed = sumOverRanks(ownRemoved);
@@ -255,6 +280,7 @@ std::vector<std::int64_t> FlowSolver<D>::renewHaloAfterManagement(std::size_t fi
     template double FlowSolver<D>::volumeOf(const FluidComplex<D>&) const;                                        \
     template bool FlowSolver<D>::counts(const Cloud<D>&, const Simplex<D>&, std::size_t) const;                  \
     template std::string FlowSolver<D>::costTable() const;                                                         \
+    template std::vector<std::size_t> FlowSolver<D>::releasedHere(const Release&) const;                         \
     template Cloud<D> FlowSolver<D>::ownedPart(const Cloud<D>&, std::size_t) const;                               \
     template void FlowSolver<D>::startSubdomain(const ParallelRun&);                                              \
     template void FlowSolver<D>::renewHalo();                                                                     \

@@ -102,15 +102,18 @@ public:
 
     std::vector<Release> inject(Cloud<D>& cloud, double t, const InjectionContext<D>& context) override {
         std::vector<Release> out;
-        // Due: start + k period <= t (to round-off of the time sum), not after end.
-        const double slack = 1e-9 * period_;
-        for (;;) {
-            const double releaseAt = start_ + static_cast<double>(this->released_) * period_;
-            if (releaseAt > t + slack || releaseAt > end_ + slack) break;
+        while (due(t)) {
             out.push_back(release(cloud, this->released_, context));
             ++this->released_;
         }
         return out;
+    }
+
+    // Due: start + k period <= t (to round-off of the time sum), not after end.
+    bool due(double t) const override {
+        const double slack = 1e-9 * period_;
+        const double releaseAt = start_ + static_cast<double>(this->released_) * period_;
+        return releaseAt <= t + slack && releaseAt <= end_ + slack;
     }
 
 private:
@@ -130,12 +133,16 @@ private:
         return {};
     }
 
-    /// The fluid point that a drop centred at c would overlap (closer than d/2 + one spacing), or -1.
-    static std::ptrdiff_t overlapped(const Cloud<D>& cloud, const Vec<D>& c, double reach) {
-        for (std::size_t i = 0; i < cloud.size(); ++i)
-            if (isFluidKind(cloud.kinds()[i]) && (cloud.positions()[i] - c).norm() < reach)
-                return static_cast<std::ptrdiff_t>(i);
-        return -1;
+    /// The fluid point that a drop centred at c would overlap (closer than d/2 + one spacing), or -1; a decomposed
+    /// run looks at the own points and -2 says another rank has one.
+    static std::ptrdiff_t overlapped(const Cloud<D>& cloud, const Vec<D>& c, double reach, const InjectionContext<D>& context) {
+        std::ptrdiff_t found = -1;
+        const std::size_t n = context.comm ? std::min(context.owned, cloud.size()) : cloud.size();
+        for (std::size_t i = 0; i < n && found < 0; ++i)
+            if (isFluidKind(cloud.kinds()[i]) && (cloud.positions()[i] - c).norm() < reach) found = static_cast<std::ptrdiff_t>(i);
+        const bool anywhere = context.comm ? context.comm->max(found >= 0 ? 1 : 0) > 0 : found >= 0; // on every rank
+        if (anywhere && found < 0) return -2;
+        return found;
     }
 
     /// Release k's centre: the list in turn, or the k-th draw sequence in the region (the same in a restart).
@@ -164,16 +171,20 @@ private:
             why = wallConflict(c, context.walls, context.geometry);
             if (!why.empty()) continue;
             const double reach = r + context.geometry.spacingRatio * context.geometry.spacing(c);
-            const std::ptrdiff_t i = overlapped(cloud, c, reach);
-            if (i < 0) {
+            const std::ptrdiff_t i = overlapped(cloud, c, reach, context);
+            if (i == -1) {
                 why.clear();
                 break;
             }
             std::ostringstream os;
-            os << "it would overlap the fluid there: point " << i << " (id " << cloud.ids()[static_cast<std::size_t>(i)]
-               << ") at " << written<D>(cloud.positions()[static_cast<std::size_t>(i)]) << " is "
-               << (cloud.positions()[static_cast<std::size_t>(i)] - c).norm() << " m from its centre, less than d/2 + "
-               << "a point spacing = " << reach << " m";
+            if (i == -2)
+                os << "it would overlap the fluid there (a point of another rank is closer to its centre than d/2 + a "
+                   << "point spacing = " << reach << " m)";
+            else
+                os << "it would overlap the fluid there: point " << i << " (id " << cloud.ids()[static_cast<std::size_t>(i)]
+                   << ") at " << written<D>(cloud.positions()[static_cast<std::size_t>(i)]) << " is "
+                   << (cloud.positions()[static_cast<std::size_t>(i)] - c).norm() << " m from its centre, less than d/2 + "
+                   << "a point spacing = " << reach << " m";
             why = os.str();
         }
         if (!why.empty()) {
@@ -278,6 +289,12 @@ std::vector<Release> Injectors<D>::inject(Cloud<D>& cloud, double t, const Injec
     for (auto& injector : injectors_)
         for (Release& r : injector->inject(cloud, t, context)) out.push_back(std::move(r));
     return out;
+}
+
+template <int D> bool Injectors<D>::due(double t) const {
+    for (const auto& injector : injectors_)
+        if (injector->due(t)) return true;
+    return false;
 }
 
 template <int D> double Injectors<D>::firstRelease() const {

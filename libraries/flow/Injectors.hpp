@@ -40,8 +40,10 @@
 #include "cloud/PointGenerator.hpp"
 #include "core/Case.hpp"
 #include "core/Selector.hpp"
+#include "linearSolvers/Communicator.hpp"
 
 #include <cstdint>
+
 #include <map>
 #include <memory>
 #include <string>
@@ -55,6 +57,9 @@ struct Release {
     std::int64_t index = 0;  ///< the injector's release number (0, 1, ...)
     std::size_t first = 0, count = 0;
     double volume = 0;       ///< the exact volume released [m³; m² in 2D]
+    /// A decomposed run (every rank releases the whole drop and keeps the points in its region): the ids of the
+    /// points this rank kept, sorted; first and count are then where the whole drop was appended.
+    std::vector<std::int64_t> ids;
 };
 
 /// What an injector sees of the case when it releases.
@@ -62,6 +67,10 @@ template <int D> struct InjectionContext {
     const PointCloudSpec<D>& geometry;        ///< the spacing field h(x), spacingRatio, candidates
     const std::vector<WallSurface<D>>& walls; ///< where they are now
     Vec<D> g = Vec<D>::Zero();
+    /// A decomposed run: the ranks, and the cloud's first `owned` points are this rank's (whether a drop would
+    /// overlap the fluid is decided over all ranks' own points). Null: the serial run.
+    const Communicator* comm = nullptr;
+    std::size_t owned = 0;
 };
 
 template <int D> class Injector {
@@ -71,6 +80,8 @@ public:
     const SourceLocation& where() const { return where_; }
     /// Append to `cloud` what is due at times up to t that was not released yet.
     virtual std::vector<Release> inject(Cloud<D>& cloud, double t, const InjectionContext<D>& context) = 0;
+    /// Whether inject(cloud, t, ...) would release anything.
+    virtual bool due(double t) const = 0;
     /// The time of the first release (a case with no fluid at its start needs one then).
     virtual double firstRelease() const = 0;
     /// How many releases fall before time t (a restart of an injector added since the time was written).
@@ -102,6 +113,8 @@ public:
 
     bool empty() const { return injectors_.empty(); }
     std::vector<Release> inject(Cloud<D>& cloud, double t, const InjectionContext<D>& context);
+    /// Whether inject at time t would release anything.
+    bool due(double t) const;
     /// The earliest first release (infinity when there is none).
     double firstRelease() const;
     /// name -> releases so far.

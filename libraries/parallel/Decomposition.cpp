@@ -27,11 +27,14 @@ template <int D> std::vector<double> Decomposition<D>::weights(const Cloud<D>& c
     return w;
 }
 
-template <int D> Migration Decomposition<D>::balance(Cloud<D>& cloud) {
+template <int D> Migration Decomposition<D>::balance(Cloud<D>& cloud) { return balance(cloud, weights(cloud)); }
+
+template <int D> Migration Decomposition<D>::balance(Cloud<D>& cloud, const std::vector<double>& weights) {
+    if (weights.size() != cloud.size()) throw RuntimeError("Decomposition::balance: one weight per point expected");
     // The partition draws the regions; each point then goes to the owner of its region, which for a point on a
     // cut may be the other side than the partition put it (Zoltan balances points on a cut either way, the point
     // assignment of the kept cuts decides one): ownership is by region, always.
-    partitioner_.partition(cloud.positions(), cloud.ids(), weights(cloud));
+    partitioner_.partition(cloud.positions(), cloud.ids(), weights);
     return migrate(cloud);
 }
 
@@ -67,9 +70,11 @@ template <int D> Migration Decomposition<D>::send(Cloud<D>& cloud, const std::ve
     return m;
 }
 
-template <int D> double Decomposition<D>::imbalance(const Cloud<D>& cloud) const {
+template <int D> double Decomposition<D>::imbalance(const Cloud<D>& cloud) const { return imbalance(weights(cloud)); }
+
+template <int D> double Decomposition<D>::imbalance(const std::vector<double>& weights) const {
     double mine = 0;
-    for (double w : weights(cloud)) mine += w;
+    for (double w : weights) mine += w;
     const double total = comm_.sum(mine);
     const double largest = comm_.max(mine);
     return total > 0 ? largest * comm_.size() / total : 1.0;

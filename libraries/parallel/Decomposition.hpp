@@ -36,18 +36,24 @@ public:
     /// Partition all ranks' points anew (wall points weigh settings.wallPointWeight) and send each to its part's
     /// rank.
     Migration balance(Cloud<D>& cloud);
+    /// The same with the caller's weight for each point (a run: what its points cost a step, a wetted wall
+    /// point as much as a fluid one).
+    Migration balance(Cloud<D>& cloud, const std::vector<double>& weights);
     /// Send every point outside this rank's region to the rank whose region holds it.
     Migration migrate(Cloud<D>& cloud);
     /// The rank whose region holds x (after the first balance).
     int ownerOf(const Vec<D>& x) const { return partitioner_.partOf(x); }
     /// The largest rank's weight over the mean weight (1: balanced).
     double imbalance(const Cloud<D>& cloud) const;
+    /// The same with the caller's weights of this rank's points.
+    double imbalance(const std::vector<double>& weights) const;
+    /// The weights balance(cloud) gives the points: 1, a wall point wallPointWeight.
+    std::vector<double> weights(const Cloud<D>& cloud) const;
     const Communicator& communicator() const { return comm_; }
     const DecompositionSettings& settings() const { return partitioner_.settings(); }
 
 private:
     Migration send(Cloud<D>& cloud, const std::vector<int>& destination);
-    std::vector<double> weights(const Cloud<D>& cloud) const;
     Communicator comm_;
     GeometricPartitioner<D> partitioner_;
 };
