@@ -498,8 +498,18 @@ template <int D>
 void FlowSolver<D>::buildActive() {
     // Leaving a wall point out can take the quadratic stencil from its neighbour on the wall, so repeat
     // until every wall point left has one (the set only shrinks, so this ends).
-    // In a decomposed run each rank leaves out its own such points, and the halo's as their owners do.
-    std::vector<char> excluded;
+    // In a decomposed run each rank leaves out its own such points, and the halo's as their owners do; and the halo
+    // points beyond activeReach h_max of its own points take no part: the systems give each own row its serial
+    // value with the halo's rows within 2 h (the ParallelActiveSystem test), and the halo's rows are the owners'
+    // business (every solution's halo entries are set from them). In 3D the halo of 6 h is half as many points
+    // again as a rank's own; within 2.5 h, a fifth of that.
+    constexpr double activeReach = 2.5;
+    std::vector<char> excluded, far;
+    if (subdomain_) {
+        far = subdomain_->halo->near(cloud_, activeReach * subdomain_->hMax);
+        for (char& f : far) f = !f;
+        excluded = far;
+    }
     for (;;) {
         {
             ScopedPhase phase(timers_, "neighbours");
@@ -513,7 +523,7 @@ void FlowSolver<D>::buildActive() {
         if (subdomain_) {
             std::vector<std::int32_t> flags(excluded.begin(), excluded.end());
             subdomain_->halo->update(flags);
-            for (std::size_t i = owned(); i < flags.size(); ++i) excluded[i] = static_cast<char>(flags[i]);
+            for (std::size_t i = owned(); i < flags.size(); ++i) excluded[i] = static_cast<char>(flags[i] || far[i]);
         }
         ++report_.stencilPasses;
     }

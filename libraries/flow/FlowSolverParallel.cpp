@@ -159,7 +159,8 @@ template <int D> void FlowSolver<D>::startSubdomain(const ParallelRun& parallel)
               std::to_string(subdomain_->decomposition.imbalance(cloud_)));
     double hMax = 0;
     for (double h : cloud_.h()) hMax = std::max(hMax, h);
-    subdomain_->halo.emplace(Halo<D>::append(cloud_, haloReach * maxOverRanks(hMax), world));
+    subdomain_->hMax = maxOverRanks(hMax);
+    subdomain_->halo.emplace(Halo<D>::append(cloud_, haloReach * subdomain_->hMax, world));
     active_->distribute(&*subdomain_->halo, world);
     const std::size_t halo = sumOverRanks(subdomain_->halo->size()), own = sumOverRanks(owned());
     char text[160];
@@ -212,7 +213,8 @@ template <int D> void FlowSolver<D>::appendHalo() {
     Subdomain& s = *subdomain_;
     double hMax = 0;
     for (double h : cloud_.h()) hMax = std::max(hMax, h);
-    s.halo.emplace(Halo<D>::append(cloud_, haloReach * maxOverRanks(hMax), s.world));
+    s.hMax = maxOverRanks(hMax);
+    s.halo.emplace(Halo<D>::append(cloud_, haloReach * s.hMax, s.world));
     active_->distribute(&*s.halo, s.world);
 }
 

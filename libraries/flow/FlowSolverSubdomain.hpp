@@ -19,6 +19,7 @@ template <int D> struct FlowSolver<D>::Subdomain {
     std::size_t lastGoodOwned = 0; ///< own points of the last good state (the first of lastGood_'s cloud)
     std::size_t rebalances = 0;    ///< new partitions during the run (maxImbalance)
     bool migrates = true;          ///< this step's points go to their regions' owners (renewHalo)
+    double hMax = 0;               ///< the largest h over the ranks when the halo was made
     std::size_t stepsWithoutMigration = 0;
 };
 

@@ -24,10 +24,11 @@ template <int D> double squaredDistance(const Vec<D>& x, const double* lo, const
     return s;
 }
 
-// The cells of side width / 2 (on a lattice from the lowest corner of every rank's points) that hold a point of
-// this rank, grown by two cells each way, as sorted keys: a point within `width` of one of this rank's points
-// lies in one of them, and a point in one of them lies within about 1.5 width of one. Empty `usable` when the
-// lattice would need more than 2^20 cells along a side (a width far below the extent: the boxes alone decide).
+// The cells of side width / 2 (on a lattice from the lowest corner of the points: of every rank's with a
+// communicator) that hold a point, grown by two cells each way, as sorted keys: a point within `width` of one of
+// the points lies in one of them (holds), and a point in one of them lies within about 1.5 width of one (per
+// axis). Not `usable` when the lattice would need more than 2^20 cells along a side (a width far below the
+// extent: then the caller takes every point).
 template <int D> struct OccupiedCells {
     bool usable = false;
     double side = 0;
@@ -35,38 +36,68 @@ template <int D> struct OccupiedCells {
     std::vector<std::int64_t> keys;
 
     static constexpr std::int64_t bitsPerAxis = 20;
-    std::int64_t keyOf(const Vec<D>& x) const { // cell coordinates from 2 up (room for the growth), packed
+    static constexpr std::int64_t axisCells = std::int64_t{1} << bitsPerAxis;
+
+    /// The cell coordinates of x, from 2 up (room for the growth).
+    Eigen::Matrix<std::int64_t, D, 1> cellOf(const Vec<D>& x) const {
+        Eigen::Matrix<std::int64_t, D, 1> c;
+        for (int d = 0; d < D; ++d) c[d] = static_cast<std::int64_t>(std::floor((x[d] - origin[d]) / side)) + 2;
+        return c;
+    }
+    static std::int64_t pack(const Eigen::Matrix<std::int64_t, D, 1>& c) {
         std::int64_t key = 0;
-        for (int d = 0; d < D; ++d) key = (key << bitsPerAxis) | (static_cast<std::int64_t>(std::floor((x[d] - origin[d]) / side)) + 2);
+        for (int d = 0; d < D; ++d) key = (key << bitsPerAxis) | c[d];
         return key;
     }
+    std::int64_t keyOf(const Vec<D>& x) const { return pack(cellOf(x)); } // x within the lattice's points
+    /// Whether x lies in one of the cells (any x).
+    bool holds(const Vec<D>& x) const {
+        const Eigen::Matrix<std::int64_t, D, 1> c = cellOf(x);
+        for (int d = 0; d < D; ++d)
+            if (c[d] < 0 || c[d] >= axisCells) return false;
+        return std::binary_search(keys.begin(), keys.end(), pack(c));
+    }
 
+    /// The lattice from the lowest corner of every rank's points (collective).
     OccupiedCells(const std::vector<Vec<D>>& x, double width, const Communicator& comm) {
         if (!(width > 0)) return;
-        side = 0.5 * width;
-        Vec<D> lo = Vec<D>::Constant(std::numeric_limits<double>::max()), hi = -lo;
+        Vec<D> lo, hi;
+        bounds(x, lo, hi);
+        for (int d = 0; d < D; ++d) lo[d] = comm.min(lo[d]), hi[d] = comm.max(hi[d]);
+        fill(x, width, lo, hi);
+    }
+    /// The lattice of these points alone (no communication).
+    OccupiedCells(const std::vector<Vec<D>>& x, double width) {
+        if (!(width > 0) || x.empty()) return;
+        Vec<D> lo, hi;
+        bounds(x, lo, hi);
+        fill(x, width, lo, hi);
+    }
+
+private:
+    static void bounds(const std::vector<Vec<D>>& x, Vec<D>& lo, Vec<D>& hi) {
+        lo = Vec<D>::Constant(std::numeric_limits<double>::max()), hi = -lo;
         for (const Vec<D>& p : x) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    }
+    void fill(const std::vector<Vec<D>>& x, double width, const Vec<D>& lo, const Vec<D>& hi) {
+        side = 0.5 * width;
+        origin = lo;
         double cells = 0;
-        for (int d = 0; d < D; ++d) {
-            origin[d] = comm.min(lo[d]);
-            cells = std::max(cells, (comm.max(hi[d]) - origin[d]) / side + 5);
-        }
-        usable = cells < static_cast<double>(std::int64_t{1} << bitsPerAxis);
+        for (int d = 0; d < D; ++d) cells = std::max(cells, (hi[d] - lo[d]) / side + 5);
+        usable = cells < static_cast<double>(axisCells);
         if (!usable) return;
         // The cells with a point (one key each, a few thousand points to a cell), then each grown by two cells.
         std::vector<std::int64_t> seen;
         for (const Vec<D>& p : x) seen.push_back(keyOf(p));
         std::sort(seen.begin(), seen.end());
         seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
-        constexpr std::int64_t mask = (std::int64_t{1} << bitsPerAxis) - 1;
+        constexpr std::int64_t mask = axisCells - 1;
         for (std::int64_t key : seen) {
             Eigen::Matrix<std::int64_t, D, 1> cell;
             for (int d = D - 1; d >= 0; --d, key >>= bitsPerAxis) cell[d] = key & mask;
             Eigen::Matrix<std::int64_t, D, 1> shift = Eigen::Matrix<std::int64_t, D, 1>::Constant(-2);
             for (;;) { // every shift in [-2, 2]^D
-                std::int64_t grown = 0;
-                for (int d = 0; d < D; ++d) grown = (grown << bitsPerAxis) | (cell[d] + shift[d]);
-                keys.push_back(grown);
+                keys.push_back(pack(cell + shift));
                 int d = 0;
                 while (d < D && shift[d] == 2) shift[d++] = -2;
                 if (d == D) break;
@@ -206,6 +237,17 @@ template <int D> void Halo<D>::update(std::vector<Vec<D>>& values) const {
         updateItems(scratch);
         for (std::size_t i = owned_; i < owned_ + size_; ++i) values[i][d] = scratch[i];
     }
+}
+
+template <int D> std::vector<char> Halo<D>::near(const Cloud<D>& cloud, double width) const {
+    std::vector<char> flags(cloud.size(), 0);
+    const std::size_t own = std::min(owned_, cloud.size());
+    std::fill(flags.begin(), flags.begin() + static_cast<std::ptrdiff_t>(own), 1);
+    if (!(width > 0) || own == 0) return flags;
+    const std::vector<Vec<D>> ownPoints(cloud.positions().begin(), cloud.positions().begin() + static_cast<std::ptrdiff_t>(own));
+    const OccupiedCells<D> cells(ownPoints, width);
+    for (std::size_t i = own; i < cloud.size(); ++i) flags[i] = !cells.usable || cells.holds(cloud.positions()[i]) ? 1 : 0;
+    return flags;
 }
 
 template <int D> void Halo<D>::remove(Cloud<D>& cloud) const {

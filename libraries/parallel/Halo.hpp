@@ -47,6 +47,10 @@ public:
     /// this rank gave to points it does not own (a deleted point's mass handed to its neighbours) reaches them.
     void addToOwners(std::vector<double>& values) const;
 
+    /// For each point of the cloud: 1 for an own point and for a halo point within `width` of one (and a few more:
+    /// the cells of side width / 2 within two cells of an own point's), 0 for the rest of the halo (local, no
+    /// communication). A phase that needs less than the halo's width can leave the rest out.
+    std::vector<char> near(const Cloud<D>& cloud, double width) const;
     /// Remove the halo points from the cloud (the caller's points after them, if any, stay).
     void remove(Cloud<D>& cloud) const;
 
