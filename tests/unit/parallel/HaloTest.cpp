@@ -82,6 +82,20 @@ template <int D> void checkHalo() {
         EXPECT_EQ(v[i], Vec<D>::Constant(3.0 * static_cast<double>(cloud.ids()[i])));
         EXPECT_EQ(k[i], static_cast<std::int32_t>(cloud.ids()[i]) + halo.owners()[i - owned] * 100000);
     }
+    // near: the own points and the halo points within a narrower width (and none far beyond it).
+    const double narrow = 0.05;
+    const std::vector<char> near = halo.near(cloud, narrow);
+    ASSERT_EQ(near.size(), cloud.size());
+    for (std::size_t j = 0; j < cloud.size(); ++j) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < owned; ++i) nearest = std::min(nearest, (cloud.positions()[j] - cloud.positions()[i]).norm());
+        if (j < owned || nearest <= narrow) {
+            EXPECT_EQ(near[j], 1) << "point " << j << " at " << nearest;
+        }
+        if (near[j]) {
+            EXPECT_LE(nearest, 1.5 * std::sqrt(double(D)) * narrow) << "point " << j;
+        }
+    }
     halo.remove(cloud);
     EXPECT_EQ(cloud.size(), owned);
 }
