@@ -86,7 +86,9 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time, const Parallel
                          "secondOrder or firstOrder: frozen (Eulerian) points cannot follow the moving walls of "
                          "constant/geometry",
                          "frozen");
-    open_ = OpenBoundaries<D>(*boundaries_, cloud_, geometry_, settings_.wallConditionsAt);
+    // A decomposed run's patches counted over every rank's points (each holds its own here).
+    open_ = OpenBoundaries<D>(*boundaries_, cloud_, geometry_, settings_.wallConditionsAt,
+                              parallel && parallel->parallel ? &parallel->world : nullptr);
     open_.restore(restartTravel_ ? &*restartTravel_ : nullptr);
     injectors_ = Injectors<D>(case_, geometry_);
     injectors_.restore(restartInjected_ ? &*restartInjected_ : nullptr, time_.time());

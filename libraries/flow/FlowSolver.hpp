@@ -56,7 +56,7 @@
 // owner of where they are, and the points that left a region go to its owner when the pressure solver builds a
 // fresh hierarchy anyway, at least every 4 steps). The linear systems take the own points' rows
 // (ActiveSystem::distribute), sums and extremes go through the communicator. Not yet available in parallel (an
-// InputError at their entry): injectors, inflow and outflow patches, thin walls.
+// InputError at their entry): thin walls.
 #pragma once
 
 #include "cloud/Cloud.hpp"
@@ -221,6 +221,8 @@ private:
     /// The points of release r in this rank's cloud now: [first, first + count) in the serial run, the own points
     /// with its ids in a decomposed one.
     std::vector<std::size_t> releasedHere(const Release& r) const;
+    /// A decomposed run: how many of the new points [first, first + count) lie in this rank's region, over all ranks.
+    std::size_t ownedHere(std::size_t first, std::size_t count) const;
     /// h of every fluid point from the spacing field at the current time (refinement zones may vary).
     void updateSmoothingLengths();
     void initialiseMasses();

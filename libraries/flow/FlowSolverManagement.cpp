@@ -48,13 +48,18 @@ void FlowSolver<D>::managePoints() {
     }
     if (!open_.empty() && moving) {
         ScopedPhase phase(timers_, "inflow and outflow");
-        const std::vector<std::size_t> gone = open_.outflowed(cloud_, *boundaries_, settings_.management.wallDistance);
+        // A decomposed run: each rank books its own points that leave (the halo's are their owners'), and adds the
+        // layers at every inflow point it holds (the renewal keeps each new point where it is owned).
+        std::vector<std::size_t> gone = open_.outflowed(cloud_, *boundaries_, settings_.management.wallDistance);
+        if (subdomain_) gone.erase(std::remove_if(gone.begin(), gone.end(), [&](std::size_t i) { return i >= owned(); }), gone.end());
         bookOutflow(gone);
         for (std::size_t i : gone) remove[i] = true;
-        report_.outflowed = gone.size();
+        report_.outflowed = sumOverRanks(gone.size());
         firstLayer = cloud_.size();
-        report_.inflowAdded = open_.addLayers(cloud_, *boundaries_, hiddenWalls_, time_.time(), time_.deltaT(),
-                                              geometry_.spacing.at(time_.time()), geometry_.spacingRatio, &enteredAt);
+        const std::size_t layers = open_.addLayers(cloud_, *boundaries_, hiddenWalls_, time_.time(), time_.deltaT(),
+                                                   geometry_.spacing.at(time_.time()), geometry_.spacingRatio, &enteredAt,
+                                                   subdomain_ ? &communicator() : nullptr, owned());
+        report_.inflowAdded = subdomain_ ? ownedHere(firstLayer, layers) : layers;
         remove.resize(cloud_.size(), false);
     }
     std::size_t removed = 0;
@@ -109,11 +114,24 @@ template <int D>
 void FlowSolver<D>::bookInflow() {
     const std::vector<double> q = open_.inflowVolumes(cloud_, complex_, *boundaries_, time_.time(), time_.deltaT());
     std::vector<double>* m = settings_.masses.enabled ? &cloud_.scalarField(massName) : nullptr;
-    for (std::size_t i = 0; i < q.size(); ++i) {
-        if (q[i] == 0) continue;
-        ledger_.enter(q[i], settings_.rho * q[i]);
+    if (!subdomain_) {
+        for (std::size_t i = 0; i < q.size(); ++i) {
+            if (q[i] == 0) continue;
+            ledger_.enter(q[i], settings_.rho * q[i]);
+            if (m) (*m)[i] += settings_.rho * q[i];
+        }
+        return;
+    }
+    // A decomposed run: each rank its own inflow points, the ledger the sum over the ranks (the same on every rank),
+    // the halo's copies of the masses their owners'.
+    double volume = 0;
+    for (std::size_t i = 0; i < std::min(q.size(), owned()); ++i) {
+        volume += q[i];
         if (m) (*m)[i] += settings_.rho * q[i];
     }
+    volume = sumOverRanks(volume);
+    if (volume != 0) ledger_.enter(volume, settings_.rho * volume);
+    if (m) subdomain_->halo->update(*m);
 }
 
 // Points that leave through an outflow take their mass with them (the ledger's massOut) and the volume it stands for
@@ -122,11 +140,18 @@ template <int D>
 void FlowSolver<D>::bookOutflow(const std::vector<std::size_t>& gone) {
     const auto& V = cloud_.scalarField(volumeName);
     std::vector<double>* m = settings_.masses.enabled ? &cloud_.scalarField(massName) : nullptr;
+    double left = 0; // a decomposed run: this rank's own points, then the sum over the ranks
     for (std::size_t i : gone) {
         const double mass = m ? (*m)[i] : settings_.rho * V[i];
-        ledger_.leave(mass / settings_.rho, mass);
+        if (subdomain_)
+            left += mass;
+        else
+            ledger_.leave(mass / settings_.rho, mass);
         if (m) (*m)[i] = 0; // nothing left to hand over
     }
+    if (!subdomain_) return;
+    left = sumOverRanks(left);
+    if (left != 0) ledger_.leave(left / settings_.rho, left);
 }
 
 template <int D>

@@ -68,6 +68,13 @@ template <int D> bool FlowSolver<D>::counts(const Cloud<D>& cloud, const Simplex
     return first < own;
 }
 
+template <int D> std::size_t FlowSolver<D>::ownedHere(std::size_t first, std::size_t count) const {
+    std::size_t mine = 0;
+    for (std::size_t i = first; i < first + count && i < cloud_.size(); ++i)
+        mine += subdomain_->decomposition.ownerOf(cloud_.positions()[i]) == subdomain_->world.rank();
+    return sumOverRanks(mine);
+}
+
 template <int D> std::vector<std::size_t> FlowSolver<D>::releasedHere(const Release& r) const {
     std::vector<std::size_t> points;
     if (!subdomain_) {
@@ -133,11 +140,6 @@ template <int D> Cloud<D> FlowSolver<D>::ownedPart(const Cloud<D>& cloud, std::s
 template <int D> void FlowSolver<D>::startSubdomain(const ParallelRun& parallel) {
     const Communicator& world = parallel.world;
     // What the decomposed step does not do yet: refused with the place that asks for it, on every rank alike.
-    if (!open_.empty())
-        throw InputError(SourceLocation{case_.system("gfdmSolution").string(), 0}, "walls",
-                         "no inflow or outflow patches in a decomposed run (not available with -parallel yet: run the "
-                         "case on one process)",
-                         "an inflow or outflow patch");
     if (!boundaries_->thinWalls().empty())
         throw InputError(SourceLocation{case_.system("pointCloudDict").string(), 0}, "fluidSide",
                          "no thin walls (fluidSide both) in a decomposed run (not available with -parallel yet: run "
@@ -283,6 +285,7 @@ std::vector<std::int64_t> FlowSolver<D>::renewHaloAfterManagement(std::size_t fi
     template bool FlowSolver<D>::counts(const Cloud<D>&, const Simplex<D>&, std::size_t) const;                  \
     template std::string FlowSolver<D>::costTable() const;                                                         \
     template std::vector<std::size_t> FlowSolver<D>::releasedHere(const Release&) const;                         \
+    template std::size_t FlowSolver<D>::ownedHere(std::size_t, std::size_t) const;                               \
     template Cloud<D> FlowSolver<D>::ownedPart(const Cloud<D>&, std::size_t) const;                               \
     template void FlowSolver<D>::startSubdomain(const ParallelRun&);                                              \
     template void FlowSolver<D>::renewHalo();                                                                     \

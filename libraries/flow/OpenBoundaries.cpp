@@ -48,7 +48,8 @@ bool clearOfOtherWalls(const std::vector<WallSurface<D>>& walls, int except, con
 
 template <int D>
 OpenBoundaries<D>::OpenBoundaries(const Boundaries<D>& boundaries, const Cloud<D>& cloud,
-                                  const PointCloudSpec<D>& geometry, const std::vector<SourceLocation>& selectedAt) {
+                                  const PointCloudSpec<D>& geometry, const std::vector<SourceLocation>& selectedAt,
+                                  const Communicator* comm) {
     const std::vector<std::string>& patches = cloud.wallPatches();
     const std::vector<WallSurface<D>>& walls = boundaries.walls();
     for (std::size_t p = 0; p < patches.size(); ++p) {
@@ -75,6 +76,12 @@ OpenBoundaries<D>::OpenBoundaries(const Boundaries<D>& boundaries, const Cloud<D
             spacingSum += dx;
             if (clearOfOtherWalls(walls, patch.wall, Vec<D>(x + dx * inwardNormal(wall, x)), 0.5 * dx)) ++usable;
             if (clearOfOtherWalls(walls, patch.wall, x, -dx)) ++reachable;
+        }
+        if (comm) { // every rank's points of the patch
+            points = static_cast<std::size_t>(comm->sum(static_cast<std::int64_t>(points)));
+            usable = static_cast<std::size_t>(comm->sum(static_cast<std::int64_t>(usable)));
+            reachable = static_cast<std::size_t>(comm->sum(static_cast<std::int64_t>(reachable)));
+            spacingSum = comm->sum(spacingSum);
         }
         if (points == 0)
             throw InputError(selectedAt[p], "type",
@@ -122,7 +129,7 @@ std::vector<std::size_t> OpenBoundaries<D>::outflowed(const Cloud<D>& cloud, con
 template <int D>
 std::size_t OpenBoundaries<D>::addLayers(Cloud<D>& cloud, const Boundaries<D>& boundaries, const std::vector<char>& hidden,
                                          double t, double dt, const SpacingField<D>& spacing, double spacingRatio,
-                                         std::vector<std::size_t>* from) {
+                                         std::vector<std::size_t>* from, const Communicator* comm, std::size_t owned) {
     const std::vector<WallSurface<D>>& walls = boundaries.walls();
     const std::size_t before = cloud.size();
     if (from) from->clear();
@@ -133,23 +140,31 @@ std::size_t OpenBoundaries<D>::addLayers(Cloud<D>& cloud, const Boundaries<D>& b
         // enters through, not its back or rim); when none does (U = 0, or the fluid flows back out), all of them,
         // so that the travel owed is kept.
         std::vector<std::size_t> points, facing;
-        Vec<D> meanInward = Vec<D>::Zero(), meanFacing = Vec<D>::Zero();
+        Vec<D> meanInward = Vec<D>::Zero(), meanFacing = Vec<D>::Zero(); // over the own points (all in the serial run)
         for (std::size_t i = 0; i < before; ++i) {
             if (cloud.kinds()[i] != PointKind::wall || cloud.patch()[i] != patch.index) continue;
             if (!hidden.empty() && hidden[i]) continue;
             const Vec<D> inward = inwardNormal(wall, cloud.positions()[i]);
+            const bool own = !comm || i < owned;
             points.push_back(i);
-            meanInward += inward;
+            if (own) meanInward += inward;
             if (inward.dot(*u) > facingCosine * u->norm()) {
                 facing.push_back(i);
-                meanFacing += inward;
+                if (own) meanFacing += inward;
             }
         }
-        if (!facing.empty()) {
+        bool anyFacing = !facing.empty();
+        bool anyPoint = !points.empty();
+        if (comm) { // the same travel on every rank, also one that holds none of the patch's points now
+            anyFacing = comm->max(anyFacing ? 1 : 0) > 0;
+            anyPoint = comm->max(anyPoint ? 1 : 0) > 0;
+            for (int d = 0; d < D; ++d) meanInward[d] = comm->sum(meanInward[d]), meanFacing[d] = comm->sum(meanFacing[d]);
+        }
+        if (anyFacing) {
             points.swap(facing);
             meanInward = meanFacing;
         }
-        if (points.empty() || !(meanInward.norm() > 0)) continue;
+        if (!anyPoint || !(meanInward.norm() > 0)) continue;
         meanInward.normalize();
         patch.travel += dt * u->dot(meanInward);
         if (patch.travel < patch.spacing) continue;

@@ -51,6 +51,7 @@
 #include "cloud/PointGenerator.hpp"
 #include "core/Dictionary.hpp"
 #include "flow/Boundaries.hpp"
+#include "linearSolvers/Communicator.hpp"
 
 #include <cstdint>
 #include <map>
@@ -63,8 +64,9 @@ template <int D> class OpenBoundaries {
 public:
     OpenBoundaries() = default;
     /// The inflow and outflow patches among the boundaries' (selectedAt: where each patch's condition was chosen).
+    /// A decomposed run (comm): the cloud holds this rank's own points; the patches' points are counted over all.
     OpenBoundaries(const Boundaries<D>& boundaries, const Cloud<D>& cloud, const PointCloudSpec<D>& geometry,
-                   const std::vector<SourceLocation>& selectedAt);
+                   const std::vector<SourceLocation>& selectedAt, const Communicator* comm = nullptr);
 
     bool empty() const { return inflows_.empty() && outflows_.empty(); }
     bool hasOutflows() const { return !outflows_.empty(); }
@@ -74,9 +76,13 @@ public:
     /// Advance the inflows' travel over the step (t - dt, t] and append the layers due (kind interior, fields zero:
     /// the caller interpolates them). hidden: the wall points another wall covers (empty: none). from (optional):
     /// for each new point, the inflow point it entered at. Returns how many.
+    /// A decomposed run (comm): the travel is every rank's alike (the mean inward normal over all ranks' own
+    /// points of the patch, the cloud's first `owned`); each rank adds the layer at all the patch points it holds
+    /// (the renewal keeps each new point where it is owned).
     std::size_t addLayers(Cloud<D>& cloud, const Boundaries<D>& boundaries, const std::vector<char>& hidden, double t,
                           double dt, const SpacingField<D>& spacing, double spacingRatio,
-                          std::vector<std::size_t>* from = nullptr);
+                          std::vector<std::size_t>* from = nullptr, const Communicator* comm = nullptr,
+                          std::size_t owned = 0);
     /// The volume that entered through each inflow point over the step (t - dt, t] [m³; m² in 2D]: dt A_i
     /// max(0, U.n_in); zero elsewhere. The complex must be built on the cloud as it is (RuntimeError otherwise).
     std::vector<double> inflowVolumes(const Cloud<D>& cloud, const FluidComplex<D>& complex,

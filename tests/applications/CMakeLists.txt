@@ -33,4 +33,4 @@ set_tests_properties(tutorial.damBreak PROPERTIES COST 90)
 # oversubscribed): about 2.5 minutes.
 add_test(NAME parallel.decomposeReconstructAndParallelUtilities
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/parallel.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin ${MPIEXEC_EXECUTABLE})
-set_tests_properties(parallel.decomposeReconstructAndParallelUtilities PROPERTIES COST 300 TIMEOUT 900)
+set_tests_properties(parallel.decomposeReconstructAndParallelUtilities PROPERTIES COST 300 TIMEOUT 1500)

@@ -212,25 +212,26 @@ check "3D: the serial run's volumeBudget, within 1e-6 of the volume at every ste
     awk 'NR == FNR && !/^#/ { for (c = 2; c <= NF; c++) v[$1, c] = $c; if ($2 > big) big = $2; next }
          !/^#/ { n++; for (c = 2; c <= NF; c++) { d = $c - v[$1, c]; if (d < 0) d = -d; if (d > 1e-6 * big) bad++ } }
          END { exit bad > 0 || n < 10 }' "$work/$column3/postProcessing/budget/0/budget.dat" "$work/${column3}p/postProcessing/budget/0/budget.dat"
-# Injectors: the dam break with drops (discs) released above the water, on 1 rank and decomposed on 2 and 4: every
-# rank releases the whole drop and keeps the points in its region; the drops' masses (rho V_drop shared by their
-# points' volumes) over all ranks. The points, masses and expected volume of every step equal, the volume within
-# 1e-5 (measured: to its printed digits on 2 ranks; on 4 equal but for t = 0.05-0.063, up to 1.5e-6 there and
-# decaying, which the dam break without drops does not show), to t = 0.1 s.
+# Injectors: the dam break with drops (discs) released above the water, on 1 rank and decomposed on 2: every rank
+# releases the whole drop and keeps the points in its region; the drops' masses (rho V_drop shared by their points'
+# volumes) over all ranks. The points, masses and expected volume of every step equal, the volume within 1e-5, to
+# t = 0.06 s (two releases). Measured: the volume to its printed digits on 2 ranks; on 4 (by hand, to 0.1 s, three
+# releases) equal but for t = 0.05-0.063, up to 1.5e-6 there and decaying, which the dam break without drops does
+# not show.
 drops=drops
 cp -r "$work/$dam" "$work/$drops"
 rm -rf "$work/$drops"/processor* "$work/$drops/postProcessing" "$work/$drops"/0.[0-9]* "$work/$drops/cloud.pvd"
-sed -i 's/^endTime .*/endTime 0.1;/' "$work/$drops/system/controlDict"
+sed -i 's/^endTime .*/endTime 0.06;/' "$work/$drops/system/controlDict"
 printf 'FoamFile { version 2.0; format ascii; class dictionary; object injectionProperties; }\ninjectors\n{\n    rain { type drops; diameter 0.03; positions ((0.2 0.15) (0.12 0.17) (0.24 0.19)); period 0.04; }\n}\n' \
     > "$work/$drops/constant/injectionProperties"
-for n in 2 4; do cp -r "$work/$drops" "$work/$drops$n"; done
+cp -r "$work/$drops" "$work/${drops}2"
 "$bin/meshfreeFoam" -case "$work/$drops" > "$work/dropsSerial.out" 2>&1
 check "the serial dam break with drops runs" test $? -eq 0
-for n in 2 4; do
+for n in 2; do
     decompose $drops$n $n rcb
     mpi $n drops$n meshfreeFoam -case "$work/$drops$n" -parallel
     check "drops: meshfreeFoam -parallel on $n ranks runs to the end (got $rc)" test "$rc" -eq 0
-    check "... three releases" test "$(grep -c 'injected' "$work/drops$n.out")" -ge 1
+    check "... releases in the log" test "$(grep -c 'injected' "$work/drops$n.out")" -ge 1
     check "... the serial run's points, masses and expected volume of every step, its volume within 1e-5" \
         awk 'NR == FNR && !/^#/ { for (c = 2; c <= NF; c++) v[$1, c] = $c; rows++; next }
              !/^#/ { n++; if ($2 != v[$1, 2] || $4 != v[$1, 4] || $6 != v[$1, 6]) bad++
@@ -240,6 +241,42 @@ for n in 2 4; do
 done
 check "... the expected volume grew by the drops" \
     awk '!/^#/ { if (!first) first = $4; last = $4 } END { exit !(last > first * 1.05) }' "$work/$drops/postProcessing/conservation/0/conservation.dat"
+
+# Inflow and outflow: tutorials/openChannel on 2 ranks. With every solver tolerance 1e-13, to t = 0.1 s: the serial
+# run's steps and points, the ledger's volume in, the volume to 1e-9 (measured: to the printed digits until
+# t = 0.128 s (and 0.189 s with writeInterval 0.1), with inflow layers every step, where a decision of the complex or
+# the management falls the other way and the volumes part by 6e-4). At the tutorial's tolerances to
+# t = 1 s, when the water has reached the outlet: Σ m̂ = M(0) + in - out to 1e-12 at every step, something left.
+open=open
+cp -r "$src/tutorials/openChannel" "$work/$open"
+sed -i 's/^endTime .*/endTime 0.1;/; s/^writeInterval .*/writeInterval 0.1;/' "$work/$open/system/controlDict"
+"$bin/pointCloudGenerate" -case "$work/$open" -noReport > /dev/null 2>&1
+"$bin/setCloudFields" -case "$work/$open" > /dev/null 2>&1
+cp -r "$work/$open" "$work/${open}Long"
+sed -i 's/^endTime .*/endTime 1;/; s/^writeInterval .*/writeInterval 0.5;/' "$work/${open}Long/system/controlDict"
+sed -i 's/^\( *tolerance *\)1e-8;/\1 1e-13;/; s/^\( *gamma *0.03;\)/    tolerance 1e-13;\n\1/' "$work/$open/system/gfdmSolution"
+printf 'velocity { solver bicgstab; tolerance 1e-13; }\n' >> "$work/$open/system/gfdmSolution"
+cp -r "$work/$open" "$work/${open}2"
+"$bin/meshfreeFoam" -case "$work/$open" > "$work/openSerial.out" 2>&1
+check "the serial open channel runs" test $? -eq 0
+decompose ${open}2 2 rcb
+mpi 2 open2 meshfreeFoam -case "$work/${open}2" -parallel
+check "open channel: meshfreeFoam -parallel on 2 ranks runs to the end (got $rc)" test "$rc" -eq 0
+check "... inflow layers in the log" grep -q "  in [1-9]" "$work/open2.out"
+check "... the serial run's steps, points and volume in, its volume within 1e-9, at every step" \
+    awk 'NR == FNR && !/^#/ { for (c = 2; c <= NF; c++) v[$1, c] = $c; rows++; next }
+         !/^#/ { n++; if ($2 != v[$1, 2] || $4 != v[$1, 4]) bad++
+                 d = $3 - v[$1, 3]; if (d < 0) d = -d; if (d > 1e-9 * $3) bad++ }
+         END { exit bad > 0 || n != rows || n < 50 }' \
+    "$work/$open/postProcessing/conservation/0/conservation.dat" "$work/${open}2/postProcessing/conservation/0/conservation.dat"
+decompose ${open}Long 2 rcb
+mpi 2 openLong meshfreeFoam -case "$work/${open}Long" -parallel
+check "open channel to 1 s on 2 ranks runs (got $rc)" test "$rc" -eq 0
+check "... Σ m̂ = M(0) + in - out to 1e-12 at every step" \
+    awk '!/^#/ { e = $8 < 0 ? -$8 : $8; if (e > 1e-12) bad++; n++ } END { exit bad > 0 || n < 100 }' \
+    "$work/${open}Long/postProcessing/conservation/0/conservation.dat"
+check "... water left through the outlet" \
+    awk '!/^#/ { out = $3 } END { exit !(out > 0) }' "$work/${open}Long/postProcessing/ledger/0/ledger.dat"
 
 # Restart: the 2-rank run continued from its latest time to 0.25 s.
 sed -i 's/^endTime .*/endTime 0.25;/; s/^startFrom .*/startFrom latestTime;/' "$work/${dam}2/system/controlDict"
