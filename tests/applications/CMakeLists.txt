@@ -30,7 +30,8 @@ set_tests_properties(tutorial.movingTank3D PROPERTIES COST 200)
 set_tests_properties(tutorial.rotatingTank PROPERTIES COST 200)
 set_tests_properties(tutorial.damBreak PROPERTIES COST 90)
 # decomposeCloud, reconstructCloud, meshfreeFoam -parallel and the -parallel utilities, on 1, 2 and 4 ranks (4
-# oversubscribed): about 2.5 minutes.
+# oversubscribed): about a minute alone.
 add_test(NAME parallel.decomposeReconstructAndParallelUtilities
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/parallel.sh ${CONFLUX_ROOT} ${CMAKE_BINARY_DIR}/bin ${MPIEXEC_EXECUTABLE})
-set_tests_properties(parallel.decomposeReconstructAndParallelUtilities PROPERTIES COST 300 TIMEOUT 1500)
+# Run alone: its MPI runs (4 and 6 ranks oversubscribed on 2 cores) beside another test took 775 s, alone 56 s.
+set_tests_properties(parallel.decomposeReconstructAndParallelUtilities PROPERTIES COST 300 TIMEOUT 1500 RUN_SERIAL TRUE)
