@@ -11,8 +11,6 @@
 #include "flow/FlowFieldNames.hpp"
 #include "flow/FlowSolverSubdomain.hpp"
 
-#include <Eigen/LU>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -54,18 +52,6 @@ std::string residualText(const SolveResult& r) {
 }
 
 } // namespace
-
-template <int D>
-struct FlowSolver<D>::Snapshot {
-    Cloud<D> cloud;
-    double time = 0;
-    std::int64_t timeIndex = 0;
-    double deltaT = 0, deltaT0 = 0;
-    FlowLedger ledger;
-    std::map<std::string, std::int64_t> injected;
-    std::map<std::string, double> travel;
-    bool valid = false;
-};
 
 template <int D>
 FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time, const ParallelRun* parallel)
@@ -352,104 +338,6 @@ void FlowSolver<D>::movePoints() {
     report_.added = report_.removed = report_.stencilPasses = 0;
     report_.massLost = 0;
     renewHalo();
-}
-
-// Where the movement changes the volume (volumeBudget): the simplices of the last step's complex (the one its
-// volume was measured on) at the moved points, by whether they have a free-surface corner, else a wall corner,
-// else neither. With static walls their sum is the flux of the moved free surface (the wall points stay put);
-// the rest of the movement's change is the complex's: simplices that become or stop being admissible, and flips.
-// The moved points are found by id (a decomposed run's halo was renewed since; each rank counts the simplices
-// it counted in the last step, and a simplex with a corner its cloud no longer holds is left out: none is when the
-// halo is as wide as one step's reach).
-template <int D>
-void FlowSolver<D>::measureMovementOfSimplices() {
-    volumeChanges_.movementAtSurface = volumeChanges_.movementAtWalls = volumeChanges_.movementInside = 0;
-    lastSimplices_.clear();
-    const FluidComplex<D>& last = lastDisplaced_ ? displacedComplex_ : complex_;
-    const Cloud<D>& before = lastGood_->cloud;
-    lastOwnIds_.clear();
-    if (subdomain_ && lastGood_->valid) {
-        lastOwnIds_.assign(before.ids().begin(), before.ids().begin() + static_cast<std::ptrdiff_t>(subdomain_->lastGoodOwned));
-        std::sort(lastOwnIds_.begin(), lastOwnIds_.end());
-    }
-    if (!lastGood_->valid || last.size() != before.size()) return;
-    std::vector<std::int64_t> now; // the last cloud's points in the moved cloud (-1: not here)
-    if (subdomain_) {
-        std::vector<std::pair<std::int64_t, std::size_t>> byId(cloud_.size());
-        for (std::size_t i = 0; i < cloud_.size(); ++i) byId[i] = {cloud_.ids()[i], i};
-        std::sort(byId.begin(), byId.end());
-        now.assign(before.size(), -1);
-        for (std::size_t i = 0; i < before.size(); ++i) {
-            const auto at = std::lower_bound(byId.begin(), byId.end(), std::pair<std::int64_t, std::size_t>{before.ids()[i], 0});
-            if (at != byId.end() && at->first == before.ids()[i]) now[i] = static_cast<std::int64_t>(at->second);
-        }
-    } else if (before.size() != cloud_.size()) {
-        return;
-    }
-    const std::size_t own = subdomain_ ? subdomain_->lastGoodOwned : before.size();
-    double atSurface = 0, atWalls = 0, inside = 0;
-    const auto& x0 = before.positions();
-    const auto& kinds = before.kinds();
-    // Where point i of the last cloud is now. A decomposed run's rank may no longer hold a corner of a simplex it
-    // counts (its own corner left for another rank, and the others are not near its points now): moved as the
-    // move moved it (without keepInsideWalls' push back, which only changes points at a wall).
-    const auto movedPosition = [&](std::size_t i, const std::vector<std::int64_t>& at) -> Vec<D> {
-        if (!subdomain_) return cloud_.positions()[i];
-        if (at[i] >= 0) return cloud_.positions()[static_cast<std::size_t>(at[i])];
-        if (!isFluidKind(kinds[i]) || settings_.movement == Movement::frozen) return x0[i];
-        const double dt = time_.deltaT(), a2 = settings_.movement == Movement::secondOrder ? 0.5 * dt * dt : 0.0;
-        return x0[i] + dt * before.vectorField(velocityName)[i] + a2 * before.vectorField(accelerationName)[i];
-    };
-    for (const Simplex<D>& t : last.simplices()) {
-        std::array<std::int64_t, D + 1> sorted;
-        for (int c = 0; c <= D; ++c) sorted[c] = before.ids()[t.vertices[c]];
-        std::sort(sorted.begin(), sorted.end());
-        lastSimplices_.push_back(sorted);
-        if (!counts(before, t, own)) continue;
-        std::array<Vec<D>, D + 1> moved;
-        for (int c = 0; c <= D; ++c) moved[c] = movedPosition(t.vertices[c], now);
-        Eigen::Matrix<double, D, D> a0, a1;
-        for (int c = 0; c < D; ++c) {
-            a0.col(c) = x0[t.vertices[c + 1]] - x0[t.vertices[0]];
-            a1.col(c) = moved[c + 1] - moved[0];
-        }
-        const double d0 = a0.determinant();
-        const double change = (a1.determinant() * (d0 > 0 ? 1 : -1) - std::abs(d0)) / (D == 2 ? 2.0 : 6.0);
-        bool surface = false, wall = false;
-        for (std::uint32_t c : t.vertices) {
-            surface = surface || kinds[c] == PointKind::freeSurface;
-            wall = wall || kinds[c] == PointKind::wall;
-        }
-        (surface ? atSurface : wall ? atWalls : inside) += change;
-    }
-    std::sort(lastSimplices_.begin(), lastSimplices_.end());
-    volumeChanges_.movementAtSurface = sumOverRanks(atSurface);
-    volumeChanges_.movementAtWalls = sumOverRanks(atWalls);
-    volumeChanges_.movementInside = sumOverRanks(inside);
-}
-
-// The simplices the moved complex has and the last one had not, whose corners were all free-surface points in
-// the last step: gaps that closed (surfaces that met, air they enclosed), volume without mass (volumeBudget).
-// A decomposed run: each rank looks at the simplices whose smallest-id corner was its own in the last step, so
-// that it compares its complex with its own last one. (By the current owners, a rank that took a point over
-// compared its complex with a last one that had the other diagonal of four cocircular points, which the owner's
-// had not: a gap in the 4-rank dam break's first step.)
-template <int D>
-void FlowSolver<D>::measureClosedGaps() {
-    volumeChanges_.closedGaps = 0;
-    if (!lastGood_->valid) return;
-    double closed = 0;
-    for (const Simplex<D>& t : complex_.simplices()) {
-        bool bridging = true;
-        for (std::uint32_t c : t.vertices) bridging = bridging && c < kindsBefore_.size() && kindsBefore_[c] == PointKind::freeSurface;
-        if (!bridging) continue;
-        std::array<std::int64_t, D + 1> v;
-        for (int c = 0; c <= D; ++c) v[c] = cloud_.ids()[t.vertices[c]];
-        std::sort(v.begin(), v.end());
-        if (subdomain_ && !std::binary_search(lastOwnIds_.begin(), lastOwnIds_.end(), v[0])) continue;
-        if (!std::binary_search(lastSimplices_.begin(), lastSimplices_.end(), v)) closed += t.size;
-    }
-    volumeChanges_.closedGaps = sumOverRanks(closed);
 }
 
 // 2-4. Walls, Delaunay complex, free surface (METHOD §6, §7.6).

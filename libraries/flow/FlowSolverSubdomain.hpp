@@ -1,15 +1,32 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// FlowSolver's decomposed run (private to libraries/flow): this rank's region (the run's Decomposition), its
-// halo and the communicator. FlowSolver.hpp explains the scheme; FlowSolverParallel.cpp implements it.
+// FlowSolver's private state that more than one of its .cpp files reads (private to libraries/flow): the state a
+// step starts from (Snapshot: what a failed step writes, what volumeBudget measures the movement against), and
+// the decomposed run's: this rank's region (the run's Decomposition), its halo and the communicator.
+// FlowSolver.hpp explains the scheme; FlowSolverParallel.cpp implements it.
 #pragma once
 
 #include "flow/FlowSolver.hpp"
 #include "parallel/Decomposition.hpp"
 #include "parallel/Halo.hpp"
 
+#include <cstdint>
+#include <map>
 #include <optional>
+#include <string>
 
 namespace conflux {
+
+template <int D>
+struct FlowSolver<D>::Snapshot {
+    Cloud<D> cloud;
+    double time = 0;
+    std::int64_t timeIndex = 0;
+    double deltaT = 0, deltaT0 = 0;
+    FlowLedger ledger;
+    std::map<std::string, std::int64_t> injected;
+    std::map<std::string, double> travel;
+    bool valid = false;
+};
 
 template <int D> struct FlowSolver<D>::Subdomain {
     Subdomain(const DecompositionSettings& settings, const Communicator& comm) : world(comm), decomposition(settings, comm) {}
