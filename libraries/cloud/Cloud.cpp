@@ -42,9 +42,10 @@ template <int D> bool columnsInStep(const Cloud<D>& c) {
 }
 
 // Keeps the entries whose flag is false, in order, in place.
-template <class T> void compact(std::vector<T>& column, const std::vector<bool>& flags) {
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < column.size(); ++i) {
+// The points before the first flagged one stay where they are (a halo's removal, at the end: no copy at all).
+template <class T> void compact(std::vector<T>& column, const std::vector<bool>& flags, std::size_t firstFlagged) {
+    std::size_t kept = firstFlagged;
+    for (std::size_t i = firstFlagged; i < column.size(); ++i) {
         if (!flags[i]) column[kept++] = column[i];
     }
     column.resize(kept);
@@ -94,16 +95,18 @@ std::size_t Cloud<D>::add(const Vector& x, PointKind kind, const Vector& normal,
 template <int D> void Cloud<D>::remove(const std::vector<bool>& flags) {
     CONFLUX_ASSERT(flags.size() == size());
     CONFLUX_ASSERT(columnsInStep(*this));
-    compact(positions_, flags);
-    compact(kinds_, flags);
-    compact(normals_, flags);
-    compact(h_, flags);
-    compact(ids_, flags);
-    compact(patch_, flags);
+    const std::size_t first = static_cast<std::size_t>(std::find(flags.begin(), flags.end(), true) - flags.begin());
+    if (first == flags.size()) return;
+    compact(positions_, flags, first);
+    compact(kinds_, flags, first);
+    compact(normals_, flags, first);
+    compact(h_, flags, first);
+    compact(ids_, flags, first);
+    compact(patch_, flags, first);
     for (auto& [name, field] : scalars_)
-        compact(field, flags);
+        compact(field, flags, first);
     for (auto& [name, field] : vectors_)
-        compact(field, flags);
+        compact(field, flags, first);
 }
 
 template <int D> void Cloud<D>::reorder(const std::vector<std::size_t>& order) {

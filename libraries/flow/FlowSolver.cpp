@@ -110,6 +110,7 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time, const Parallel
     if (!restarted && time_.startTime() > 0)
         Log::warning(times_.timeDir(time_.startTime()).string() + " has no uniform/time: the run starts from its cloud as a "
                      "new run (its time-step history and expected volume start afresh)");
+    keepOnTheFluidSide();
     updateSmoothingLengths();
     updateFluid();
     updateVolumes();
@@ -337,7 +338,23 @@ void FlowSolver<D>::movePoints() {
     boundaries_->moveWalls(cloud_, time_.time());
     report_.added = report_.removed = report_.stencilPasses = 0;
     report_.massLost = 0;
+    report_.pushedBack = keepOnTheFluidSide();
     renewHalo();
+}
+
+// Fluid points the move took through a thin wall, or nearer to a wall than wallDistance h / 2, put back; before
+// the halo is renewed, while the cloud's points are those of the step's start (the thin walls compare each point's
+// move by index). Counted over each rank's own points.
+template <int D> std::size_t FlowSolver<D>::keepOnTheFluidSide() {
+    if (settings_.movement == Movement::frozen) return 0;
+    const std::size_t own = owned();
+    const std::vector<Vec<D>> moved(cloud_.positions().begin(), cloud_.positions().begin() + static_cast<std::ptrdiff_t>(own));
+    const double d = settings_.management.wallDistance;
+    boundaries_->keepBehindThinWalls(cloud_, lastGood_->valid ? lastGood_->cloud.positions() : std::vector<Vec<D>>{}, d);
+    keepInsideWalls(cloud_, boundaries_->closedWalls(), d);
+    std::size_t pushed = 0;
+    for (std::size_t i = 0; i < own; ++i) pushed += cloud_.positions()[i] != moved[i];
+    return sumOverRanks(pushed);
 }
 
 // 2-4. Walls, Delaunay complex, free surface (METHOD §6, §7.6).
@@ -345,11 +362,6 @@ template <int D>
 void FlowSolver<D>::updateFluid() {
     {
         ScopedPhase phase(timers_, "management");
-        report_.pushedBack = 0;
-        if (settings_.movement != Movement::frozen)
-            report_.pushedBack = boundaries_->keepBehindThinWalls(cloud_, lastGood_->valid ? lastGood_->cloud.positions() : std::vector<Vec<D>>{},
-                                                                  settings_.management.wallDistance) +
-                                 keepInsideWalls(cloud_, boundaries_->closedWalls(), settings_.management.wallDistance);
         updateSmoothingLengths();
         report_.hiddenWalls = boundaries_->hiddenWallPoints(cloud_, settings_.management.wallDistance, hiddenWalls_);
         complex_.hideWallPoints(hiddenWalls_);

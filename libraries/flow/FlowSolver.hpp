@@ -199,6 +199,7 @@ private:
     struct Subdomain; ///< a decomposed run's region, halo and communicator (FlowSolverParallel.cpp)
     void readState(double startTime);
     void checkInsideWalls();
+    std::size_t keepOnTheFluidSide();
     void interpolateToNewPoints(std::size_t firstAdded, const std::vector<bool>& remove);
     void buildActive();
     void hydrostaticPressure();
@@ -229,8 +230,8 @@ private:
     void startState();
     std::int64_t startIndex_ = 0; ///< the time index the run started from (its first step's last good state)
     void handOverMasses(std::size_t firstAdded, const std::vector<bool>& remove);
-    template <class Takes>
-    void giveToNearest(const NeighbourSearch<D>& search, std::size_t i, Takes&& takes);
+    template <class Gives, class Takes>
+    void giveToNearest(const NeighbourSearch<D>& search, Gives&& gives, Takes&& takes);
     std::vector<double> volumeChangeAsked() const;
     bool displaceForVolume(); ///< the artificial displacement of correctVolume; whether it moved points
     /// surfaceDisplacement's part of the displacement, for the asks e (volumeChangeAsked)

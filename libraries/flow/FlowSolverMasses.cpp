@@ -43,33 +43,55 @@ void FlowSolver<D>::handOverMasses(std::size_t firstAdded, const std::vector<boo
     exchange.adapt(role, target, m, false);
     // A deleted point without a neighbour with mass in its support (spray next to a dry wall) gives its
     // mass to the nearest point of the fluid that stays.
-    for (std::size_t i = 0; i < firstAdded; ++i)
-        if (remove[i] && m[i] > 0) giveToNearest(search, i, [&](std::size_t j) { return role[j] == MassRole::regular && m[j] > 0; });
-    for (std::size_t i = 0; i < cloud_.size(); ++i)
-        if (remove[i]) report_.massLost += m[i];
+    giveToNearest(search, [&](std::size_t i) { return i < firstAdded && remove[i] && m[i] > 0; },
+                  [&](std::size_t j) { return role[j] == MassRole::regular && m[j] > 0; });
+    double lost = 0;
+    for (std::size_t i = 0; i < owned(); ++i)
+        if (remove[i]) lost += m[i];
+    report_.massLost += sumOverRanks(lost);
 }
 
-// All of point i's mass to the nearest point j with takes(j), the search widening from 3 h until one is
-// found (rare: a few points per run, so the cost does not matter). Conserves the total exactly.
+// All the mass of each point i with gives(i) to the nearest point j with takes(j), the search widening from 3 h
+// until one is found (rare: a few points per run, so the cost does not matter). Conserves the total exactly. A
+// decomposed run: each rank gives its own points' (the search may reach past its halo, beyond which only the
+// owner sees the nearest: behind a thin wall the nearest point on the same side can be far), what goes to a halo
+// point reaches its owner, and the halo's copies are then their owners'.
 template <int D>
-template <class Takes>
-void FlowSolver<D>::giveToNearest(const NeighbourSearch<D>& search, std::size_t i, Takes&& takes) {
+template <class Gives, class Takes>
+void FlowSolver<D>::giveToNearest(const NeighbourSearch<D>& search, Gives&& gives, Takes&& takes) {
     auto& m = cloud_.scalarField(massName);
-    const Vec<D>& x = cloud_.positions()[i];
+    const std::size_t giving = subdomain_ ? owned() : cloud_.size();
+    std::vector<double> toOthers;
+    bool any = false;
     std::vector<std::uint32_t> near;
-    for (double radius = 3 * cloud_.h()[i]; radius < 1e3 * cloud_.h()[i]; radius *= 2) {
-        search.within(x, radius, near);
-        std::size_t best = cloud_.size();
-        double bestD2 = 0;
-        for (std::uint32_t j : near) {
-            const double d2 = (cloud_.positions()[j] - x).squaredNorm();
-            if (j != i && takes(j) && (best == cloud_.size() || d2 < bestD2)) best = j, bestD2 = d2;
+    for (std::size_t i = 0; i < giving; ++i) {
+        if (!gives(i)) continue;
+        any = true;
+        const Vec<D>& x = cloud_.positions()[i];
+        for (double radius = 3 * cloud_.h()[i]; radius < 1e3 * cloud_.h()[i]; radius *= 2) {
+            search.within(x, radius, near);
+            std::size_t best = cloud_.size();
+            double bestD2 = 0;
+            for (std::uint32_t j : near) {
+                const double d2 = (cloud_.positions()[j] - x).squaredNorm();
+                if (j != i && takes(j) && (best == cloud_.size() || d2 < bestD2)) best = j, bestD2 = d2;
+            }
+            if (best == cloud_.size()) continue;
+            if (best < giving) {
+                m[best] += m[i];
+            } else {
+                if (toOthers.empty()) toOthers.assign(cloud_.size(), 0.0);
+                toOthers[best] += m[i];
+            }
+            m[i] = 0;
+            break;
         }
-        if (best == cloud_.size()) continue;
-        m[best] += m[i];
-        m[i] = 0;
-        return;
     }
+    if (!subdomain_ || !anywhere(any)) return;
+    toOthers.resize(cloud_.size(), 0.0);
+    subdomain_->halo->addToOwners(toOthers);
+    for (std::size_t i = 0; i < giving; ++i) m[i] += toOthers[i];
+    subdomain_->halo->update(m);
 }
 
 // 7-10. Representative masses (§5.2-5.4) and densities (Eq. 24). Points of the fluid without mass (added
@@ -102,9 +124,8 @@ void FlowSolver<D>::updateMasses() {
     report_.massUnmatched = exchange.adapt(role, target, m, false).unmatched;
     // A wall point the fluid left behind may have no neighbour with mass within its support (a splash that
     // touched the wall and flew on as spray): its mass goes to the nearest fluid point instead.
-    for (std::size_t i = 0; i < n; ++i)
-        if (role[i] == MassRole::flagged && m[i] > 0)
-            giveToNearest(search, i, [&](std::size_t j) { return inFluid_[j] && m[j] > 0; });
+    giveToNearest(search, [&](std::size_t i) { return role[i] == MassRole::flagged && m[i] > 0; },
+                  [&](std::size_t j) { return inFluid_[j] && m[j] > 0; });
     if (settings_.masses.smoothing) {
         for (std::size_t i = 0; i < n; ++i) role[i] = inside[i] ? MassRole::regular : MassRole::frozen;
         exchange.adapt(role, target, m, true);

@@ -139,12 +139,6 @@ template <int D> Cloud<D> FlowSolver<D>::ownedPart(const Cloud<D>& cloud, std::s
 
 template <int D> void FlowSolver<D>::startSubdomain(const ParallelRun& parallel) {
     const Communicator& world = parallel.world;
-    // What the decomposed step does not do yet: refused with the place that asks for it, on every rank alike.
-    if (!boundaries_->thinWalls().empty())
-        throw InputError(SourceLocation{case_.system("pointCloudDict").string(), 0}, "fluidSide",
-                         "no thin walls (fluidSide both) in a decomposed run (not available with -parallel yet: run "
-                         "the case on one process)",
-                         "both");
     const DecompositionSettings settings = readDecompositionSettings(case_.system("decomposeCloudDict"));
     if (settings.subdomains != world.size())
         throw InputError(case_.readSystem("decomposeCloudDict").whereOf("numberOfSubdomains"), "numberOfSubdomains",
@@ -173,6 +167,7 @@ template <int D> void FlowSolver<D>::startSubdomain(const ParallelRun& parallel)
 
 template <int D> void FlowSolver<D>::renewHalo() {
     if (!subdomain_) return;
+    ScopedPhase phase(timers_, "halo"); // the renewals' own line in the cost table (within move and management)
     Subdomain& s = *subdomain_;
     s.halo->remove(cloud_);
     // Points go to the owners of their regions when the pressure solver builds a fresh hierarchy anyway (its next
@@ -223,6 +218,7 @@ template <int D> void FlowSolver<D>::appendHalo() {
 template <int D>
 std::vector<std::int64_t> FlowSolver<D>::renewHaloAfterManagement(std::size_t firstAdded, const std::vector<bool>& remove,
                                                                   std::int64_t counterBefore) {
+    ScopedPhase phase(timers_, "halo");
     Subdomain& s = *subdomain_;
     // The complex's points by id (ids are unique over the ranks and a point keeps its id), to find them after.
     std::vector<std::pair<std::int64_t, std::size_t>> before(complex_.size());

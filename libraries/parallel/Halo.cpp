@@ -3,6 +3,7 @@
 #include "parallel/Halo.hpp"
 
 #include "core/Error.hpp"
+#include "gfdm/NeighbourSearch.hpp"
 #include "parallel/PointExchange.hpp"
 
 #include <algorithm>
@@ -86,7 +87,18 @@ private:
         for (int d = 0; d < D; ++d) cells = std::max(cells, (hi[d] - lo[d]) / side + 5);
         usable = cells < static_cast<double>(axisCells);
         if (!usable) return;
-        // The cells with a point (one key each, a few thousand points to a cell), then each grown by two cells.
+        // The cells with a point, then each grown by two cells: on a dense map of the lattice when it is small (the
+        // cells in lexicographic order are the keys in order: no sort), else as sorted keys.
+        Eigen::Matrix<std::int64_t, D, 1> dims;
+        double total = 1;
+        for (int d = 0; d < D; ++d) {
+            dims[d] = static_cast<std::int64_t>(std::floor((hi[d] - lo[d]) / side)) + 5;
+            total *= static_cast<double>(dims[d]);
+        }
+        if (total <= std::max(1e6, 8.0 * static_cast<double>(x.size()))) {
+            fillDense(x, dims);
+            return;
+        }
         std::vector<std::int64_t> seen;
         for (const Vec<D>& p : x) seen.push_back(keyOf(p));
         std::sort(seen.begin(), seen.end());
@@ -95,17 +107,46 @@ private:
         for (std::int64_t key : seen) {
             Eigen::Matrix<std::int64_t, D, 1> cell;
             for (int d = D - 1; d >= 0; --d, key >>= bitsPerAxis) cell[d] = key & mask;
-            Eigen::Matrix<std::int64_t, D, 1> shift = Eigen::Matrix<std::int64_t, D, 1>::Constant(-2);
-            for (;;) { // every shift in [-2, 2]^D
-                keys.push_back(pack(cell + shift));
-                int d = 0;
-                while (d < D && shift[d] == 2) shift[d++] = -2;
-                if (d == D) break;
-                ++shift[d];
-            }
+            forEachShift([&](const Eigen::Matrix<std::int64_t, D, 1>& shift) { keys.push_back(pack(cell + shift)); });
         }
         std::sort(keys.begin(), keys.end());
         keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    }
+    /// f(shift) for every shift in [-2, 2]^D.
+    template <class F> static void forEachShift(F&& f) {
+        Eigen::Matrix<std::int64_t, D, 1> shift = Eigen::Matrix<std::int64_t, D, 1>::Constant(-2);
+        for (;;) {
+            f(shift);
+            int d = 0;
+            while (d < D && shift[d] == 2) shift[d++] = -2;
+            if (d == D) break;
+            ++shift[d];
+        }
+    }
+    void fillDense(const std::vector<Vec<D>>& x, const Eigen::Matrix<std::int64_t, D, 1>& dims) {
+        auto index = [&](const Eigen::Matrix<std::int64_t, D, 1>& c) {
+            std::int64_t k = 0;
+            for (int d = 0; d < D; ++d) k = k * dims[d] + c[d];
+            return static_cast<std::size_t>(k);
+        };
+        std::size_t cells = 1;
+        for (int d = 0; d < D; ++d) cells *= static_cast<std::size_t>(dims[d]);
+        std::vector<char> seen(cells, 0), grown(cells, 0);
+        std::vector<Eigen::Matrix<std::int64_t, D, 1>> occupied;
+        for (const Vec<D>& p : x) {
+            const Eigen::Matrix<std::int64_t, D, 1> c = cellOf(p); // from 2 to dims - 3: the growth stays inside
+            char& s = seen[index(c)];
+            if (!s) occupied.push_back(c);
+            s = 1;
+        }
+        for (const Eigen::Matrix<std::int64_t, D, 1>& c : occupied)
+            forEachShift([&](const Eigen::Matrix<std::int64_t, D, 1>& shift) { grown[index(c + shift)] = 1; });
+        Eigen::Matrix<std::int64_t, D, 1> c = Eigen::Matrix<std::int64_t, D, 1>::Zero();
+        for (std::size_t k = 0; k < cells; ++k) {
+            if (grown[k]) keys.push_back(pack(c));
+            int d = D - 1;
+            while (d >= 0 && ++c[d] == dims[d]) c[d--] = 0;
+        }
     }
 };
 
@@ -160,23 +201,59 @@ template <int D> Halo<D> Halo<D>::append(Cloud<D>& cloud, double width, const Co
             halo.sendTo_[r].push_back(i);
         }
     }
-    // How many each rank sends here: the owners of the halo points, in arrival order (by rank).
-    std::vector<std::vector<char>> counts(n);
-    for (int r = 0; r < n; ++r) {
-        const std::int64_t k = static_cast<std::int64_t>(halo.sendTo_[r].size());
-        counts[r].resize(sizeof k);
-        std::memcpy(counts[r].data(), &k, sizeof k);
-    }
-    const std::vector<std::vector<char>> arriving = exchangeBytes(counts, comm);
+    halo.keepNearest(cloud, width);
+    // The kept points, with every column; their owners in arrival order (by rank).
     receivePoints(cloud, halo.sendTo_, comm);
     halo.size_ = cloud.size() - halo.owned_;
-    for (int r = 0; r < n; ++r) {
-        std::int64_t k = 0;
-        std::memcpy(&k, arriving[r].data(), sizeof k);
-        halo.owners_.insert(halo.owners_.end(), static_cast<std::size_t>(k), r);
-    }
     if (halo.owners_.size() != halo.size_) throw RuntimeError("Halo: the halo's points and their owners disagree");
     return halo;
+}
+
+// The cells' points lie up to about 1.5 width away: their positions go first, the receiver keeps those within
+// `width` of one of its points (a fifth of the 2D peer case's candidates are not: every phase would work on them
+// for nothing), and only those are sent whole. Sets owners_ (the kept points' owners, by rank).
+template <int D> void Halo<D>::keepNearest(const Cloud<D>& cloud, double width) {
+    const int n = comm_.size();
+    std::vector<std::vector<char>> positions(n);
+    for (int r = 0; r < n; ++r) {
+        positions[r].resize(sendTo_[r].size() * sizeof(Vec<D>));
+        char* p = positions[r].data();
+        for (std::size_t i : sendTo_[r]) {
+            std::memcpy(p, cloud.positions()[i].data(), sizeof(Vec<D>));
+            p += sizeof(Vec<D>);
+        }
+    }
+    const std::vector<std::vector<char>> candidates = exchangeBytes(positions, comm_);
+    // An own point within `width` of another rank's point lies in that rank's cells and near its box: it is one of
+    // those this rank sends it, the band along the cuts (a tenth of the own points in the 2D peer case).
+    std::vector<std::size_t> band;
+    for (const std::vector<std::size_t>& list : sendTo_) band.insert(band.end(), list.begin(), list.end());
+    std::sort(band.begin(), band.end());
+    band.erase(std::unique(band.begin(), band.end()), band.end());
+    std::vector<Vec<D>> own(band.size());
+    for (std::size_t k = 0; k < band.size(); ++k) own[k] = cloud.positions()[band[k]];
+    const NeighbourSearch<D> search(own);
+    std::vector<std::vector<char>> keep(n);
+    owners_.clear();
+    for (int r = 0; r < n; ++r) {
+        const std::size_t count = candidates[r].size() / sizeof(Vec<D>);
+        keep[r].resize(count);
+        for (std::size_t j = 0; j < count; ++j) {
+            Vec<D> x;
+            std::memcpy(x.data(), candidates[r].data() + j * sizeof(Vec<D>), sizeof(Vec<D>));
+            keep[r][j] = search.nearestDistance(x) <= width ? 1 : 0;
+            if (keep[r][j]) owners_.push_back(r);
+        }
+    }
+    const std::vector<std::vector<char>> kept = exchangeBytes(keep, comm_);
+    for (int r = 0; r < n; ++r) {
+        if (kept[r].size() != sendTo_[r].size())
+            throw RuntimeError("Halo: rank " + std::to_string(r) + " answered for another number of points");
+        std::vector<std::size_t> list;
+        for (std::size_t j = 0; j < sendTo_[r].size(); ++j)
+            if (kept[r][j]) list.push_back(sendTo_[r][j]);
+        sendTo_[r] = std::move(list);
+    }
 }
 
 template <int D> template <typename T> void Halo<D>::updateItems(std::vector<T>& values) const {

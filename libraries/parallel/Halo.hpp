@@ -11,8 +11,8 @@
 //     const double volume = world.sum(total);
 //
 // Notes: the halo holds every point of another rank within `width` of one of this rank's points, with every
-// column, and a few more: those in the cells of side width / 2 within two cells of a cell with a point of this
-// rank (up to about 1.5 width away), inside `width` of this rank's bounding box. A phase whose result at a point depends on the points within R of it gives each owned point
+// column, and no other (found among those in the cells of side width / 2 within two cells of a cell with a point
+// of this rank, inside `width` of this rank's bounding box, then each checked against the own points). A phase whose result at a point depends on the points within R of it gives each owned point
 // its serial result when width >= R. update() is collective; append() too. The cloud's first owned() points
 // must not be reordered while the halo is in use; points added by the caller go after the halo.
 #pragma once
@@ -55,6 +55,7 @@ public:
     void remove(Cloud<D>& cloud) const;
 
 private:
+    void keepNearest(const Cloud<D>& cloud, double width);
     template <typename T> void updateItems(std::vector<T>& values) const;
     Communicator comm_ = Communicator::world();
     std::size_t owned_ = 0, size_ = 0;

@@ -278,6 +278,44 @@ check "... Σ m̂ = M(0) + in - out to 1e-12 at every step" \
 check "... water left through the outlet" \
     awk '!/^#/ { out = $3 } END { exit !(out > 0) }' "$work/${open}Long/postProcessing/ledger/0/ledger.dat"
 
+# Thin walls (fluidSide both): the dam break against a baffle of zero thickness (an STL plate at x = 0.1 with a
+# gap of 2.5 h under it; the cut at the column's edge, x = 0.057, the plate within rank 0's halo), on 1 rank and
+# decomposed on 2, every solver tolerance 1e-13, to t = 0.15 s. A point the move took through the plate is put back
+# where it started (keepBehindThinWalls, before the halo is renewed: by index); the complex, the stencils, the
+# masses' exchange and the merges do not reach through it; a dried point's mass goes to the nearest point on its
+# side, found by its owner (FlowSolver::giveToNearest). Measured: the serial run's points, masses and volume to the
+# printed digits until t = 0.12 and within 1.5e-9 to 0.134; the water reaches the plate at t = 0.072 and passes under it. This
+# case is sensitive to round-off: the serial run itself, with its AMG hierarchies renewed at other steps (written
+# every step), parts from the run written every 0.05 s at t = 0.077 (to 0.1 s: 5e-5 of the volume, 0.16 % of the points
+# apart), 3 ranks at 0.082, 2 ranks at 0.136 (to 0.15 s: 3.1e-3 and 0.4 %). Bounds: equal to
+# 1e-9 until t = 0.075 (the water at the plate), within 1e-2 and 2 % of the points after.
+baffle=baffle
+cp -r "$work/$dam" "$work/$baffle"
+rm -rf "$work/$baffle"/processor* "$work/$baffle/postProcessing" "$work/$baffle"/0.[0-9]* "$work/$baffle/cloud.pvd"
+mkdir -p "$work/$baffle/constant/triSurface"
+printf 'solid baffle\n  facet normal 1 0 0\n    outer loop\n      vertex 0.1 0.02 -0.05\n      vertex 0.1 0.2 -0.05\n      vertex 0.1 0.2 0.05\n    endloop\n  endfacet\n  facet normal 1 0 0\n    outer loop\n      vertex 0.1 0.02 -0.05\n      vertex 0.1 0.2 0.05\n      vertex 0.1 0.02 0.05\n    endloop\n  endfacet\nendsolid baffle\n' \
+    > "$work/$baffle/constant/triSurface/baffle.stl"
+sed -i '/^walls$/ { n; s/^($/(\n    { name baffle; shape { type stl; file "baffle.stl"; } fluidSide both; }/ }' "$work/$baffle/system/pointCloudDict"
+sed -i 's/^\( *tank *{ type slip; }\)/\1\n    baffle      { type slip; }/' "$work/$baffle/system/gfdmSolution"
+"$bin/pointCloudGenerate" -case "$work/$baffle" -noReport > "$work/generateBaffle.out" 2>&1
+check "the dam break against a baffle generates" test $? -eq 0
+cp -r "$work/$baffle" "$work/${baffle}2"
+"$bin/meshfreeFoam" -case "$work/$baffle" > "$work/baffleSerial.out" 2>&1
+check "the serial dam break against a baffle runs" test $? -eq 0
+check "... points pushed back from the baffle" grep -q "pushed back from walls [1-9]" "$work/baffleSerial.out"
+check "... the water passed under it" awk '!/^#/ { x = $2 } END { exit !(x > 0.12) }' "$work/$baffle/postProcessing/front/0/front.dat"
+decompose ${baffle}2 2 rcb
+mpi 2 baffle2 meshfreeFoam -case "$work/${baffle}2" -parallel
+check "baffle: meshfreeFoam -parallel on 2 ranks runs to the end (got $rc)" test "$rc" -eq 0
+check "... the serial run's points, masses and volume to 1e-9 until t = 0.075, then within 1e-2 and 2 % of the points" \
+    awk 'NR == FNR { v[FNR] = $3; n[FNR] = $2; m[FNR] = $4; next }
+         { d = $3 - v[FNR]; if (d < 0) d = -d; dn = $2 - n[FNR]; if (dn < 0) dn = -dn
+           if ($1 <= 0.075 && (d > 1e-9 * v[FNR] || dn != 0 || $4 != m[FNR])) bad++
+           if (d > 1e-2 * v[FNR] || dn > 0.02 * n[FNR]) bad++ }
+         END { exit bad > 0 || FNR < 20 }' <(monitor $baffle) <(monitor ${baffle}2)
+check "... points pushed back from the baffle in the decomposed run too" grep -q "pushed back from walls [1-9]" "$work/baffle2.out"
+check "... and the water passed under it" awk '!/^#/ { x = $2 } END { exit !(x > 0.12) }' "$work/${baffle}2/postProcessing/front/0/front.dat"
+
 # Restart: the 2-rank run continued from its latest time to 0.25 s.
 sed -i 's/^endTime .*/endTime 0.25;/; s/^startFrom .*/startFrom latestTime;/' "$work/${dam}2/system/controlDict"
 mpi 2 restart meshfreeFoam -case "$work/${dam}2" -parallel

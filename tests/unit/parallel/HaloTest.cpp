@@ -48,12 +48,12 @@ template <int D> void checkHalo() {
         ++needed;
         EXPECT_TRUE(here.count(all.ids()[j])) << "id " << all.ids()[j] << " missing on rank " << world.rank();
     }
-    EXPECT_GE(cloud.size(), needed);
-    // And no point far from every owned one: the halo's cells (width / 2, grown by two) reach 1.5 width per axis.
+    // And no other: the cells' points beyond the width are trimmed.
+    EXPECT_EQ(cloud.size(), needed); // the own points among them
     for (std::size_t j = owned; j < cloud.size(); ++j) {
         double nearest = std::numeric_limits<double>::infinity();
         for (std::size_t i = 0; i < owned; ++i) nearest = std::min(nearest, (cloud.positions()[j] - cloud.positions()[i]).norm());
-        EXPECT_LE(nearest, 1.5 * std::sqrt(double(D)) * width) << "halo id " << cloud.ids()[j] << " on rank " << world.rank();
+        EXPECT_LE(nearest, width) << "halo id " << cloud.ids()[j] << " on rank " << world.rank();
     }
     for (std::size_t i = owned; i < cloud.size(); ++i) {
         const auto id = static_cast<std::size_t>(cloud.ids()[i]);
@@ -136,10 +136,9 @@ TEST(Halo, TakesThePointsNearTheRanksPointsNotEveryPointInItsBoxOnAnyNumberOfRan
         EXPECT_EQ(here.size(), 1u) << "the floor's box holds all 443 points of the water";
         EXPECT_TRUE(here.count(100000 + 441)) << "the point 0.2 m above the floor";
     } else if (world.rank() == 1) {
-        // The floor within 0.3 of the point above it (x from 0.8 to 1.2: 9 points), and a few more of its cells.
+        // The floor within 0.3 of the point above it (x from 0.8 to 1.2: 9 points), and no more.
         for (std::int64_t id : here) EXPECT_LT(id, 100000);
-        EXPECT_GE(here.size(), 9u);
-        EXPECT_LE(here.size(), 25u);
+        EXPECT_EQ(here.size(), 9u);
     }
 }
 
