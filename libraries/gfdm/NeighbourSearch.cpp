@@ -227,13 +227,13 @@ void NeighbourSearch<D>::within(const Vec<D>& x, double radius, std::vector<std:
     std::erase_if(out, [&](std::uint32_t j) { return walls_.crosses(x, positions_[j]); });
 }
 
-template <int D> double NeighbourSearch<D>::nearestDistance(const Vec<D>& x) const {
+template <int D> double NeighbourSearch<D>::nearestDistance(const Vec<D>& x, double eps) const {
     if (impl_->size == 0) return std::numeric_limits<double>::infinity();
     std::uint32_t index = 0;
     double d2 = 0;
     nanoflann::KNNResultSet<double, std::uint32_t> result(1);
     result.init(&index, &d2);
-    impl_->tree.findNeighbors(result, x.data(), nanoflann::SearchParams());
+    impl_->tree.findNeighbors(result, x.data(), nanoflann::SearchParams(32, static_cast<float>(eps)));
     return std::sqrt(d2);
 }
 

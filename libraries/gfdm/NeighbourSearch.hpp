@@ -74,8 +74,9 @@ public:
 
     /// Replace `out` by the indices of all points with |x_j - x| <= radius, unsorted.
     void within(const Vec<D>& x, double radius, std::vector<std::uint32_t>& out) const;
-    /// The distance from x to the nearest point (infinity when the tree is empty); thin walls not considered.
-    double nearestDistance(const Vec<D>& x) const;
+    /// The distance from x to the nearest point (infinity when the tree is empty); thin walls not considered. With
+    /// eps > 0 an approximate search, faster: the distance to a point within (1 + eps) times the nearest's.
+    double nearestDistance(const Vec<D>& x, double eps = 0) const;
 
     /// S_i = {j : |x_j - x_i| <= factor h_i} for every point (i itself included). Reuses the capacity
     /// of `out`. std::invalid_argument unless h.size() == size() (a stale tree).

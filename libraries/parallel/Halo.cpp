@@ -241,7 +241,9 @@ template <int D> void Halo<D>::keepNearest(const Cloud<D>& cloud, double width) 
         for (std::size_t j = 0; j < count; ++j) {
             Vec<D> x;
             std::memcpy(x.data(), candidates[r].data() + j * sizeof(Vec<D>), sizeof(Vec<D>));
-            keep[r][j] = search.nearestDistance(x) <= width ? 1 : 0;
+            // An approximate search first (within 1.5 times the nearest's distance): exact only where it cannot tell.
+            const double d = search.nearestDistance(x, 0.5);
+            keep[r][j] = d <= width || (d <= 1.5 * width && search.nearestDistance(x) <= width) ? 1 : 0;
             if (keep[r][j]) owners_.push_back(r);
         }
     }
