@@ -4,9 +4,11 @@
 #include "core/Error.hpp"
 #include "linearSolvers/DirectSolver.hpp"
 #include "linearSolvers/StencilAssembly.hpp"
+#include "parallel/PointExchange.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace conflux {
@@ -141,15 +143,97 @@ template <int D> SolveResult ActiveSystem<D>::trySolveSystem(LinearSolver& solve
     const std::vector<double> b = rows_.ownedEntries(rhs_);
     std::vector<double> own = rows_.ownedEntries(x);
     const SolveResult r = solver.trySolve(b, own, tolerance);
+    spreadSolution(own, x);
+    return r;
+}
+
+// The own rows' values into x, the halo rows' their owners' (a halo point without a row on its owner keeps its
+// local value; no own row reaches it, DistributedRows checks).
+template <int D> void ActiveSystem<D>::spreadSolution(const std::vector<double>& own, std::vector<double>& x) const {
     rows_.scatter(own, x);
-    // The halo rows' values: their owners' (a halo point without a row on its owner keeps its local value; no own
-    // row reaches it, DistributedRows checks).
     std::vector<double> atPoints(halo_->owned() + halo_->size(), 0.0);
     for (std::size_t k = 0; k < toFull.size(); ++k) atPoints[toFull[k]] = x[k];
     halo_->update(atPoints);
     for (std::size_t k = 0; k < toFull.size(); ++k)
         if (!ownsRow(k) && rows_.globalRowOf(k) >= 0) x[k] = atPoints[toFull[k]];
-    return r;
+}
+
+// A decomposed run's last resort, as the serial run's: the whole system gathered on rank 0, its sparse LU there,
+// each rank's part of the solution sent back (collective). Rare (the serial 2D peer case needs none in 3 000
+// steps; a decomposed one stopped at t = 0.82 s on a hydrostatic system whose GMRES stalled at 6e-3), so the
+// one rank's work does not weigh; a system beyond directFallbackRows rows is left to the Krylov result.
+template <int D>
+SolveResult ActiveSystem<D>::gatheredDirectSolve(const CsrMatrix& matrix, std::vector<double>& x, double tolerance,
+                                                 const SolveResult& krylov) {
+    if (rows_.globalRows() > static_cast<GlobalIndex>(directFallbackRows)) return krylov;
+    const CsrMatrix own = rows_.ownedRows(matrix);
+    const std::vector<double> b = rows_.ownedEntries(rhs_);
+    // To rank 0: the first row, the number of rows, then each row's length, columns and values, and b.
+    std::vector<std::vector<char>> out(static_cast<std::size_t>(comm_.size()));
+    std::vector<char>& mine = out[0];
+    const auto put = [&](const auto& value) {
+        const char* p = reinterpret_cast<const char*>(&value);
+        mine.insert(mine.end(), p, p + sizeof value);
+    };
+    put(rows_.firstRow());
+    put(static_cast<GlobalIndex>(own.rows()));
+    for (LocalIndex i = 0; i < own.rows(); ++i) {
+        const CsrMatrix::ConstRow row = own.row(i);
+        put(static_cast<GlobalIndex>(row.columns.size()));
+        for (std::size_t k = 0; k < row.columns.size(); ++k) put(row.columns[k]), put(row.values[k]);
+        put(b[static_cast<std::size_t>(i)]);
+    }
+    const std::vector<std::vector<char>> gathered = exchangeBytes(out, comm_);
+    std::vector<std::vector<char>> back(static_cast<std::size_t>(comm_.size()));
+    if (comm_.rank() == 0) {
+        CsrMatrix A(rows_.globalRows());
+        std::vector<double> all(static_cast<std::size_t>(rows_.globalRows()), 0.0), y(all.size(), 0.0);
+        std::vector<std::pair<GlobalIndex, GlobalIndex>> parts; // (first row, rows) per rank
+        for (const std::vector<char>& bytes : gathered) {
+            const char* p = bytes.data();
+            const auto take = [&](auto& value) {
+                std::memcpy(&value, p, sizeof value);
+                p += sizeof value;
+            };
+            GlobalIndex first = 0, count = 0;
+            take(first), take(count);
+            parts.emplace_back(first, count);
+            for (GlobalIndex i = 0; i < count; ++i) {
+                GlobalIndex length = 0;
+                take(length);
+                CsrMatrix::Row row = A.appendRow(static_cast<LocalIndex>(length));
+                for (GlobalIndex k = 0; k < length; ++k) take(row.columns[k]), take(row.values[k]);
+                take(all[static_cast<std::size_t>(first + i)]);
+            }
+        }
+        SolveResult d;
+        try {
+            DirectSolver direct(std::max(1e-10, tolerance));
+            direct.setMatrix(A);
+            d = direct.trySolve(all, y);
+        } catch (const RuntimeError&) { // singular: the Krylov result stands
+            d.converged = false;
+        }
+        for (std::size_t r = 0; r < parts.size(); ++r) {
+            std::vector<char>& reply = back[r];
+            const double flags[2] = {d.converged ? 1.0 : 0.0, d.finalRelativeResidual};
+            reply.resize(sizeof flags + static_cast<std::size_t>(parts[r].second) * sizeof(double));
+            std::memcpy(reply.data(), flags, sizeof flags);
+            std::memcpy(reply.data() + sizeof flags, y.data() + parts[r].first, static_cast<std::size_t>(parts[r].second) * sizeof(double));
+        }
+    }
+    const std::vector<std::vector<char>> answer = exchangeBytes(back, comm_);
+    double flags[2] = {0, 0};
+    std::memcpy(flags, answer[0].data(), sizeof flags);
+    if (flags[0] == 0) return krylov;
+    std::vector<double> solution(static_cast<std::size_t>(own.rows()));
+    std::memcpy(solution.data(), answer[0].data() + sizeof flags, solution.size() * sizeof(double));
+    spreadSolution(solution, x);
+    ++directSolves;
+    SolveResult d;
+    d.converged = true;
+    d.finalRelativeResidual = flags[1];
+    return d;
 }
 
 template <int D>
@@ -505,9 +589,9 @@ SolveResult ActiveSystem<D>::solveWithFreshSetupOnFailure(LinearSolver& solver, 
         r = trySolveSystem(solver, x, tolerance);
         if (r.converged) return r;
     }
-    if (halo_ || fallback == DirectFallback::no || !solver.settings().directFallback || !matrix.isSerial() ||
-        static_cast<std::size_t>(matrix.rows()) > directFallbackRows)
-        return r;
+    if (fallback == DirectFallback::no || !solver.settings().directFallback) return r;
+    if (halo_) return gatheredDirectSolve(matrix, x, tolerance, r);
+    if (!matrix.isSerial() || static_cast<std::size_t>(matrix.rows()) > directFallbackRows) return r;
     try {
         DirectSolver direct(std::max(1e-10, solver.settings().tolerance));
         direct.setMatrix(matrix);

@@ -137,6 +137,8 @@ private:
     bool holdUndominatedRows();
     enum class DirectFallback { yes, no };
     /// tolerance 0: the solver's own. matrix: the one the solver has (matrix_, or velocityMatrix_).
+    SolveResult gatheredDirectSolve(const CsrMatrix& matrix, std::vector<double>& x, double tolerance, const SolveResult& krylov);
+    void spreadSolution(const std::vector<double>& own, std::vector<double>& x) const;
     SolveResult solveWithFreshSetupOnFailure(LinearSolver& solver, std::vector<double>& x,
                                              DirectFallback direct = DirectFallback::yes, double tolerance = 0);
     SolveResult solveWithFreshSetupOnFailure(LinearSolver& solver, const CsrMatrix& matrix, std::vector<double>& x,
