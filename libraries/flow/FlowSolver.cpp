@@ -67,6 +67,7 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time, const Parallel
     boundaries_ = std::make_unique<Boundaries<D>>(settings_.wallConditions, settings_.wallConditionsAt,
                                                   cloud_.wallPatches(), geometry_.walls,
                                                   readCaseBodies<D>(case_, geometry_.walls), time_.time());
+    updateSpacing(); // a moving zone's body known (an InputError at its frame entry otherwise), placed at the start
     if (boundaries_->moving() && settings_.movement == Movement::frozen)
         throw InputError(case_.readSystem("gfdmSolution").whereOf("movement"), "movement",
                          "secondOrder or firstOrder: frozen (Eulerian) points cannot follow the moving walls of "
@@ -302,10 +303,19 @@ void FlowSolver<D>::checkInsideWalls() {
 }
 
 template <int D>
-void FlowSolver<D>::updateSmoothingLengths() {
+void FlowSolver<D>::updateSpacing() {
     // A refinement zone whose h follows a table: the field at the current time, which point management
-    // (merging, hole filling) then uses too. A static field is left alone (it costs nothing).
+    // (merging, hole filling), inflow layers and drops then use too; a zone that moves with a body: where the body
+    // is now (moveWalls put it there). A static field is left alone (it costs nothing).
     if (geometry_.spacing.timeVarying()) geometry_.spacing = geometry_.spacing.at(time_.time());
+    if (geometry_.spacing.moving())
+        geometry_.spacing = geometry_.spacing.placed([&](const std::string& b) { return boundaries_->placement(b); },
+                                                     boundaries_->bodyNames());
+}
+
+template <int D>
+void FlowSolver<D>::updateSmoothingLengths() {
+    updateSpacing();
     for (std::size_t i = 0; i < cloud_.size(); ++i)
         if (isFluidKind(cloud_.kinds()[i])) cloud_.h()[i] = geometry_.spacing(cloud_.positions()[i]);
 }

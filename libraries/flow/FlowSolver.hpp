@@ -226,6 +226,7 @@ private:
     std::size_t ownedHere(std::size_t first, std::size_t count) const;
     /// h of every fluid point from the spacing field at the current time (refinement zones may vary).
     void updateSmoothingLengths();
+    void updateSpacing(); ///< the spacing field at the current time, its moving zones where their bodies are
     void initialiseMasses();
     void startState();
     std::int64_t startIndex_ = 0; ///< the time index the run started from (its first step's last good state)

@@ -2,6 +2,7 @@
 #include "geometry/SpacingField.hpp"
 
 #include "core/Error.hpp"
+#include "core/Keys.hpp"
 #include "core/Log.hpp"
 
 #include <algorithm>
@@ -78,6 +79,9 @@ template <int D> const Keys& SpacingField<D>::keys() {
         k.scalar("transition", "distance outside the region over which h blends back to the base value [m]; 0: sharp")
             .defaultValue("0")
             .min(0);
+        k.word("frame", "a body of constant/geometry the region moves with (the shape where the body is at t = 0); "
+                        "without: fixed in space")
+            .optional();
         return k;
     }();
     static const Keys spacing = [] {
@@ -99,7 +103,8 @@ template <int D> SpacingField<D> SpacingField<D>::fromDict(const Dictionary& dic
         for (const Dictionary* z : d.dictList("refinementZones")) {
             const std::vector<std::pair<double, double>> table = readTable(*z);
             Zone zone{makeShape<D>(z->subDict("shape")), table.empty() ? z->get<double>("h") : interpolate(table, 0),
-                      z->get<double>("transition"), table};
+                      z->get<double>("transition"), table, z->has("frame") ? z->get<std::string>("frame") : std::string(),
+                      z->has("frame") ? z->whereOf("frame") : SourceLocation{}};
             // The finest h the zone ever asks for decides the warnings.
             double finest = zone.h;
             for (const auto& [t, hk] : table)
@@ -128,7 +133,7 @@ template <int D> SpacingField<D> SpacingField<D>::fromDict(const Dictionary& dic
 template <int D> double SpacingField<D>::operator()(const Vec<D>& x) const {
     double h = h_;
     for (const Zone& z : zones_) {
-        const double outside = std::max(0.0, z.shape->signedDistance(x));
+        const double outside = std::max(0.0, z.shape->signedDistance(z.frame.empty() ? x : z.placement.origin(x)));
         // A sharp zone (transition 0) is the zone's h on and inside its boundary, the base beyond.
         const double t = z.transition > 0 ? outside / z.transition : (outside > 0 ? 1.0 : 0.0);
         h = std::min(h, z.h + (h_ - z.h) * smoothstep(t));
@@ -151,6 +156,26 @@ template <int D> SpacingField<D> SpacingField<D>::at(double t) const {
     SpacingField field = *this;
     for (Zone& z : field.zones_)
         if (!z.hTable.empty()) z.h = interpolate(z.hTable, t);
+    return field;
+}
+
+template <int D> bool SpacingField<D>::moving() const {
+    return std::any_of(zones_.begin(), zones_.end(), [](const Zone& z) { return !z.frame.empty(); });
+}
+
+template <int D>
+SpacingField<D> SpacingField<D>::placed(const std::function<const RigidState<D>*(const std::string&)>& placementOf,
+                                        const std::vector<std::string>& bodyNames) const {
+    SpacingField field = *this;
+    for (Zone& z : field.zones_) {
+        if (z.frame.empty()) continue;
+        const RigidState<D>* state = placementOf(z.frame);
+        if (!state)
+            throw InputError(z.frameAt, "frame",
+                             "a body of constant/geometry (" + (bodyNames.empty() ? std::string("none") : joinWords(bodyNames)) + ")",
+                             "'" + z.frame + "'");
+        z.placement = *state;
+    }
     return field;
 }
 

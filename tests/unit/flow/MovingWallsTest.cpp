@@ -514,3 +514,71 @@ TEST(MovingWalls, VolumeCorrectionAndItsBudgetRunWithMovingWalls) {
     EXPECT_NEAR(run.time().time(), 0.3, 1e-12);
     EXPECT_NEAR(run.solver().complex().volume() / volume0, 1, 0.01);
 }
+
+// Adaptive refinement near a moving part (a refinement zone with `frame piston;`): the zone, a band of water ahead of
+// the piston, rides with it, h at every fluid point is the moved field's, and point management fills the water that
+// enters the zone to its finer spacing (and merges what it leaves behind).
+TEST(MovingWalls, ARefinementZoneMovesWithItsBodyAndTheWaterInItIsRefined) {
+    std::string tank = pistonTank(0.04);
+    const std::string base = "spacing { h " + std::to_string(0.04) + "; }";
+    ASSERT_NE(tank.find(base), std::string::npos);
+    tank.replace(tank.find(base), base.size(),
+                 "spacing { h 0.04; refinementZones ( { shape { type box; min (0.25 -0.1); max (0.35 0.5); } h 0.02; "
+                 "transition 0.1; frame piston; } ); }");
+    TestCase c(tank, control(0.4, 0.4), pistonWalls + pressureSolver);
+    c.write("constant/geometry", "bodies { piston { motion { type linearMotion; velocity (0.5 0); } } }");
+    SolverRun<2> run(c);
+    // The fluid points in the strip 0.5 <= x <= 0.55: at the base spacing now (beyond the zone's transition), inside
+    // the zone once it has moved 0.2 m (the water itself moves less: a fixed zone leaves the strip coarse). Hole
+    // filling leaves empty balls of up to rMax h = 0.45 h, sparser than the generator's 0.37 h (a zone whose h is
+    // 0.6 times the base adds almost none: tutorials/adaptiveRefinement/README.md); here half the base.
+    const auto strip = [&] {
+        std::size_t n = 0;
+        const Cloud<2>& cloud = run.solver().cloud();
+        for (std::size_t i = 0; i < cloud.size(); ++i)
+            if (cloud.kinds()[i] != PointKind::wall && cloud.positions()[i].x() >= 0.5 && cloud.positions()[i].x() <= 0.55) ++n;
+        return n;
+    };
+    const std::size_t before = strip();
+    run.toEnd(); // the piston at x = 0.2, the zone's box from x = 0.45 to 0.55, its transition 0.35 to 0.65
+    const std::size_t after = strip();
+    const Cloud<2>& cloud = run.solver().cloud();
+    std::size_t inside = 0, outside = 0;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (cloud.kinds()[i] == PointKind::wall) continue;
+        const double x = cloud.positions()[i].x();
+        if (x >= 0.45 && x <= 0.55) {
+            EXPECT_DOUBLE_EQ(cloud.h()[i], 0.02) << "at x = " << x;
+            ++inside;
+        } else if (x <= 0.35 || x >= 0.65) {
+            EXPECT_DOUBLE_EQ(cloud.h()[i], 0.04) << "at x = " << x;
+            ++outside;
+        }
+    }
+    std::printf("moving zone: the strip 0.5 <= x <= 0.55 held %zu fluid points at t = 0, %zu at 0.4 s (h 0.04 -> 0.02)\n",
+                before, after);
+    EXPECT_GT(inside, 0u);
+    EXPECT_GT(outside, 0u);
+    // Measured (build/tests/flowTests --gtest_filter='MovingWalls.ARefinementZone*'): 38 points, then 113 (2.97 times);
+    // the zone left in place (no frame) 47, and h is the base beside the moved piston. Bound: 1.8 times.
+    EXPECT_GT(static_cast<double>(after), 1.8 * static_cast<double>(before));
+}
+
+TEST(MovingWalls, ARefinementZoneOfAnUnknownBodyIsRejectedWithFileLine) {
+    std::string tank = pistonTank(0.04);
+    const std::string base = "spacing { h " + std::to_string(0.04) + "; }";
+    tank.replace(tank.find(base), base.size(),
+                 "spacing { h 0.04; refinementZones ( { shape { type box; min (0 0); max (0.1 0.3); } h 0.03; "
+                 "frame pistn; } ); }");
+    TestCase c(tank, control(0.05, 0.05), pistonWalls + pressureSolver);
+    c.write("constant/geometry", "bodies { piston { motion { type linearMotion; velocity (1 0); } } }");
+    try {
+        SolverRun<2> run(c);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.keyword(), "frame");
+        EXPECT_EQ(e.where().line, 1);
+        EXPECT_NE(std::string(e.what()).find("pistn"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("piston"), std::string::npos) << e.what();
+    }
+}

@@ -171,3 +171,42 @@ TEST(SpacingFieldTime, TheConstructorRejectsABadTable) {
     EXPECT_THROW(SpacingField<2>(0.04, {Zone{box, 0.02, 0.1, {{0, 0.02}, {1, -1}}}}), std::invalid_argument);
     EXPECT_NO_THROW(SpacingField<2>(0.04, {Zone{box, 0.02, 0.1, {{0, 0.02}, {1, 0.01}}}}));
 }
+
+// A zone with `frame BODY;` rides with the body: placed() puts it where the body is (a car's refinement zone).
+TEST(SpacingFieldMoving, AZoneWithAFrameGoesWhereItsBodyIs) {
+    const SpacingField<2> h = spacingFrom<2>(zoneWith("h 0.02; transition 0.1; frame car;"));
+    EXPECT_TRUE(h.moving());
+    EXPECT_FALSE(h.timeVarying());
+    EXPECT_DOUBLE_EQ(h(Vec<2>(0.5, 0.5)), 0.02); // as written (the body at t = 0)
+    RigidState<2> moved;
+    moved.c = Vec<2>(2, 0); // 2 m to the right
+    moved.R << 0, -1, 1, 0;  // and turned a quarter about the origin: the box (0 0)-(1 1) is now (1 0)-(2 1)
+    const auto placementOf = [&](const std::string& body) { return body == "car" ? &moved : nullptr; };
+    const SpacingField<2> now = h.placed(placementOf, {"car"});
+    EXPECT_DOUBLE_EQ(now(Vec<2>(1.5, 0.5)), 0.02);
+    EXPECT_DOUBLE_EQ(now(Vec<2>(0.5, 0.5)), 0.04); // where the zone was
+    EXPECT_NEAR(now(Vec<2>(2.05, 0.5)), 0.02 + 0.02 * 0.5, 1e-15); // mid-transition beside the moved box
+    EXPECT_DOUBLE_EQ(now.at(3)(Vec<2>(1.5, 0.5)), 0.02);           // at() keeps the placement
+    // placed() from the field as written, not on top of an earlier placement.
+    EXPECT_DOUBLE_EQ(now.placed(placementOf, {"car"})(Vec<2>(1.5, 0.5)), 0.02);
+    // A fixed zone beside it is not moved.
+    const SpacingField<2> both = spacingFrom<2>(
+        "spacing { h 0.04; refinementZones ( { shape { type box; min (0 0); max (1 1); } h 0.02; frame car; }\n"
+        "                                    { shape { type box; min (5 5); max (6 6); } h 0.03; } ); }");
+    EXPECT_DOUBLE_EQ(both.placed(placementOf, {"car"})(Vec<2>(5.5, 5.5)), 0.03);
+}
+
+TEST(SpacingFieldMoving, AnUnknownBodyIsAnInputErrorAtItsFrameEntry) {
+    const SpacingField<2> h = spacingFrom<2>("spacing\n{\n    h 0.04;\n    refinementZones\n    (\n"
+                                             "        { shape { type box; min (0 0); max (1 1); } h 0.02;\n"
+                                             "          frame lorry; }\n    );\n}\n");
+    try {
+        h.placed([](const std::string&) { return static_cast<const RigidState<2>*>(nullptr); }, {"car", "wheel"});
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.where().line, 7);
+        EXPECT_EQ(e.keyword(), "frame");
+        EXPECT_NE(std::string(e.what()).find("car wheel"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("lorry"), std::string::npos) << e.what();
+    }
+}
