@@ -148,8 +148,9 @@ const Keys& linearSolverKeys() {
                                        "such solve with a fresh one, plus 2 (0: off)")
             .defaultValue("1.5")
             .min(0);
-        k.boolean("directFallback", "on one rank, solve a system the Krylov solver failed on once more by sparse LU "
-                                    "(up to 2e5 rows; where the application offers it: meshfreeFoam's pressure)")
+        k.boolean("directFallback", "solve a system the Krylov solver failed on once more by sparse LU (up to 2e5 rows; "
+                                    "a decomposed run gathers it on rank 0; where the application offers it: meshfreeFoam's "
+                                    "pressure)")
             .defaultValue("yes");
         return k;
     }();

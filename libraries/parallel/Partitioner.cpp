@@ -86,9 +86,12 @@ const Keys& decomposeCloudDictKeys() {
                                     "time step little; 0 balances the fluid alone)")
             .defaultValue("1")
             .min(0);
+        // 1.05: the 2D peer case on 2 ranks to t = 2 s took 255 s with it (43 new partitions, the slowest rank 1.02
+        // times the mean at the end), 288 s with 1.2 (9, and 1.10), against 442 s on 1 rank (tests/benchmark/
+        // parallelScaling, MAXIMBALANCE): a new partition costs a fresh AMG set-up and a migration, little beside.
         k.scalar("maxImbalance", "meshfreeFoam -parallel partitions the points anew (and moves them to their new ranks) "
                                  "when the largest rank's weight over the mean exceeds this, after a step's move")
-            .defaultValue("1.2")
+            .defaultValue("1.05")
             .min(1, false);
         return k;
     }();

@@ -35,7 +35,7 @@ struct DecompositionSettings {
     PartitionMethod method = PartitionMethod::rcb;
     double imbalanceTolerance = 1.01; ///< largest subdomain / mean subdomain that Zoltan may leave
     double wallPointWeight = 1;       ///< a wall point's weight against a fluid point's 1
-    double maxImbalance = 1.2;        ///< a parallel run partitions anew when the largest rank's weight / the mean exceeds it
+    double maxImbalance = 1.05;        ///< a parallel run partitions anew when the largest rank's weight / the mean exceeds it
 };
 
 /// The declared keys of system/decomposeCloudDict.
