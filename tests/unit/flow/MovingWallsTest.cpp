@@ -518,13 +518,22 @@ TEST(MovingWalls, VolumeCorrectionAndItsBudgetRunWithMovingWalls) {
 // Adaptive refinement near a moving part (a refinement zone with `frame piston;`): the zone, a band of water ahead of
 // the piston, rides with it, h at every fluid point is the moved field's, and point management fills the water that
 // enters the zone to its finer spacing (and merges what it leaves behind).
-TEST(MovingWalls, ARefinementZoneMovesWithItsBodyAndTheWaterInItIsRefined) {
+namespace {
+
+/// pistonTank(0.04) with one refinement zone, `zone` the entries of its { ... }.
+std::string pistonTankWithZone(const std::string& zone) {
     std::string tank = pistonTank(0.04);
     const std::string base = "spacing { h " + std::to_string(0.04) + "; }";
-    ASSERT_NE(tank.find(base), std::string::npos);
-    tank.replace(tank.find(base), base.size(),
-                 "spacing { h 0.04; refinementZones ( { shape { type box; min (0.25 -0.1); max (0.35 0.5); } h 0.02; "
-                 "transition 0.1; frame piston; } ); }");
+    tank.replace(tank.find(base), base.size(), "spacing { h 0.04; refinementZones ( { " + zone + " } ); }");
+    return tank;
+}
+
+} // namespace
+
+TEST(MovingWalls, ARefinementZoneMovesWithItsBodyAndTheWaterInItIsRefined) {
+    const std::string tank =
+        pistonTankWithZone("shape { type box; min (0.25 -0.1); max (0.35 0.5); } h 0.02; transition 0.1; frame piston;");
+    ASSERT_NE(tank.find("frame piston"), std::string::npos);
     TestCase c(tank, control(0.4, 0.4), pistonWalls + pressureSolver);
     c.write("constant/geometry", "bodies { piston { motion { type linearMotion; velocity (0.5 0); } } }");
     SolverRun<2> run(c);
@@ -565,12 +574,8 @@ TEST(MovingWalls, ARefinementZoneMovesWithItsBodyAndTheWaterInItIsRefined) {
 }
 
 TEST(MovingWalls, ARefinementZoneOfAnUnknownBodyIsRejectedWithFileLine) {
-    std::string tank = pistonTank(0.04);
-    const std::string base = "spacing { h " + std::to_string(0.04) + "; }";
-    tank.replace(tank.find(base), base.size(),
-                 "spacing { h 0.04; refinementZones ( { shape { type box; min (0 0); max (0.1 0.3); } h 0.03; "
-                 "frame pistn; } ); }");
-    TestCase c(tank, control(0.05, 0.05), pistonWalls + pressureSolver);
+    TestCase c(pistonTankWithZone("shape { type box; min (0 0); max (0.1 0.3); } h 0.03; frame pistn;"), control(0.05, 0.05),
+               pistonWalls + pressureSolver);
     c.write("constant/geometry", "bodies { piston { motion { type linearMotion; velocity (1 0); } } }");
     try {
         SolverRun<2> run(c);
