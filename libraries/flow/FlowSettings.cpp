@@ -4,6 +4,7 @@
 #include "core/Error.hpp"
 
 #include <algorithm>
+#include <sstream>
 
 namespace conflux {
 
@@ -88,7 +89,8 @@ const Keys& gfdmSolutionKeys() {
             .positive();
         correction.scalar("surfaceDisplacement", "method displacement: the free-surface points also move along their "
                                                  "normals by this share of the volume they ask (their rows hold q = 0, "
-                                                 "so the solve does not deliver it; 0: off, as the paper)")
+                                                 "so the solve does not deliver it; 0: off, as the paper; not with "
+                                                 "boundaryAsks wallsAndSurface, which hands those asks to the interior)")
             .defaultValue("0")
             .min(0)
             .max(2);
@@ -185,6 +187,14 @@ FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::str
     const std::string asks = correction.get<std::string>("boundaryAsks");
     using Asks = VolumeCorrectionSettings::BoundaryAsks;
     s.correction.boundaryAsks = asks == "walls" ? Asks::walls : asks == "wallsAndSurface" ? Asks::wallsAndSurface : Asks::dropped;
+    // wallsAndSurface hands the surface rows' asks to the interior rows before surfaceDisplacement reads them, so the
+    // two together would move no surface point (measured on tutorials/waterCrossing: the same run as without it).
+    if (s.correction.surfaceDisplacement > 0 && s.correction.boundaryAsks == Asks::wallsAndSurface)
+        throw InputError(correction.whereOf("surfaceDisplacement"), "surfaceDisplacement",
+                         "0 with boundaryAsks wallsAndSurface (which gives the free-surface rows' asks to the interior "
+                         "rows, so no surface point would move): boundaryAsks walls to move the surface points by what "
+                         "they ask",
+                         [&] { std::ostringstream o; o << s.correction.surfaceDisplacement; return o.str(); }());
     s.correction.method = correction.get<std::string>("method") == "pressure" ? CorrectionMethod::pressure
                                                                                 : CorrectionMethod::displacement;
     if (s.correction.enabled && !s.masses.enabled)

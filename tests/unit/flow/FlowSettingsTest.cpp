@@ -112,5 +112,31 @@ TEST(FlowSettings, OnlyWallsAndPressureAreRequiredAndTheRestTakeTheirDefaults) {
     EXPECT_STREQ(s.wallConditions[0]->type(), "slip");
 }
 
+// boundaryAsks wallsAndSurface gives the surface rows' asks to the interior rows before surfaceDisplacement reads
+// them: together they would move no surface point, which a user asking for both would not know.
+TEST(FlowSettings, SurfaceDisplacementWithTheSurfaceAsksHandedOverIsRejectedWithFileLine) {
+    const std::string rest = "walls { tank { type slip; } lid { type slip; } }\npressure { solver gmres; }\n"
+                             "representativeMass { enabled yes; }\n";
+    try {
+        readCase(rest + "volumeCorrection\n{\n    enabled yes;\n    boundaryAsks wallsAndSurface;\n    surfaceDisplacement 1;\n}\n",
+                 "rho 1000; nu 1e-6;", "value (0 -9.81);");
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.where().line, 8) << e.what();
+        EXPECT_EQ(e.keyword(), "surfaceDisplacement");
+        EXPECT_NE(std::string(e.what()).find("gfdmSolution"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("boundaryAsks walls"), std::string::npos) << e.what();
+    }
+    // Each alone, and surfaceDisplacement with the wall rows' asks handed over, are accepted.
+    const FlowSettings<2> walls = readCase(
+        rest + "volumeCorrection { enabled yes; boundaryAsks walls; surfaceDisplacement 1; }\n", "rho 1000; nu 1e-6;",
+        "value (0 -9.81);");
+    EXPECT_EQ(walls.correction.surfaceDisplacement, 1);
+    EXPECT_EQ(walls.correction.boundaryAsks, VolumeCorrectionSettings::BoundaryAsks::walls);
+    const FlowSettings<2> handOver = readCase(rest + "volumeCorrection { enabled yes; boundaryAsks wallsAndSurface; }\n",
+                                              "rho 1000; nu 1e-6;", "value (0 -9.81);");
+    EXPECT_EQ(handOver.correction.boundaryAsks, VolumeCorrectionSettings::BoundaryAsks::wallsAndSurface);
+}
+
 } // namespace
 } // namespace conflux::test
