@@ -312,6 +312,7 @@ PointChanges<D> managePoints(Cloud<D>& cloud, const FluidComplex<D>& complex, co
         if (merged[p.i] || merged[p.j]) continue;
         merged[p.i] = merged[p.j] = true;
         out.remove[p.j] = true;
+        out.merged.push_back(p.i);
         ++out.report.merged;
         // A surface point merged with an interior one stays where it is: the midpoint would lie up to
         // rMin h / 2 inside the fluid and cut a notch into the surface, volume that nothing gives back

@@ -97,6 +97,7 @@ struct PointManagementReport {
 template <int D> struct PointChanges {
     std::size_t firstAdded = 0; ///< cloud points [firstAdded, cloud.size()) were added by this call
     std::vector<bool> remove;   ///< cloud.size() entries: flagged for deletion (not removed yet)
+    std::vector<std::uint32_t> merged; ///< the point each merge kept (moved, its fields averaged), in merge order
     PointManagementReport report;
 };
 

@@ -224,6 +224,9 @@ private:
     std::vector<std::size_t> releasedHere(const Release& r) const;
     /// A decomposed run: how many of the new points [first, first + count) lie in this rank's region, over all ranks.
     std::size_t ownedHere(std::size_t first, std::size_t count) const;
+    /// Whether point management changed what the halo renewal has to bring to every rank: one of this rank's own
+    /// points flagged, any merge (merged: the points they kept), or a new point (from firstAdded) in its region.
+    bool changesOwnPoints(std::size_t firstAdded, const std::vector<bool>& remove, const std::vector<std::uint32_t>& merged) const;
     /// h of every fluid point from the spacing field at the current time (refinement zones may vary).
     void updateSmoothingLengths();
     void updateSpacing(); ///< the spacing field at the current time, its moving zones where their bodies are

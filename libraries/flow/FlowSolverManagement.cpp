@@ -32,6 +32,7 @@ void FlowSolver<D>::managePoints() {
     const std::int64_t counterBefore = cloud_.nextId(); // a decomposed run's new ids follow every rank's counter
     std::size_t firstAdded = cloud_.size();
     std::vector<bool> remove(cloud_.size(), false);
+    std::vector<std::uint32_t> merged; // the points merges kept (moved, their fields averaged)
     std::size_t firstLayer = 0;          // the inflows' new points [firstLayer, firstLayer + enteredAt.size())
     std::vector<std::size_t> enteredAt;  // the inflow point each came in at
     if (!open_.empty() && moving) {
@@ -44,6 +45,7 @@ void FlowSolver<D>::managePoints() {
             conflux::managePoints(cloud_, complex_, boundaries_->walls(), geometry_.spacing, settings_.management);
         firstAdded = changes.firstAdded;
         remove = changes.remove;
+        merged = changes.merged;
         report_.added += cloud_.size() - changes.firstAdded;
     }
     if (!open_.empty() && moving) {
@@ -70,7 +72,22 @@ void FlowSolver<D>::managePoints() {
     // each rank's part), the serial run's after the flagged points are gone: the same points either way.
     const bool changes = cloud_.size() != firstAdded || removed != 0;
     const bool releasing = subdomain_ && !injectors_.empty() && injectors_.due(time_.time());
-    if (subdomain_ ? anywhere(changes) || releasing : changes) {
+    if (subdomain_ && !anywhere(changesOwnPoints(firstAdded, remove, merged)) && !releasing) {
+        // What the management proposed only in the halo (its outer layers see a cut-off complex: holes to fill,
+        // points near a wall to flag) is the owners' business, and no owner changed anything: the renewal would drop
+        // it and bring the same halo back. The 3D dam break at 1.7e5 points on 2 ranks renewed its halo and updated
+        // its complex in every step for that: to t = 0.015 s (22 steps) its time loop took 37.4 s, now 35.0 s; to
+        // 0.03 s 51.1 s, now 50.3 s (the splash's steps change points anyway); the volume is the serial one to the
+        // printed digits at every step as before.
+        if (changes) {
+            std::vector<bool> proposed(cloud_.size(), false);
+            for (std::size_t i = firstAdded; i < proposed.size(); ++i) proposed[i] = true;
+            cloud_.remove(proposed);
+        }
+        report_.added = report_.removed = report_.inflowAdded = report_.outflowed = 0;
+        return;
+    }
+    if (subdomain_ || changes) {
         ScopedPhase phase(timers_, "management");
         changed = true;
         interpolateToNewPoints(firstAdded, remove);

@@ -75,6 +75,20 @@ template <int D> std::size_t FlowSolver<D>::ownedHere(std::size_t first, std::si
     return sumOverRanks(mine);
 }
 
+template <int D>
+bool FlowSolver<D>::changesOwnPoints(std::size_t firstAdded, const std::vector<bool>& remove,
+                                     const std::vector<std::uint32_t>& merged) const {
+    for (std::size_t i = 0; i < std::min(owned(), remove.size()); ++i)
+        if (remove[i]) return true;
+    // A merge moves the point it keeps and averages its fields, also a halo point's: the renewal brings the owner's
+    // back. (A merge among halo points is one their owners make too, as they see the same points around them.)
+    if (!merged.empty()) return true;
+    for (std::size_t i = firstAdded; i < cloud_.size(); ++i)
+        if (!(i < remove.size() && remove[i]) && subdomain_->decomposition.ownerOf(cloud_.positions()[i]) == subdomain_->world.rank())
+            return true;
+    return false;
+}
+
 template <int D> std::vector<std::size_t> FlowSolver<D>::releasedHere(const Release& r) const {
     std::vector<std::size_t> points;
     if (!subdomain_) {
@@ -282,6 +296,8 @@ std::vector<std::int64_t> FlowSolver<D>::renewHaloAfterManagement(std::size_t fi
     template std::string FlowSolver<D>::costTable() const;                                                         \
     template std::vector<std::size_t> FlowSolver<D>::releasedHere(const Release&) const;                         \
     template std::size_t FlowSolver<D>::ownedHere(std::size_t, std::size_t) const;                               \
+    template bool FlowSolver<D>::changesOwnPoints(std::size_t, const std::vector<bool>&,                           \
+                                                  const std::vector<std::uint32_t>&) const;                        \
     template Cloud<D> FlowSolver<D>::ownedPart(const Cloud<D>&, std::size_t) const;                               \
     template void FlowSolver<D>::startSubdomain(const ParallelRun&);                                              \
     template void FlowSolver<D>::renewHalo();                                                                     \
