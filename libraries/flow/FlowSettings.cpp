@@ -80,11 +80,14 @@ const Keys& gfdmSolutionKeys() {
             .positive()
             .max(0.5);
         correction.word("method", "displacement: move the points after the flow step (Eq. 26-27; velocity and "
-                                  "pressure untouched); pressure: add the artificial divergence to the projection")
+                                  "pressure untouched); pressure: add the artificial divergence to the projection; "
+                                  "geometric: move the points after the flow step by the least displacement that "
+                                  "changes each fluid point's share of the fluid complex by what it asks")
             .defaultValue("displacement")
-            .oneOf({"displacement", "pressure"});
+            .oneOf({"displacement", "pressure", "geometric"});
         correction.scalar("maxDisplacement", "a step whose artificial displacement would move a point further than "
-                                             "this many h is skipped (a near-null mode of the pressure matrix)")
+                                             "this many h is skipped (a near-null mode of the pressure matrix; method "
+                                             "geometric first leaves out the asks of the points around it)")
             .defaultValue("0.5")
             .positive();
         correction.scalar("surfaceDisplacement", "method displacement: the free-surface points also move along their "
@@ -96,10 +99,13 @@ const Keys& gfdmSolutionKeys() {
             .max(2);
         correction.word("boundaryAsks", "method displacement: the volume asked of wall rows (Neumann) and free-surface "
                                         "rows (q = 0), which the solve cannot deliver: dropped (the paper), or handed "
-                                        "to the interior rows of their supports (walls, wallsAndSurface)")
+                                        "to the interior rows of their supports (walls, wallsAndSurface); method "
+                                        "geometric: the wall points' asks dropped, or handed to the fluid corners of "
+                                        "their simplices (walls; the free-surface points move themselves)")
             .defaultValue("dropped")
             .oneOf({"dropped", "walls", "wallsAndSurface"});
-        correction.scalar("tolerance", "relative residual of the artificial-pressure solve (method displacement): "
+        correction.scalar("tolerance", "relative residual of the artificial-pressure solve (method displacement; "
+                                       "geometric: of its least-norm system): "
                                        "a point is asked at most gamma of its volume per step, so the volume needs "
                                        "only a few digits of it")
             .defaultValue("1e-4")
@@ -195,8 +201,22 @@ FlowSettings<D> readFlowSettings(const Case& theCase, const std::vector<std::str
                          "rows, so no surface point would move): boundaryAsks walls to move the surface points by what "
                          "they ask",
                          [&] { std::ostringstream o; o << s.correction.surfaceDisplacement; return o.str(); }());
-    s.correction.method = correction.get<std::string>("method") == "pressure" ? CorrectionMethod::pressure
-                                                                                : CorrectionMethod::displacement;
+    const std::string method = correction.get<std::string>("method");
+    s.correction.method = method == "pressure"    ? CorrectionMethod::pressure
+                          : method == "geometric" ? CorrectionMethod::geometric
+                                                  : CorrectionMethod::displacement;
+    // What only the GFDM displacement reads: refused with another method rather than silently ignored.
+    if (s.correction.method == CorrectionMethod::geometric) {
+        if (s.correction.surfaceDisplacement > 0)
+            throw InputError(correction.whereOf("surfaceDisplacement"), "surfaceDisplacement",
+                             "0 with method geometric (its free-surface points move by what they ask already)",
+                             [&] { std::ostringstream o; o << s.correction.surfaceDisplacement; return o.str(); }());
+        if (s.correction.boundaryAsks == Asks::wallsAndSurface)
+            throw InputError(correction.whereOf("boundaryAsks"), "boundaryAsks",
+                             "dropped or walls with method geometric (its free-surface points move by what they ask "
+                             "already)",
+                             "wallsAndSurface");
+    }
     if (s.correction.enabled && !s.masses.enabled)
         throw InputError(correction.whereOf("enabled"), "enabled",
                          "representativeMass { enabled yes; } as well: the correction restores the volume the "

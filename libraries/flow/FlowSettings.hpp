@@ -45,8 +45,10 @@ namespace conflux {
 
 enum class Movement { secondOrder, firstOrder, frozen };
 /// How the volume correction acts (the paper's §6.2): an artificial displacement of the points after the flow
-/// step (velocity and pressure untouched), or the artificial divergence added to the projection.
-enum class CorrectionMethod { displacement, pressure };
+/// step (velocity and pressure untouched), or the artificial divergence added to the projection; geometric: a
+/// displacement after the flow step too, the least one that changes each fluid point's share of the complex by its
+/// ask (GeometricCorrection.hpp).
+enum class CorrectionMethod { displacement, pressure, geometric };
 const char* toString(Movement movement);
 
 struct VolumeCorrectionSettings {
@@ -62,7 +64,8 @@ struct VolumeCorrectionSettings {
     /// they ask (FlowSolver::displaceSurface; 0: off)
     double surfaceDisplacement = 0;
     /// method displacement: hand the volume asked of wall rows (and, with AndSurface, of free-surface rows) to the
-    /// interior rows of their supports, whose divergence the solve does deliver (FlowSolver::handOverAsks)
+    /// interior rows of their supports, whose divergence the solve does deliver (FlowSolver::handOverAsks); method
+    /// geometric (walls only): a wall point's ask to the fluid corners of its simplices (GeometricCorrection)
     enum class BoundaryAsks : std::uint8_t { dropped, walls, wallsAndSurface } boundaryAsks = BoundaryAsks::dropped;
 };
 

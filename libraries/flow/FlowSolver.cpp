@@ -10,6 +10,7 @@
 #include "flow/Boundaries.hpp"
 #include "flow/FlowFieldNames.hpp"
 #include "flow/FlowSolverSubdomain.hpp"
+#include "flow/GeometricCorrection.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -83,6 +84,8 @@ FlowSolver<D>::FlowSolver(const Case& theCase, TimeControl& time, const Parallel
     active_ = std::make_unique<ActiveSystem<D>>(readSchemes(case_), settings_.pressure, settings_.velocity);
     active_->gravity = settings_.g.norm();
     active_->limitFactor = settings_.correctionLimit;
+    if (settings_.correction.method == CorrectionMethod::geometric)
+        geometric_ = std::make_unique<GeometricCorrection<D>>(settings_.pressure);
     lastGood_ = std::make_unique<Snapshot>();
     if (parallel && parallel->parallel) {
         together(parallel->world, [&] { checkInsideWalls(); });
@@ -693,7 +696,7 @@ std::string FlowSolver<D>::logLine() const {
                   active_->stencils.report().linear + active_->stencils.report().isolated, report_.stencilPasses,
                   active_->limited);
     std::string text = line;
-    if (settings_.correction.enabled && settings_.correction.method == CorrectionMethod::displacement) {
+    if (settings_.correction.enabled && settings_.correction.method != CorrectionMethod::pressure) {
         std::snprintf(line, sizeof line, "  volume correction %d it, max dx %.2e h", report_.artificial.iterations,
                       report_.maxDisplacement);
         text += line;

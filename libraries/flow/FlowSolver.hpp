@@ -12,7 +12,8 @@
 //         solver.updateVolumes();                    // V_i (§9)
 //         solver.updateMasses();                     // m̂ for added/deleted points, smoothing, ρ̂ (§10.1-10.2)
 //         solver.solveFlow();                        // hydrostatic, viscous, projection (§4.3)
-//         solver.correctVolume();                    // artificial displacement (§10.3)
+//         solver.correctVolume();                    // artificial displacement (§10.3; method geometric:
+//                                                    // GeometricCorrection.hpp)
 //         functions.execute(solver.fields());
 //         if (time.writeTime()) solver.write();
 //     }
@@ -88,6 +89,8 @@ template <int D>
 struct ActiveSystem;
 template <int D>
 class Boundaries;
+template <int D>
+class GeometricCorrection;
 
 /// What the last flow step did (for the log line and tests).
 struct StepReport {
@@ -109,7 +112,7 @@ struct StepReport {
     double divergenceError = 0;   ///< max |div v| h / max |v| after the projection, where it enforces div v = 0
     std::size_t massUnmatched = 0; ///< points that needed mass but had no neighbour with mass
     double massLost = 0;          ///< kg of deleted points that had no neighbour to take their mass
-    SolveResult artificial;       ///< the artificial-pressure solve of the volume correction
+    SolveResult artificial;       ///< the artificial-pressure solve of the volume correction (geometric: its B Bᵀ solve)
     double maxDisplacement = 0;   ///< the largest artificial displacement / h
     std::size_t correctionsSkipped = 0; ///< steps whose artificial-pressure solve failed (no correction), in this run
 };
@@ -240,6 +243,8 @@ private:
     bool displaceForVolume(); ///< the artificial displacement of correctVolume; whether it moved points
     /// surfaceDisplacement's part of the displacement, for the asks e (volumeChangeAsked)
     void handOverAsks(std::vector<double>& e) const;
+    /// method geometric's displacement (GeometricCorrection) of the asks e (active indices), per active point
+    SolveResult geometricDisplacement(const std::vector<double>& e, std::vector<Vec<D>>& dx);
     void displaceSurface(const std::vector<double>& e, std::vector<Vec<D>>& dx) const;
     void measureMovementOfSimplices(); ///< volumeChanges_'s movementAtSurface, ...AtWalls, ...Inside
     void measureClosedGaps();          ///< volumeChanges_'s closedGaps (after the complex of the moved points)
@@ -284,6 +289,7 @@ private:
     std::unique_ptr<VolumeDefinition<D>> volumes_;
     std::unique_ptr<Boundaries<D>> boundaries_; ///< the walls' conditions and bodies
     std::unique_ptr<ActiveSystem<D>> active_; ///< the points and stencils of this step's systems
+    std::unique_ptr<GeometricCorrection<D>> geometric_; ///< volumeCorrection's method geometric (null: another)
     std::unique_ptr<Snapshot> lastGood_;   ///< the state at the start of the step, written on failure
     std::vector<char> inFluid_, isolated_;
     std::vector<char> hiddenWalls_; ///< wall points covered by a moving wall (Boundaries::hiddenWallPoints)

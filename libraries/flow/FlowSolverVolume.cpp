@@ -8,6 +8,7 @@
 #include "flow/ActiveSystem.hpp"
 #include "flow/Boundaries.hpp"
 #include "flow/FlowFieldNames.hpp"
+#include "flow/GeometricCorrection.hpp"
 
 #include <Eigen/LU>
 
@@ -92,12 +93,16 @@ template <int D>
 bool FlowSolver<D>::displaceForVolume() {
     report_.maxDisplacement = 0;
     report_.artificial = SolveResult{};
-    if (!settings_.correction.enabled || settings_.correction.method != CorrectionMethod::displacement) return false;
+    if (!settings_.correction.enabled || settings_.correction.method == CorrectionMethod::pressure) return false;
     ScopedPhase phase(timers_, "volume correction");
     std::vector<Vec<D>> dx;
     std::vector<double> asked = volumeChangeAsked();
-    if (settings_.correction.boundaryAsks != VolumeCorrectionSettings::BoundaryAsks::dropped) handOverAsks(asked);
-    report_.artificial = active_->solveArtificialDisplacement(asked, settings_.correction.tolerance, dx);
+    if (geometric_) {
+        report_.artificial = geometricDisplacement(asked, dx);
+    } else {
+        if (settings_.correction.boundaryAsks != VolumeCorrectionSettings::BoundaryAsks::dropped) handOverAsks(asked);
+        report_.artificial = active_->solveArtificialDisplacement(asked, settings_.correction.tolerance, dx);
+    }
     // The system is the projection's; when the Krylov solver fails on it, the matrix has a near-null mode
     // (3D dam break: an odd-even mode on close pairs of points near the floor), and its exact solution
     // moved points by 26 h. The correction is only asked of this step, so it waits for the next one.
@@ -128,6 +133,24 @@ bool FlowSolver<D>::displaceForVolume() {
         if (isFluidKind(cloud_.kinds()[i])) x[i] += dx[k];
     }
     return true;
+}
+
+// method geometric: the asks e_k V_k of the active points, as volumes per cloud point, to GeometricCorrection;
+// its displacement back per active point.
+template <int D>
+SolveResult FlowSolver<D>::geometricDisplacement(const std::vector<double>& e, std::vector<Vec<D>>& dx) {
+    const auto& V = cloud_.scalarField(volumeName);
+    std::vector<double> asked(cloud_.size(), 0.0);
+    for (std::size_t k = 0; k < e.size(); ++k) asked[active_->toFull[k]] = e[k] * V[active_->toFull[k]];
+    std::vector<Vec<D>> atPoints;
+    const bool walls = settings_.correction.boundaryAsks == VolumeCorrectionSettings::BoundaryAsks::walls;
+    const double tolerance = settings_.correction.tolerance, maxMove = settings_.correction.maxDisplacement;
+    const SolveResult r = subdomain_ ? geometric_->displacement(cloud_, complex_, asked, tolerance, maxMove, walls, atPoints,
+                                                                &*subdomain_->halo, subdomain_->world)
+                                     : geometric_->displacement(cloud_, complex_, asked, tolerance, maxMove, walls, atPoints);
+    dx.resize(e.size());
+    for (std::size_t k = 0; k < e.size(); ++k) dx[k] = atPoints[active_->toFull[k]];
+    return r;
 }
 
 // boundaryAsks walls | wallsAndSurface: the rows of wall points hold a Neumann condition and those of free-surface
@@ -303,6 +326,7 @@ void FlowSolver<D>::measureClosedGaps() {
     template void FlowSolver<D>::measureClosedGaps();                                                             \
     template bool FlowSolver<D>::displaceForVolume();                                                             \
     template void FlowSolver<D>::handOverAsks(std::vector<double>&) const;                                        \
+    template SolveResult FlowSolver<D>::geometricDisplacement(const std::vector<double>&, std::vector<Vec<D>>&);  \
     template void FlowSolver<D>::displaceSurface(const std::vector<double>&, std::vector<Vec<D>>&) const;
 CONFLUX_FLOW_SOLVER_VOLUME(2)
 CONFLUX_FLOW_SOLVER_VOLUME(3)

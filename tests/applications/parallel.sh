@@ -212,6 +212,28 @@ check "3D: the serial run's volumeBudget, within 1e-6 of the volume at every ste
     awk 'NR == FNR && !/^#/ { for (c = 2; c <= NF; c++) v[$1, c] = $c; if ($2 > big) big = $2; next }
          !/^#/ { n++; for (c = 2; c <= NF; c++) { d = $c - v[$1, c]; if (d < 0) d = -d; if (d > 1e-6 * big) bad++ } }
          END { exit bad > 0 || n < 10 }' "$work/$column3/postProcessing/budget/0/budget.dat" "$work/${column3}p/postProcessing/budget/0/budget.dat"
+# The geometric correction (volumeCorrection { method geometric; boundaryAsks walls; }) on the coarse 3D dam break,
+# on 1 rank and decomposed on 2: the rows of own points from each rank's complex, λ of the halo from the owners
+# (GeometricCorrection). Every solve to 1e-12 or 1e-13. Measured: the same points, masses and volume to its 9 printed
+# digits at every step to t = 0.1 (an earlier state of the code: 1.1e-5 off at 0.1, a decision of the complex falling the
+# other way on round-off). Bounds: equal to t = 0.09, 1e-4 after.
+geo3=geometric3
+cp -r "$src/tutorials/damBreak3D" "$work/$geo3"
+sed -i 's/h               0.016;/h               0.024;/' "$work/$geo3/system/pointCloudDict"
+sed -i 's/^endTime .*/endTime 0.1;/; s/^writeInterval .*/writeInterval 0.05;/' "$work/$geo3/system/controlDict"
+sed -i 's/^representativeMass .*/representativeMass { enabled yes; }/; s/^volumeCorrection .*/volumeCorrection { enabled yes; gamma 0.03; method geometric; boundaryAsks walls; tolerance 1e-12; }/; s/^\( *tolerance *\)1e-6;/\1 1e-13;/' "$work/$geo3/system/gfdmSolution"
+printf 'velocity { solver bicgstab; tolerance 1e-13; }\n' >> "$work/$geo3/system/gfdmSolution"
+"$bin/pointCloudGenerate" -case "$work/$geo3" -noReport > /dev/null 2>&1
+cp -r "$work/$geo3" "$work/${geo3}p"
+"$bin/meshfreeFoam" -case "$work/$geo3" > "$work/geometric3.out" 2>&1
+check "3D, method geometric: the serial run runs" test $? -eq 0
+decompose ${geo3}p 2 rcb
+mpi 2 geometric3p meshfreeFoam -case "$work/${geo3}p" -parallel
+check "3D, method geometric: meshfreeFoam -parallel on 2 ranks runs to the end (got $rc)" test "$rc" -eq 0
+check "... the serial run's points and masses at every step, its volume to its printed digits until t = 0.09, within 1e-4 after" \
+    awk 'NR == FNR { v[FNR] = $3; n[FNR] = $2; m[FNR] = $4; next }
+         { d = $3 - v[FNR]; if (d < 0) d = -d; if (($1 <= 0.09 && d != 0) || d > 1e-4 * v[FNR] || $2 != n[FNR] || $4 != m[FNR]) bad++ }
+         END { exit bad > 0 || FNR < 10 }' <(monitor $geo3) <(monitor ${geo3}p)
 # Injectors: the dam break with drops (discs) released above the water, on 1 rank and decomposed on 2: every rank
 # releases the whole drop and keeps the points in its region; the drops' masses (rho V_drop shared by their points'
 # volumes) over all ranks. The points, masses and expected volume of every step equal, the volume within 1e-5, to

@@ -331,8 +331,9 @@ if [ "$case" = waterCrossing ]; then
     # move at twice the car's speed). Measured (this test's run): the regions add up to 1.7e-9 (the 9 digits of
     # mass.dat), the volume change at 0.4 s -0.86 % corrected and -5.56 % standard, the water in the car's footprint
     # up to z = 0.345 m (the underbody at 0.25 m), |v|max 6.0 m/s (the rims); since the projection takes the turning
-    # wheels' acceleration, 2.0e-9, -0.73 %, -5.28 %, 0.337 m and 6.0 m/s. Bounds: about three times the corrected
-    # change and below the standard one's; above the underbody; twice the rims' speed.
+    # wheels' acceleration, 2.0e-9, -0.73 %, -5.28 %, 0.337 m and 6.0 m/s; with the geometric correction (the case's
+    # `method geometric; boundaryAsks walls;`) 1.7e-9, -0.17 %, -5.28 %, 0.343 m and 6.0 m/s. Bounds: about three times
+    # the corrected change and below the standard one's; above the underbody; twice the rims' speed.
     checks=$((checks + 6))
     sum=$(awk '/^regions: under the car/ { print $(NF - 3) }' Allrun.out)
     read -r change changeS < <(awk '/^volume change at/ { v = $8; gsub(/[%+-]/, "", v); printf "%s ", v } END { print "" }' Allrun.out)
@@ -341,7 +342,7 @@ if [ "$case" = waterCrossing ]; then
     v1=$(vmax log.meshfreeFoam)
     echo "waterCrossing (coarse): regions add up to ${sum}, volume change ${change} % (corrected) ${changeS} % (standard), water under the car up to z = ${rise} m, |v|max ${v1} m/s"
     below "${sum:-1}" 1e-8 || { echo "FAILED: the regions' masses miss the total by ${sum}"; failures=$((failures + 1)); }
-    below "${change:-99}" 2.5 || { echo "FAILED: corrected volume change ${change} % > 2.5 %"; failures=$((failures + 1)); }
+    below "${change:-99}" 0.6 || { echo "FAILED: corrected volume change ${change} % > 0.6 %"; failures=$((failures + 1)); }
     below 0.28 "${rise:-0}" || { echo "FAILED: the water under the car rose only to ${rise} m (< 0.28)"; failures=$((failures + 1)); }
     below "${v1:-99}" 12 || { echo "FAILED: |v|max ${v1} m/s > 12"; failures=$((failures + 1)); }
     below "${change:-99}" "${changeS:-0}" || { echo "FAILED: the corrected run changed its volume more than the standard one (${change} % against ${changeS} %)"; failures=$((failures + 1)); }

@@ -138,5 +138,29 @@ TEST(FlowSettings, SurfaceDisplacementWithTheSurfaceAsksHandedOverIsRejectedWith
     EXPECT_EQ(handOver.correction.boundaryAsks, VolumeCorrectionSettings::BoundaryAsks::wallsAndSurface);
 }
 
+// method geometric moves the free-surface points by what they ask itself: surfaceDisplacement and boundaryAsks
+// wallsAndSurface, which only the GFDM displacement reads, are refused with it rather than ignored.
+TEST(FlowSettings, GeometricCorrectionRefusesTheGfdmDisplacementsSurfaceSettingsWithFileLine) {
+    const std::string rest = "walls { tank { type slip; } lid { type slip; } }\npressure { solver gmres; }\n"
+                             "representativeMass { enabled yes; }\n";
+    const auto refused = [&](const std::string& entry, const std::string& keyword) {
+        try {
+            readCase(rest + "volumeCorrection\n{\n    enabled yes;\n    method geometric;\n    " + entry + "\n}\n",
+                     "rho 1000; nu 1e-6;", "value (0 -9.81);");
+            ADD_FAILURE() << "no error for " << entry;
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.where().line, 8) << e.what();
+            EXPECT_EQ(e.keyword(), keyword);
+            EXPECT_NE(std::string(e.what()).find("method geometric"), std::string::npos) << e.what();
+        }
+    };
+    refused("surfaceDisplacement 0.5;", "surfaceDisplacement");
+    refused("boundaryAsks wallsAndSurface;", "boundaryAsks");
+    const FlowSettings<2> walls = readCase(rest + "volumeCorrection { enabled yes; method geometric; boundaryAsks walls; }\n",
+                                           "rho 1000; nu 1e-6;", "value (0 -9.81);");
+    EXPECT_EQ(walls.correction.method, CorrectionMethod::geometric);
+    EXPECT_EQ(walls.correction.boundaryAsks, VolumeCorrectionSettings::BoundaryAsks::walls);
+}
+
 } // namespace
 } // namespace conflux::test

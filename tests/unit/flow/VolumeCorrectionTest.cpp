@@ -40,8 +40,12 @@ void squeeze(const TestCase& c, double area) {
     writeCloud(cloud, file, 0.0);
 }
 
-void recovers(double area) {
-    TestCase c(dropCloud, control(0.05, 1), corrected, "rho 1000; nu 1e-6;", "value (0 0);");
+const std::string geometric = "walls { tank { type slip; } }\n"
+                              "pressure { solver gmres; preconditioner boomerAMG; tolerance 1e-10; }\n"
+                              "representativeMass { enabled yes; } volumeCorrection { enabled yes; method geometric; }\n";
+
+void recovers(double area, const std::string& solution = corrected, double bound = 3e-6) {
+    TestCase c(dropCloud, control(0.05, 1), solution, "rho 1000; nu 1e-6;", "value (0 0);");
     squeeze(c, area);
     SolverRun<2> run(c);
     const double v0 = run.solver().initialVolume();
@@ -56,9 +60,10 @@ void recovers(double area) {
     std::printf("\n    mass drift %.1e\n", totalMass(run.solver().cloud()) / m0 - 1);
     // Measured after 10 steps (the lines printed; build/tests/flowTests --gtest_filter='VolumeCorrection.*'): 3.5e-7
     // squeezed and 3.7e-7 stretched (README: 4e-7), the mass drift 6.7e-16 and 8.9e-16 (README: exact to 1e-15); the
-    // bounds keep a margin of 8 and 5.6.
+    // bounds keep a margin of 8 and 5.6. Method geometric: 7.8e-10 and 1.7e-10, the mass drift 0 and 8.9e-16;
+    // its bound 1e-8 keeps a margin of 13.
     EXPECT_GT(std::abs(errors.front()), 0.005) << "the first step measures the squeezed volume";
-    EXPECT_LE(std::abs(errors.back()), 3e-6);
+    EXPECT_LE(std::abs(errors.back()), bound);
     EXPECT_NEAR(totalMass(run.solver().cloud()) / m0, 1.0, 5e-15);
 }
 
@@ -66,6 +71,8 @@ void recovers(double area) {
 
 TEST(VolumeCorrection, SqueezedDropExpandsBackToItsVolume) { recovers(0.99); }
 TEST(VolumeCorrection, StretchedDropContractsBackToItsVolume) { recovers(1.01); }
+TEST(VolumeCorrection, SqueezedDropExpandsBackToItsVolumeByTheGeometricMethod) { recovers(0.99, geometric, 1e-8); }
+TEST(VolumeCorrection, StretchedDropContractsBackToItsVolumeByTheGeometricMethod) { recovers(1.01, geometric, 1e-8); }
 
 // A step whose displacement would move a point further than maxDisplacement h is skipped whole (the
 // dam break's near-null projection modes asked up to 20 h); below the bound the correction acts as before.
@@ -233,7 +240,8 @@ TEST(VolumeCorrection, NonPositiveMaxDisplacementIsRejectedWithFileLine) {
 
 // boundaryAsks: a layer 0.04 m deep on the floor (five points; no gravity) shortened by 1 % along the floor after
 // its masses were set. Its wall and free-surface rows ask a fifth of what it asks, which the solve drops (the
-// paper's way); handed to the interior rows of their supports, the first step delivers more of it.
+// paper's way); handed to the interior rows of their supports, the first step delivers more of it. Method geometric
+// moves the free-surface points too, and with the wall points' asks handed to the fluid delivers all of it.
 TEST(VolumeCorrection, BoundaryAsksHandedToInteriorRowsAreDelivered) {
     const std::string layer = "dimension 2; spacing { h 0.02; } spacingRatio 0.37;\n"
                               "fluid { type box; min (0.1 0); max (0.4 0.04); }\n"
@@ -260,6 +268,9 @@ TEST(VolumeCorrection, BoundaryAsksHandedToInteriorRowsAreDelivered) {
                                      sums.volume / run.solver().initialVolume() - 1};
     };
     const auto dropped = firstStep("dropped"), walls = firstStep("walls"), both = firstStep("wallsAndSurface");
+    const auto geometricDropped = firstStep("dropped; method geometric"), geometricWalls = firstStep("walls; method geometric");
+    std::printf("    method geometric: delivered / asked %.3f dropped, %.3f walls; volume error after it %.2e, %.2e\n",
+                geometricDropped[0], geometricWalls[0], geometricDropped[2], geometricWalls[2]);
     std::printf("    delivered / asked in the first step: %.3f dropped, %.3f walls, %.3f wallsAndSurface (wall and surface "
                 "rows ask %.3f of it); volume error after it %.2e, %.2e, %.2e\n",
                 dropped[0], walls[0], both[0], dropped[1], dropped[2], walls[2], both[2]);
@@ -269,6 +280,11 @@ TEST(VolumeCorrection, BoundaryAsksHandedToInteriorRowsAreDelivered) {
     EXPECT_GT(walls[0], dropped[0] + 0.03);
     EXPECT_GT(both[0], walls[0] + 0.06);
     EXPECT_LT(std::abs(both[2]), 0.5 * std::abs(dropped[2]));
+    // Method geometric, measured: 0.917 with the wall points' asks dropped (what the fluid points ask arrives), 1.000
+    // with them handed to the fluid corners of their simplices; the volume after it -5.96e-4 and +1.63e-4 off V0.
+    EXPECT_GT(geometricDropped[0], dropped[0] + 0.1);
+    EXPECT_NEAR(geometricWalls[0], 1.0, 0.02);
+    EXPECT_LT(std::abs(geometricWalls[2]), 0.5 * std::abs(both[2]));
 }
 
 } // namespace conflux::test
