@@ -116,10 +116,13 @@ bool FlowSolver<D>::displaceForVolume() {
     // water line had p_dyn = -1.1 MPa against 1 kPa around). Moving points by 20 h threw the column up the
     // wall. No volume error asks that much of one step (gamma bounds it), so the step is skipped.
     if (settings_.correction.surfaceDisplacement > 0) displaceSurface(asked, dx);
+    // Over the own points: a halo point near the halo's edge has a cut-off support, and its displacement is its
+    // owner's to compute (the next halo renewal brings it).
     double largest = 0;
+    const std::size_t own = owned();
     for (std::size_t k = 0; k < dx.size(); ++k) {
         const std::size_t i = active_->toFull[k];
-        if (isFluidKind(cloud_.kinds()[i])) largest = std::max(largest, dx[k].norm() / cloud_.h()[i]);
+        if (i < own && isFluidKind(cloud_.kinds()[i])) largest = std::max(largest, dx[k].norm() / cloud_.h()[i]);
     }
     largest = maxOverRanks(largest); // a decomposed run skips (or takes) the correction on every rank alike
     if (largest > settings_.correction.maxDisplacement) {
