@@ -181,9 +181,8 @@ SolveResult GeometricCorrection<D>::displacement(const Cloud<D>& cloud, const Fl
         constrained[r] = diagonal[r] > immovable * uncancelled_[r];
     }
     SolveResult result;
-    rows_ = 0;
-    for (std::size_t r = 0; r < rows; ++r) rows_ += pointOfRow_[r] < owned;
-    if (!(halo ? comm.max(rows_ > 0 ? 1 : 0) > 0 : rows_ > 0)) {
+    const bool ownRows = std::any_of(pointOfRow_.begin(), pointOfRow_.end(), [&](std::size_t i) { return i < owned; });
+    if (!(halo ? comm.max(ownRows ? 1 : 0) > 0 : ownRows)) {
         result.converged = true;
         return result;
     }

@@ -75,7 +75,6 @@ private:
     std::vector<Vec<D>> blocks_, tBlocks_;
     std::vector<std::array<Vec<D>, D + 1>> gradients_; ///< per simplex: ∂|T|/∂x_c / F_T of each corner c
     std::vector<double> uncancelled_; ///< per row: Σ |∂|T|/∂x_v / F_T|² over its simplices and fluid corners
-    std::size_t rows_ = 0;   ///< this rank's own rows in the last system
     std::size_t owned_ = 0;  ///< the cloud's own points (all in the serial run)
     CsrMatrix local_;        ///< the system's rows over the local rows (kept, so that its storage is reused)
 };
