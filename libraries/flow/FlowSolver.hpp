@@ -249,6 +249,8 @@ private:
     void measureMovementOfSimplices(); ///< volumeChanges_'s movementAtSurface, ...AtWalls, ...Inside
     void measureClosedGaps();          ///< volumeChanges_'s closedGaps (after the complex of the moved points)
     void measureAsked();      ///< volumeChanges_'s asked volumes and deficit (measured runs only)
+    /// Σ over the counted simplices of `complex` of their size at the cloud's positions less their size at `before`
+    double changeOfSimplices(const FluidComplex<D>& complex, const std::vector<Vec<D>>& before) const;
 
     // Decomposed runs (FlowSolverParallel.cpp; each a no-op in the serial run).
     void startSubdomain(const ParallelRun& parallel); ///< the region, the features it refuses, the first halo

@@ -40,10 +40,13 @@ std::vector<double> FlowSolver<D>::volumeChangeAsked() const {
 // the flow step without touching velocity or pressure; wall points stay where they are.
 template <int D>
 void FlowSolver<D>::correctVolume() {
+    std::vector<Vec<D>> before;
+    if (measureVolumeChanges_) before = cloud_.positions();
     const bool moved = displaceForVolume();
     if (!measureVolumeChanges_) return;
     measureAsked();
     volumeChanges_.volume = complexVolume();
+    volumeChanges_.correctionOfSimplices = moved ? changeOfSimplices(complex_, before) : 0.0;
     lastDisplaced_ = moved;
     if (moved) {
         ScopedPhase phase(timers_, "triangulation");
@@ -297,6 +300,24 @@ void FlowSolver<D>::measureMovementOfSimplices() {
     volumeChanges_.movementInside = sumOverRanks(inside);
 }
 
+// A decomposed run: each simplex is counted by the rank that owns its smallest-id corner.
+template <int D>
+double FlowSolver<D>::changeOfSimplices(const FluidComplex<D>& complex, const std::vector<Vec<D>>& before) const {
+    const auto& x = cloud_.positions();
+    double change = 0;
+    for (const Simplex<D>& t : complex.simplices()) {
+        if (!counts(cloud_, t, owned())) continue;
+        Eigen::Matrix<double, D, D> a0, a1;
+        for (int c = 0; c < D; ++c) {
+            a0.col(c) = before[t.vertices[c + 1]] - before[t.vertices[0]];
+            a1.col(c) = x[t.vertices[c + 1]] - x[t.vertices[0]];
+        }
+        const double d0 = a0.determinant();
+        change += (a1.determinant() * (d0 > 0 ? 1 : -1) - std::abs(d0)) / (D == 2 ? 2.0 : 6.0);
+    }
+    return sumOverRanks(change);
+}
+
 // The simplices the moved complex has and the last one had not, whose corners were all free-surface points in
 // the last step: gaps that closed (surfaces that met, air they enclosed), volume without mass (volumeBudget).
 // A decomposed run: each rank looks at the simplices whose smallest-id corner was its own in the last step, so
@@ -323,6 +344,7 @@ void FlowSolver<D>::measureClosedGaps() {
 
 #define CONFLUX_FLOW_SOLVER_VOLUME(D)                                                                            \
     template std::vector<double> FlowSolver<D>::volumeChangeAsked() const;                                       \
+    template double FlowSolver<D>::changeOfSimplices(const FluidComplex<D>&, const std::vector<Vec<D>>&) const;   \
     template void FlowSolver<D>::correctVolume();                                                                 \
     template void FlowSolver<D>::measureAsked();                                                                  \
     template void FlowSolver<D>::measureMovementOfSimplices();                                                    \

@@ -329,7 +329,8 @@ template <int D> void VolumeBudget<D>::execute(const FlowFields<D>& f) {
         std::ostringstream first;
         first << std::setprecision(9) << start;
         this->setHeader({"volume", "movement", "management", "correction", "movementAtSurface", "movementAtWalls",
-                         "movementInside", "closedGaps", "asked", "askedAtSurface", "askedAtWalls", "deficit"},
+                         "movementInside", "closedGaps", "asked", "askedAtSurface", "askedAtWalls", "deficit",
+                         "correctionOfSimplices"},
                         {"the fluid complex's volume after each step and the sums since the start of its changes by the "
                          "movement, the point management and the volume correction [m^3] (m^2 in 2D): volume = " +
                          first.str() + " + movement + management + correction",
@@ -339,7 +340,9 @@ template <int D> void VolumeBudget<D>::execute(const FlowFields<D>& f) {
                          "simplices that appeared with every corner a free-surface point of the last step",
                          "asked, askedAtSurface, askedAtWalls: the sums since the start of the volume the correction asked "
                          "(sum of e_i V_i, Eq. 25 clamped) and of its parts asked of free-surface / water-line rows and of "
-                         "wall rows; deficit: this step's sum of m/rho - V over the fluid, before its correction"});
+                         "wall rows; deficit: this step's sum of m/rho - V over the fluid, before its correction; "
+                         "correctionOfSimplices: the sum of the part of correction the step's simplices account for at the "
+                         "displaced points (the rest: the complex built again on them)"});
     }
     sums_.volume = c.volume;
     sums_.movement += c.movement;
@@ -353,9 +356,10 @@ template <int D> void VolumeBudget<D>::execute(const FlowFields<D>& f) {
     sums_.askedAtSurface += c.askedAtSurface;
     sums_.askedAtWalls += c.askedAtWalls;
     sums_.deficit = c.deficit;
+    sums_.correctionOfSimplices += c.correctionOfSimplices;
     this->writeRow(f.time, {sums_.volume, sums_.movement, sums_.management, sums_.correction, sums_.movementAtSurface,
                             sums_.movementAtWalls, sums_.movementInside, sums_.closedGaps, sums_.asked, sums_.askedAtSurface,
-                            sums_.askedAtWalls, sums_.deficit});
+                            sums_.askedAtWalls, sums_.deficit, sums_.correctionOfSimplices});
 }
 
 // ---------------------------------------------------------------------------------------------

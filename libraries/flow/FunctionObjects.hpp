@@ -76,7 +76,9 @@
 //    of what the correction asked (Σ e_i V_i with e_i the clamped (ρ̂_i - ρ)/ρ of Eq. 25) and of the parts asked
 //    of free-surface and water-line rows and of wall rows (whose rows in the Poisson solve hold q = 0 or a
 //    Neumann condition instead: correction / asked is the share delivered), and this step's deficit Σ m̂/ρ - Σ V
-//    over the fluid before its correction (what the masses say is missing; 0 without representative masses). The
+//    over the fluid before its correction (what the masses say is missing; 0 without representative masses). Last,
+//    `correctionOfSimplices`: the sum of the part of correction that the step's simplices account for at the
+//    displaced points (correction minus it is what building the complex again on them changed). The
 //    solver measures these only when this function object is listed, at the cost of one more Delaunay complex per
 //    corrected step.
 //
@@ -130,6 +132,9 @@ struct VolumeChanges {
     /// condition, not the ask)
     double asked = 0, askedAtSurface = 0, askedAtWalls = 0;
     double deficit = 0; ///< Σ m̂/ρ - Σ V over the fluid before the correction (representative masses; else 0)
+    /// The part of correction that the complex's own simplices account for at the displaced points (the rest of
+    /// correction: the complex built again on them, its simplices that become or stop being admissible, and flips)
+    double correctionOfSimplices = 0;
 };
 
 /// What a function object sees after a completed time step.

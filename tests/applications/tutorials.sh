@@ -260,9 +260,12 @@ if [ "$case" = dropsFalling ]; then
     # the expected volume 7 V_drop exactly, the ledger closed (Allrun's massReport -tolerance 1e-12 and the
     # conservation monitor's mass error), no spurious speeds (the drops hit the plate at about 2.5 m/s; before the
     # viscous rows that are far from diagonally dominant were held, single surface points reached 28 m/s, 700 with
-    # the correction). Measured (this test's run): |v|max 3.9 and 3.0 m/s; eps_V at 0.6 s 3.6e-2 (largest 7.3e-2)
-    # corrected, 2.4e-2 (largest 0.16) standard; mass error 4.7e-15 at most. Bounds: twice those, the drops' impact
-    # being chaotic; 8 m/s; 1e-13.
+    # the correction). Measured (this test's run): |v|max 2.6 and 3.0 m/s; eps_V at 0.6 s 1.35e-3 (largest 2.5e-2)
+    # corrected (the geometric correction with gamma 0.1; with the GFDM displacement at gamma 0.03 it was 3.6e-2,
+    # largest 7.3e-2), 2.4e-2 (largest 0.16) standard; mass error 3.9e-15 at most. Bounds: twice those, the drops'
+    # impact being chaotic, but for the corrected eps_V at 0.6 s, a single step's value, twice the worst step of
+    # 0.5-0.7 s in four full runs (seeds 1-3 and the tutorial's: 1.1e-2; 0.6e-3 to 4.0e-3 at 0.6 s itself), and
+    # 0.06 for its largest (2.8e-2 in those runs); 8 m/s; 1e-13. Both stay below the GFDM displacement's figures.
     checks=$((checks + 7))
     vDrop7=$(awk 'BEGIN { printf "%.15g", 7 * atan2(0, -1) / 6 * 0.15^3 }')
     read -r expected eps epsMax dm < <(awk '!/^#/ { v = $4; e = $5; if ($5 > m) m = $5; if ($8 > d) d = $8 } END { print v, e, m, d }'         postProcessing/conservation/0/conservation.dat)
@@ -276,8 +279,8 @@ if [ "$case" = dropsFalling ]; then
     below "${dm:-1}" 1e-13 || { echo "FAILED: mass error $dm > 1e-13"; failures=$((failures + 1)); }
     below "${v1:-99}" 8 || { echo "FAILED: |v|max $v1 m/s (corrected) > 8"; failures=$((failures + 1)); }
     below "${v2:-99}" 8 || { echo "FAILED: |v|max $v2 m/s (standard) > 8"; failures=$((failures + 1)); }
-    below "${eps:-1}" 0.072 && below "${epsMax:-1}" 0.15 ||
-        { echo "FAILED: corrected eps_V $eps (largest $epsMax) > 0.072 (0.15)"; failures=$((failures + 1)); }
+    below "${eps:-1}" 0.022 && below "${epsMax:-1}" 0.06 ||
+        { echo "FAILED: corrected eps_V $eps (largest $epsMax) > 0.022 (0.06)"; failures=$((failures + 1)); }
     below "${epsS:-1}" 0.048 && below "${epsMaxS:-1}" 0.33 ||
         { echo "FAILED: standard eps_V $epsS (largest $epsMaxS) > 0.048 (0.33)"; failures=$((failures + 1)); }
     echo "dropsFalling (coarse): volumeExpected $expected, eps_V $eps (largest $epsMax) corrected, $epsS ($epsMaxS) standard, |v|max $v1 and $v2 m/s, mass error $dm"

@@ -244,20 +244,21 @@ TEST(FunctionObjects, VolumeBudgetSumsTheStepsChangesAndNeedsThem) {
     } catch (const RuntimeError& e) {
         EXPECT_TRUE(contains(e.what(), "budget")) << e.what();
     }
-    VolumeChanges step{0.0201, -0.0002, 0.0001, 0.0002, -0.0001, 0.00002, -0.00003, 0.00001, 0.0003, 0.0001, 0.00005, 0.0004}; // from 0.02
+    VolumeChanges step{0.0201, -0.0002, 0.0001, 0.0002, -0.0001, 0.00002, -0.00003, 0.00001, 0.0003, 0.0001, 0.00005, 0.0004,
+                       0.00015}; // from 0.02
     FlowFields<2> f = r.fields(0.001);
     f.volumeChanges = &step;
     functions.execute(f);
-    step = {0.0198, -0.0004, 0.0001, 0.0, -0.0002, 0.0, 0.0, 0.00002, 0.0002, 0.0, 0.0, 0.0005}; // from 0.0201
+    step = {0.0198, -0.0004, 0.0001, 0.0, -0.0002, 0.0, 0.0, 0.00002, 0.0002, 0.0, 0.0, 0.0005, 0.00001}; // from 0.0201
     f.time = 0.002;
     functions.execute(f);
     const std::vector<std::string> text = lines(datFile(dir, "budget", "0"));
     ASSERT_EQ(text.size(), 6u);
     EXPECT_EQ(text[0], "# time volume movement management correction movementAtSurface movementAtWalls movementInside "
-                       "closedGaps asked askedAtSurface askedAtWalls deficit");
+                       "closedGaps asked askedAtSurface askedAtWalls deficit correctionOfSimplices");
     EXPECT_TRUE(contains(text[1], "volume = 0.02 + movement + management + correction")) << text[1];
     const std::vector<double> row = numbers(text[5]);
-    ASSERT_EQ(row.size(), 13u);
+    ASSERT_EQ(row.size(), 14u);
     EXPECT_DOUBLE_EQ(row[0], 0.002);
     EXPECT_DOUBLE_EQ(row[1], 0.0198);
     EXPECT_NEAR(row[2], -0.0006, 1e-15);
@@ -271,6 +272,7 @@ TEST(FunctionObjects, VolumeBudgetSumsTheStepsChangesAndNeedsThem) {
     EXPECT_NEAR(row[10], 0.0001, 1e-15);
     EXPECT_NEAR(row[11], 0.00005, 1e-15);
     EXPECT_NEAR(row[12], 0.0005, 1e-15); // deficit: this step's
+    EXPECT_NEAR(row[13], 0.00016, 1e-15); // correctionOfSimplices: summed
     EXPECT_FALSE(FunctionObjects<2>(Case(dir.path()), nullptr, 0, 0.02).needVolumeChanges());
 }
 

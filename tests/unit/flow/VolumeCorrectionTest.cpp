@@ -94,12 +94,16 @@ TEST(VolumeCorrection, VolumeBudgetPutsTheRecoveryInTheCorrectionColumn) {
     ASSERT_NE(b, nullptr);
     const VolumeChanges& sums = b->sums();
     const double v0 = run.solver().initialVolume(); // the unsqueezed drop's, from 0/uniform/time
-    std::printf("    squeezed by %.2e; sums: movement %.2e, management %.2e, correction %.2e, asked %.2e (at the surface "
-                "%.2e, at walls %.2e), deficit at the end %.2e (of V0)\n",
-                squeezed / v0 - 1, sums.movement / v0, sums.management / v0, sums.correction / v0, sums.asked / v0,
-                sums.askedAtSurface / v0, sums.askedAtWalls / v0, sums.deficit / v0);
+    std::printf("    squeezed by %.2e; sums: movement %.2e, management %.2e, correction %.2e (of its simplices %.2e), asked "
+                "%.2e (at the surface %.2e, at walls %.2e), deficit at the end %.2e (of V0)\n",
+                squeezed / v0 - 1, sums.movement / v0, sums.management / v0, sums.correction / v0,
+                sums.correctionOfSimplices / v0, sums.asked / v0, sums.askedAtSurface / v0, sums.askedAtWalls / v0,
+                sums.deficit / v0);
     EXPECT_NEAR(sums.volume, squeezed + sums.movement + sums.management + sums.correction, 1e-14 * v0);
     EXPECT_NEAR(sums.correction / v0, 1 - squeezed / v0, 1e-3);
+    std::printf("    correction less its simplices' part: %.1e of the correction\n",
+                (sums.correction - sums.correctionOfSimplices) / sums.correction);
+    EXPECT_NEAR(sums.correctionOfSimplices, sums.correction, 1e-9 * sums.correction); // 2.8e-13: no simplex changed
     EXPECT_LE(std::abs(sums.movement) + std::abs(sums.management), 1e-3 * v0);
     // What was asked: 1.10e-2 V0 for 1.00e-2 delivered (0.9e-3 of it at the surface, whose rows hold q = 0), and
     // the deficit the masses saw at the end 3.5e-7 V0.
@@ -115,17 +119,41 @@ TEST(VolumeCorrection, VolumeBudgetPutsTheRecoveryInTheCorrectionColumn) {
     std::getline(in, comment);
     while (std::getline(in, line)) last = line;
     EXPECT_EQ(header, "# time volume movement management correction movementAtSurface movementAtWalls movementInside "
-                      "closedGaps asked askedAtSurface askedAtWalls deficit");
+                      "closedGaps asked askedAtSurface askedAtWalls deficit correctionOfSimplices");
     std::istringstream row(last);
     double t, volume, movement, management, correction, atSurface, atWalls, inside, closedGaps, asked, askedAtSurface,
-        askedAtWalls, deficit;
+        askedAtWalls, deficit, ofSimplices;
     row >> t >> volume >> movement >> management >> correction >> atSurface >> atWalls >> inside >> closedGaps >> asked >>
-        askedAtSurface >> askedAtWalls >> deficit;
+        askedAtSurface >> askedAtWalls >> deficit >> ofSimplices;
+    EXPECT_NEAR(ofSimplices, sums.correctionOfSimplices, 1e-8 * std::abs(sums.correctionOfSimplices));
     EXPECT_EQ(closedGaps, 0.0); // a drop at rest
     EXPECT_NEAR(asked, sums.asked, 1e-8 * std::abs(sums.asked));
     EXPECT_NEAR(deficit, sums.deficit, 1e-8 * v0);
     EXPECT_NEAR(correction, sums.correction, 1e-8 * std::abs(sums.correction));
     EXPECT_NEAR(volume, sums.volume, 1e-8 * sums.volume);
+}
+
+// The budget's correctionOfSimplices: what the step's own simplices take at the displaced points. The geometric
+// method moves the points so that each fluid point's share of them changes by its ask, so on the squeezed drop
+// (no walls in its complex) their change is the ask to the solve's tolerance; building the complex again on the
+// displaced points changes little more on a drop at rest.
+TEST(VolumeCorrection, VolumeBudgetShowsTheGeometricDisplacementDeliversItsAskOnTheSimplices) {
+    TestCase c(dropCloud, control(0.05, 1) + "functions { budget { type volumeBudget; } }\n", geometric,
+               "rho 1000; nu 1e-6;", "value (0 0);");
+    squeeze(c, 0.99);
+    SolverRun<2> run(c);
+    run.step();
+    const auto* b = dynamic_cast<const VolumeBudget<2>*>(run.functions().find("budget"));
+    ASSERT_NE(b, nullptr);
+    const VolumeChanges& sums = b->sums();
+    std::printf("    first step: asked %.6e, of the simplices %.6e (%+.1e of the ask), correction %.6e (%+.1e)\n",
+                sums.asked, sums.correctionOfSimplices, sums.correctionOfSimplices / sums.asked - 1, sums.correction,
+                sums.correction / sums.asked - 1);
+    // Measured: +2.4e-3 of the ask on the simplices (the displacement's second-order term: the ask is 0.5 % of the
+    // drop), the correction the same to 1e-16 of V0.
+    EXPECT_GT(sums.asked, 0.0);
+    EXPECT_NEAR(sums.correctionOfSimplices / sums.asked, 1.0, 5e-3);
+    EXPECT_NEAR(sums.correction, sums.correctionOfSimplices, 1e-3 * sums.asked);
 }
 
 // surfaceDisplacement: the squeezed drop's free-surface points ask as its interior does, but their rows of the
