@@ -34,6 +34,11 @@ LinearSolverSettings symmetricSettings(LinearSolverSettings s) {
     // iterations and 0.083 s a solve against 14.1 and 0.137 s without (the pressure's reuseSetup 2 in both); the
     // volume correction 5.0 against 6.8 µs per point-step (method displacement 1.8).
     s.aggressiveLevels = 1;
+    // PCG needs a symmetric preconditioner. hybridGaussSeidel (forward sweeps down the V-cycle, backward up) is one on
+    // a single rank but not across ranks: decomposed, PCG stopped after 7 iterations at a relative residual of 0.13 in
+    // every step of dropsFalling once two ranks shared a drop, and every correction was skipped. The symmetric sweeps
+    // converge there in 11 iterations.
+    if (s.relaxation == AmgRelaxation::hybridGaussSeidel) s.relaxation = AmgRelaxation::hybridSymmetricGaussSeidel;
     return s;
 }
 

@@ -234,6 +234,21 @@ check "... the serial run's points and masses at every step, its volume to its p
     awk 'NR == FNR { v[FNR] = $3; n[FNR] = $2; m[FNR] = $4; next }
          { d = $3 - v[FNR]; if (d < 0) d = -d; if (($1 <= 0.09 && d != 0) || d > 1e-4 * v[FNR] || $2 != n[FNR] || $4 != m[FNR]) bad++ }
          END { exit bad > 0 || FNR < 10 }' <(monitor $geo3) <(monitor ${geo3}p)
+# The geometric correction on a drop that two ranks share (tutorials/dropsFalling, to t = 0.02 s, split by
+# wallPointWeight 0.05): its PCG needs a symmetric preconditioner, and the case's hybridGaussSeidel smoother is not one
+# across ranks (before GeometricCorrection took the symmetric sweeps: every step's solve stopped at a relative
+# residual of 0.13, and every correction was skipped). Measured after: 11 iterations a step, none skipped.
+fall=dropsSplit
+cp -r "$src/tutorials/dropsFalling" "$work/$fall"
+rm -rf "$work/$fall"/standard "$work/$fall"/processor*
+(cd "$work/$fall" && ./makePlate > /dev/null)
+sed -i 's/^endTime .*/endTime 0.02;/' "$work/$fall/system/controlDict"
+"$bin/pointCloudGenerate" -case "$work/$fall" -noReport > /dev/null 2>&1
+decompose $fall 2 rcb "wallPointWeight 0.05;"
+mpi 2 dropsSplit meshfreeFoam -case "$work/$fall" -parallel
+check "a drop two ranks share, method geometric: meshfreeFoam -parallel on 2 ranks runs to the end (got $rc)" test "$rc" -eq 0
+check "... the drop is shared" awk '/own point-steps per rank/ { exit !($5 > 0) }' "$work/dropsSplit.out"
+check "... no step's correction skipped" test "$(grep '^Time' "$work/dropsSplit.out" | grep -c 'skipped so far')" -eq 0
 # Injectors: the dam break with drops (discs) released above the water, on 1 rank and decomposed on 2: every rank
 # releases the whole drop and keeps the points in its region; the drops' masses (rho V_drop shared by their points'
 # volumes) over all ranks. The points, masses and expected volume of every step equal, the volume within 1e-5, to
