@@ -21,6 +21,22 @@ namespace conflux {
 
 using namespace flowFields;
 
+namespace {
+
+// How much a simplex's size changes when its corners move from `from` to `to` (signed: with the orientation at
+// `from`, so that a simplex the move turned inside out counts negative).
+template <int D> double sizeChange(const std::array<Vec<D>, D + 1>& from, const std::array<Vec<D>, D + 1>& to) {
+    Eigen::Matrix<double, D, D> a0, a1;
+    for (int c = 0; c < D; ++c) {
+        a0.col(c) = from[c + 1] - from[0];
+        a1.col(c) = to[c + 1] - to[0];
+    }
+    const double d0 = a0.determinant();
+    return (a1.determinant() * (d0 > 0 ? 1 : -1) - std::abs(d0)) / (D == 2 ? 2.0 : 6.0);
+}
+
+} // namespace
+
 // Eq. 25 with a symmetric clamp (METHOD §10.3): the relative volume change clamp((ρ̂ - ρ)/ρ, -γ, γ) asked
 // of each active point this step; ρ̂ > ρ means the points hold more mass than their volume should, so they
 // must spread.
@@ -278,15 +294,9 @@ void FlowSolver<D>::measureMovementOfSimplices() {
         std::sort(sorted.begin(), sorted.end());
         lastSimplices_.push_back(sorted);
         if (!counts(before, t, own)) continue;
-        std::array<Vec<D>, D + 1> moved;
-        for (int c = 0; c <= D; ++c) moved[c] = movedPosition(t.vertices[c], now);
-        Eigen::Matrix<double, D, D> a0, a1;
-        for (int c = 0; c < D; ++c) {
-            a0.col(c) = x0[t.vertices[c + 1]] - x0[t.vertices[0]];
-            a1.col(c) = moved[c + 1] - moved[0];
-        }
-        const double d0 = a0.determinant();
-        const double change = (a1.determinant() * (d0 > 0 ? 1 : -1) - std::abs(d0)) / (D == 2 ? 2.0 : 6.0);
+        std::array<Vec<D>, D + 1> corners, moved;
+        for (int c = 0; c <= D; ++c) corners[c] = x0[t.vertices[c]], moved[c] = movedPosition(t.vertices[c], now);
+        const double change = sizeChange<D>(corners, moved);
         bool surface = false, wall = false;
         for (std::uint32_t c : t.vertices) {
             surface = surface || kinds[c] == PointKind::freeSurface;
@@ -307,13 +317,9 @@ double FlowSolver<D>::changeOfSimplices(const FluidComplex<D>& complex, const st
     double change = 0;
     for (const Simplex<D>& t : complex.simplices()) {
         if (!counts(cloud_, t, owned())) continue;
-        Eigen::Matrix<double, D, D> a0, a1;
-        for (int c = 0; c < D; ++c) {
-            a0.col(c) = before[t.vertices[c + 1]] - before[t.vertices[0]];
-            a1.col(c) = x[t.vertices[c + 1]] - x[t.vertices[0]];
-        }
-        const double d0 = a0.determinant();
-        change += (a1.determinant() * (d0 > 0 ? 1 : -1) - std::abs(d0)) / (D == 2 ? 2.0 : 6.0);
+        std::array<Vec<D>, D + 1> corners, moved;
+        for (int c = 0; c <= D; ++c) corners[c] = before[t.vertices[c]], moved[c] = x[t.vertices[c]];
+        change += sizeChange<D>(corners, moved);
     }
     return sumOverRanks(change);
 }
